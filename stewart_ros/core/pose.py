@@ -1,0 +1,105 @@
+# Copyright 2026 stewart_ros contributors
+# SPDX-License-Identifier: Apache-2.0
+"""Platform poses: validation of position/quaternion input and rotation conversions.
+
+A pose is the pose ``X_BP`` of the platform frame P in the base frame B, given as a position
+``p_BP`` (m) and a unit quaternion in x, y, z, w order. Rotations go through
+:class:`scipy.spatial.transform.Rotation`; the single-pose hot path of the inverse
+kinematics has its own inlined conversion (:func:`quaternion_to_matrix_tuple`), which the
+tests check against scipy.
+"""
+
+import math
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from stewart_ros.core.types import FloatArray, Quaternion, Rotation3, Vector3
+
+#: Default tolerance on | |q| - 1 | for an incoming quaternion to be accepted (and normalised).
+QUATERNION_NORM_TOLERANCE = 1e-3
+
+
+class PoseError(ValueError):
+    """A pose that cannot be used: non-finite values or a quaternion far from unit norm."""
+
+    def __init__(self, message: str, field: str):
+        super().__init__(message)
+        #: Which part of the pose is wrong: ``'position'`` or ``'orientation'``.
+        self.field = field
+
+
+def validate_pose(position, quaternion, *,
+                  norm_tolerance: float = QUATERNION_NORM_TOLERANCE):
+    """Check a pose and return it as float arrays with the quaternion normalised.
+
+    :param position: platform origin in the base frame, 3 values, m.
+    :param quaternion: orientation, 4 values x, y, z, w.
+    :param norm_tolerance: largest accepted deviation of the quaternion norm from 1.
+    :returns: ``(position (3,), quaternion (4,))``.
+    :raises PoseError: on wrong sizes, NaN/Inf, or a quaternion whose norm is off by more
+        than ``norm_tolerance``.
+    """
+    p = np.asarray(position, dtype=float).reshape(-1)
+    q = np.asarray(quaternion, dtype=float).reshape(-1)
+    if p.shape != (3,):
+        raise PoseError(f'position needs 3 values, got {p.size}', 'position')
+    if q.shape != (4,):
+        raise PoseError(f'quaternion needs 4 values (x, y, z, w), got {q.size}', 'orientation')
+    if not np.all(np.isfinite(p)):
+        raise PoseError(f'position has non-finite values: {p.tolist()}', 'position')
+    if not np.all(np.isfinite(q)):
+        raise PoseError(f'quaternion has non-finite values: {q.tolist()}', 'orientation')
+    norm = float(np.linalg.norm(q))
+    if abs(norm - 1.0) > norm_tolerance:
+        raise PoseError(f'quaternion norm {norm:.6g} is not within {norm_tolerance:g} of 1',
+                        'orientation')
+    return p, q / norm
+
+
+def quaternion_to_matrix(quaternion: Quaternion) -> Rotation3:
+    """Rotation matrix R_BP of a quaternion (x, y, z, w); also works on shape (N, 4)."""
+    return Rotation.from_quat(quaternion).as_matrix()
+
+
+def matrix_to_quaternion(matrix: Rotation3) -> Quaternion:
+    """Unit quaternion (x, y, z, w) with w >= 0 of a rotation matrix (or a stack of them)."""
+    q = Rotation.from_matrix(matrix).as_quat()
+    return np.where(q[..., 3:4] < 0.0, -q, q)
+
+
+def quaternion_to_matrix_tuple(qx: float, qy: float, qz: float, qw: float):
+    """Row-major entries of the rotation matrix of a unit quaternion, in pure Python.
+
+    This is the hot path of single-pose inverse kinematics, where one scipy call (about
+    8 µs) would cost more than the whole solve; the quaternion must already be unit.
+    """
+    xx, yy, zz = qx * qx, qy * qy, qz * qz
+    xy, xz, yz = qx * qy, qx * qz, qy * qz
+    wx, wy, wz = qw * qx, qw * qy, qw * qz
+    return (1.0 - 2.0 * (yy + zz), 2.0 * (xy - wz), 2.0 * (xz + wy),
+            2.0 * (xy + wz), 1.0 - 2.0 * (xx + zz), 2.0 * (yz - wx),
+            2.0 * (xz - wy), 2.0 * (yz + wx), 1.0 - 2.0 * (xx + yy))
+
+
+def unit_quaternion_or_none(qx: float, qy: float, qz: float, qw: float, *,
+                            norm_tolerance: float = QUATERNION_NORM_TOLERANCE):
+    """Normalised (qx, qy, qz, qw) in pure Python, or None when not finite or far from unit."""
+    n2 = qx * qx + qy * qy + qz * qz + qw * qw
+    if not math.isfinite(n2):
+        return None
+    n = math.sqrt(n2)
+    if abs(n - 1.0) > norm_tolerance:
+        return None
+    return qx / n, qy / n, qz / n, qw / n
+
+
+def rotation_angle(R_a: Rotation3, R_b: Rotation3) -> float:
+    """Angle (rad, in [0, pi]) of the relative rotation R_a^T R_b."""
+    c = (np.trace(R_a.T @ R_b) - 1.0) / 2.0
+    return float(np.arccos(np.clip(c, -1.0, 1.0)))
+
+
+def transform_points(position: Vector3, R: Rotation3, points: FloatArray) -> FloatArray:
+    """Base-frame coordinates ``p + R x`` of points ``x`` (shape (n, 3)) given in P."""
+    return position + points @ R.T
