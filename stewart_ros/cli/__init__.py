@@ -1,0 +1,35 @@
+# Copyright 2026 stewart_ros contributors
+# SPDX-License-Identifier: Apache-2.0
+"""The ``stewart`` command: a thin layer over :mod:`stewart_ros.core`.
+
+Each subcommand lives in a module of this package exposing ``register(subparsers)``,
+which adds its parser and sets ``func`` (called with the parsed arguments, returning the
+exit code). Results go to stdout as JSON; problems to stderr with exit code 2.
+"""
+
+import argparse
+import importlib
+import sys
+
+#: Modules of this package that provide subcommands, in help order.
+SUBCOMMAND_MODULES = ('ik', 'check_config')
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser with every subcommand registered."""
+    parser = argparse.ArgumentParser(
+        prog='stewart', description='Kinematics and dynamics of parallel manipulators.')
+    subparsers = parser.add_subparsers(dest='command', required=True)
+    for name in SUBCOMMAND_MODULES:
+        importlib.import_module(f'{__name__}.{name}').register(subparsers)
+    return parser
+
+
+def main(argv=None) -> int:
+    """Entry point of the ``stewart`` console script."""
+    args = build_parser().parse_args(argv)
+    return args.func(args)
+
+
+if __name__ == '__main__':
+    sys.exit(main())

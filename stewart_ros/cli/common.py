@@ -1,0 +1,39 @@
+# Copyright 2026 stewart_ros contributors
+# SPDX-License-Identifier: Apache-2.0
+"""Helpers shared by the ``stewart`` subcommands."""
+
+import json
+import math
+import sys
+
+from stewart_ros.core.config import ConfigError, geometry_from_file
+
+
+def fail(message: str) -> int:
+    """Print ``message`` to stderr and return the exit code for invalid input (2)."""
+    print(f'stewart: {message}', file=sys.stderr)
+    return 2
+
+
+def load_geometry(path):
+    """The validated geometry of a params file, or ``None`` after printing why not."""
+    try:
+        return geometry_from_file(path)
+    except ConfigError as err:
+        fail(str(err))
+        return None
+
+
+def _clean(value):
+    if isinstance(value, float) and not math.isfinite(value):
+        return None if math.isnan(value) else ('inf' if value > 0 else '-inf')
+    if isinstance(value, dict):
+        return {k: _clean(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_clean(v) for v in value]
+    return value
+
+
+def print_json(data) -> None:
+    """Print ``data`` as indented JSON (non-finite floats as strings / null)."""
+    print(json.dumps(_clean(data), indent=2))

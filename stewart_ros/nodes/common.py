@@ -1,0 +1,160 @@
+# Copyright 2026 stewart_ros contributors
+# SPDX-License-Identifier: Apache-2.0
+"""Plumbing shared by the nodes: parameters from ParamSpecs, diagnostics, QoS, main().
+
+Conventions every node follows:
+
+* Node-specific parameters are a tuple ``PARAMETERS`` of
+  :class:`stewart_ros.core.config.ParamSpec` in a pure module ``stewart_ros.nodes.<x>_params``
+  (no rclpy import), so that ``stewart check-config`` and the README know them without ROS.
+  The node declares them with :func:`declare_parameters`.
+* Mechanism-defining parameters are read-only; the mechanism is validated once at start-up
+  by the core's factory, whose exception (naming the parameter) stops the node.
+* Topics are relative; ``/diagnostics`` is absolute by ROS convention. Publishers and
+  subscriptions accept ``qos_overrides.<topic>.*`` parameters.
+* Logging through the node logger only, throttled on the hot path.
+"""
+
+import sys
+
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescriptor,
+                                ParameterType)
+import rclpy
+from rclpy.exceptions import ParameterUninitializedException
+from rclpy.executors import ExternalShutdownException
+from rclpy.parameter import Parameter
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+from rclpy.qos_overriding_options import QoSOverridingOptions
+
+from stewart_ros.core.config import (BOOL, DOUBLE, DOUBLE_ARRAY, GEOMETRY_PARAMETERS, INTEGER,
+                                     STRING, STRING_ARRAY, stewart_geometry_from_parameters)
+
+_TYPES = {DOUBLE: Parameter.Type.DOUBLE, DOUBLE_ARRAY: Parameter.Type.DOUBLE_ARRAY,
+          STRING: Parameter.Type.STRING, STRING_ARRAY: Parameter.Type.STRING_ARRAY,
+          INTEGER: Parameter.Type.INTEGER, BOOL: Parameter.Type.BOOL}
+
+OK = DiagnosticStatus.OK
+WARN = DiagnosticStatus.WARN
+ERROR = DiagnosticStatus.ERROR
+STALE = DiagnosticStatus.STALE
+
+
+class StartupError(RuntimeError):
+    """The node cannot start with its parameters; the message says which and why."""
+
+
+def descriptor(spec) -> ParameterDescriptor:
+    """The ROS parameter descriptor of a ParamSpec (description, range, read-only)."""
+    d = ParameterDescriptor(description=spec.description, read_only=spec.read_only,
+                            type=_TYPES[spec.kind].value)
+    if spec.kind == DOUBLE and spec.low is not None and spec.high is not None:
+        d.floating_point_range = [FloatingPointRange(from_value=float(spec.low),
+                                                     to_value=float(spec.high), step=0.0)]
+    if spec.kind == INTEGER and spec.low is not None and spec.high is not None:
+        d.integer_range = [IntegerRange(from_value=int(spec.low), to_value=int(spec.high),
+                                        step=1)]
+    if spec.size is not None:
+        d.additional_constraints = f'exactly {spec.size} values'
+    return d
+
+
+def declare_parameters(node, specs) -> dict:
+    """Declare every spec on ``node`` and return the values that are set.
+
+    Required parameters (no default) are declared statically typed and left out of the
+    result when no params file sets them, so the core's factory reports them as missing.
+    """
+    values = {}
+    for spec in specs:
+        if node.has_parameter(spec.name):
+            pass
+        elif spec.default is None:
+            node.declare_parameter(spec.name, _TYPES[spec.kind], descriptor(spec))
+        else:
+            node.declare_parameter(spec.name, spec.default, descriptor(spec))
+        try:
+            value = node.get_parameter(spec.name).value
+        except ParameterUninitializedException:
+            continue
+        if value is not None and spec.kind in (DOUBLE_ARRAY, STRING_ARRAY):
+            value = list(value)
+        values[spec.name] = value
+    return values
+
+
+def declare_stewart_geometry(node):
+    """Declare the hexapod geometry parameters and build the validated geometry.
+
+    :raises StartupError: when a parameter is missing or invalid (message names it).
+    """
+    values = declare_parameters(node, GEOMETRY_PARAMETERS)
+    if values.get('mechanism', 'stewart') != 'stewart':
+        raise StartupError(f'mechanism: unknown mechanism {values["mechanism"]!r}')
+    try:
+        return stewart_geometry_from_parameters(values)
+    except ValueError as err:
+        raise StartupError(f'invalid parameter {err}') from err
+
+
+def command_qos(depth: int) -> QoSProfile:
+    """Reliable keep-last QoS for commands and setpoints."""
+    return QoSProfile(depth=depth, reliability=ReliabilityPolicy.RELIABLE)
+
+
+def overridable() -> QoSOverridingOptions:
+    """Let deployers override history, depth and reliability through parameters."""
+    return QoSOverridingOptions.with_default_policies()
+
+
+class DiagnosticsReporter:
+    """Publishes one DiagnosticStatus of a node on ``/diagnostics``."""
+
+    def __init__(self, node, name: str, hardware_id: str):
+        self._node = node
+        self._publisher = node.create_publisher(DiagnosticArray, '/diagnostics', 10)
+        self._name = name
+        self._hardware_id = hardware_id
+
+    def publish(self, level: int, message: str, values: dict, stamp=None) -> None:
+        """Publish the status; ``values`` become KeyValue pairs (str of each value)."""
+        status = DiagnosticStatus(level=level, name=self._name, message=message,
+                                  hardware_id=self._hardware_id,
+                                  values=[KeyValue(key=k, value=_text(v))
+                                          for k, v in values.items()])
+        array = DiagnosticArray(status=[status])
+        array.header.stamp = stamp if stamp is not None else self._node.get_clock().now() \
+            .to_msg()
+        self._publisher.publish(array)
+
+
+def _text(value) -> str:
+    if isinstance(value, float):
+        return f'{value:.6g}'
+    if isinstance(value, (list, tuple)):
+        return '[' + ', '.join(_text(v) for v in value) + ']'
+    return str(value)
+
+
+def run(node_class, args=None) -> int:
+    """Jazzy-correct main(): init, spin, clean shutdown; exit code 1 on a bad start-up."""
+    rclpy.init(args=args)
+    node = None
+    try:
+        node = node_class()
+        rclpy.spin(node)
+    except StartupError as err:
+        rclpy.logging.get_logger(node_class.__name__).fatal(str(err))
+        return 1
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
+
+
+def exit_with(code: int) -> None:
+    """``sys.exit`` for console scripts, kept apart so tests can call :func:`run`."""
+    sys.exit(code)

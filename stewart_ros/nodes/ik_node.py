@@ -1,0 +1,185 @@
+# Copyright 2026 stewart_ros contributors
+# SPDX-License-Identifier: Apache-2.0
+"""``ik_node``: target platform pose -> leg-length commands, refusing unreachable targets.
+
+Subscribes ``target_pose`` (geometry_msgs/PoseStamped, in the base frame; an empty
+frame_id means the base frame) and ``target_twist`` (geometry_msgs/TwistStamped, optional,
+for leg rates). Publishes ``leg_lengths`` (sensor_msgs/JointState: names, lengths in m,
+rates in m/s when a fresh twist is known, stamp of the target) and ``leg_length_commands``
+(std_msgs/Float64MultiArray in leg order, for ros2_control's forward_command_controller).
+An invalid or unreachable target publishes nothing on either topic; the node warns
+(throttled) and reports the leg and limit on ``/diagnostics``.
+"""
+
+import math
+
+from geometry_msgs.msg import PoseStamped, TwistStamped
+import numpy as np
+from rcl_interfaces.msg import SetParametersResult
+from rclpy.node import Node
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64MultiArray
+
+from stewart_ros.core import ik
+from stewart_ros.core.pose import quaternion_to_matrix, unit_quaternion_or_none
+from stewart_ros.nodes import ik_params
+from stewart_ros.nodes.common import (command_qos, declare_parameters,
+                                      declare_stewart_geometry, DiagnosticsReporter,
+                                      exit_with, OK, overridable, run, WARN)
+
+
+class IKNode(Node):
+    """Inverse-kinematics node of a Gough-Stewart platform."""
+
+    def __init__(self, **kwargs):
+        super().__init__('ik_node', **kwargs)
+        self.geometry = declare_stewart_geometry(self)
+        p = declare_parameters(self, ik_params.PARAMETERS)
+        self._quaternion_tolerance = p['quaternion_tolerance']
+        self._twist_timeout_ns = int(p['twist_timeout'] * 1e9)
+        self._throttle = p['warn_throttle_period']
+        self.add_on_set_parameters_callback(self._on_set_parameters)
+        self._ik = ik.FastIK(self.geometry)
+        self._names = list(self.geometry.leg_names)
+        self._base_frame = self.geometry.base_frame
+        depth = p['qos_depth']
+        self._lengths_pub = self.create_publisher(
+            JointState, 'leg_lengths', command_qos(depth), qos_overriding_options=overridable())
+        self._commands_pub = self.create_publisher(
+            Float64MultiArray, 'leg_length_commands', command_qos(depth),
+            qos_overriding_options=overridable())
+        self.create_subscription(PoseStamped, 'target_pose', self._on_target,
+                                 command_qos(depth), qos_overriding_options=overridable())
+        self.create_subscription(TwistStamped, 'target_twist', self._on_twist,
+                                 command_qos(depth), qos_overriding_options=overridable())
+        self._diagnostics = DiagnosticsReporter(self, f'{self.get_name()}: inverse kinematics',
+                                                self.geometry.platform_frame)
+        self._twist = None
+        self._twist_time_ns = 0
+        self._received = self._accepted = self._rejected = 0
+        self._reported_rejected = 0
+        self._last_pose = None
+        self._last_lengths = None
+        self._last_rejection = None
+        self._last_violations = ()
+        self._last_immediate_ns = None
+        self._diag_timer = self.create_timer(p['diagnostics_period'],
+                                             self._publish_diagnostics)
+
+    def _on_set_parameters(self, params):
+        for param in params:
+            if param.name == 'quaternion_tolerance':
+                self._quaternion_tolerance = param.value
+            elif param.name == 'twist_timeout':
+                self._twist_timeout_ns = int(param.value * 1e9)
+            elif param.name == 'warn_throttle_period':
+                self._throttle = param.value
+            elif param.name == 'diagnostics_period':
+                self._diag_timer.timer_period_ns = int(param.value * 1e9)
+        return SetParametersResult(successful=True)
+
+    def _on_twist(self, msg: TwistStamped) -> None:
+        if msg.header.frame_id and msg.header.frame_id != self._base_frame:
+            self._reject('target_twist.header.frame_id', f'twist frame '
+                         f'"{msg.header.frame_id}" is not the base frame "{self._base_frame}"')
+            return
+        lin, ang = msg.twist.linear, msg.twist.angular
+        twist = (lin.x, lin.y, lin.z, ang.x, ang.y, ang.z)
+        if not all(math.isfinite(v) for v in twist):
+            self._reject('target_twist.twist', f'non-finite twist {twist}')
+            self._twist = None
+            return
+        self._twist = twist
+        self._twist_time_ns = self.get_clock().now().nanoseconds
+
+    def _on_target(self, msg: PoseStamped) -> None:
+        self._received += 1
+        frame = msg.header.frame_id
+        if frame and frame != self._base_frame:
+            self._reject('target_pose.header.frame_id', f'target frame "{frame}" is not the '
+                         f'base frame "{self._base_frame}"')
+            return
+        pos, ori = msg.pose.position, msg.pose.orientation
+        x, y, z = pos.x, pos.y, pos.z
+        if not (math.isfinite(x) and math.isfinite(y) and math.isfinite(z)):
+            self._reject('target_pose.pose.position', f'non-finite position ({x}, {y}, {z})')
+            return
+        q = unit_quaternion_or_none(ori.x, ori.y, ori.z, ori.w,
+                                    norm_tolerance=self._quaternion_tolerance)
+        if q is None:
+            self._reject('target_pose.pose.orientation', 'quaternion '
+                         f'({ori.x}, {ori.y}, {ori.z}, {ori.w}) is not finite or not within '
+                         f'{self._quaternion_tolerance:g} of unit norm')
+            return
+        twist = self._twist
+        if twist is not None and (self.get_clock().now().nanoseconds - self._twist_time_ns
+                                  > self._twist_timeout_ns):
+            twist = None
+        lengths, rates, violations = self._ik.solve(x, y, z, *q, twist)
+        if violations:
+            self._last_violations = violations
+            self._reject('limits', 'target unreachable: ' + '; '.join(map(str, violations)))
+            return
+        out = JointState()
+        out.header.stamp = msg.header.stamp
+        out.name = self._names
+        out.position = lengths
+        if rates is not None:
+            out.velocity = rates
+        self._lengths_pub.publish(out)
+        self._commands_pub.publish(Float64MultiArray(data=lengths))
+        self._accepted += 1
+        self._last_pose = (x, y, z) + q
+        self._last_lengths = lengths
+
+    def _reject(self, field: str, reason: str) -> None:
+        self._rejected += 1
+        self._last_rejection = (field, reason)
+        if field != 'limits':
+            self._last_violations = ()
+        self.get_logger().warning(f'{field}: {reason}; nothing commanded',
+                                  throttle_duration_sec=self._throttle)
+        now = self.get_clock().now().nanoseconds
+        if self._last_immediate_ns is None or now - self._last_immediate_ns > 100_000_000:
+            self._last_immediate_ns = now
+            self._publish_diagnostics()
+
+    def _publish_diagnostics(self) -> None:
+        values = {'targets_received': self._received, 'targets_accepted': self._accepted,
+                  'targets_rejected': self._rejected}
+        if self._last_lengths is not None:
+            g = self.geometry
+            x, y, z, *q = self._last_pose
+            R = quaternion_to_matrix(np.array(q))
+            J = ik.jacobian(g, np.array([x, y, z]), R)
+            lengths = np.array(self._last_lengths)
+            margin = np.minimum(lengths - g.leg_min_length, g.leg_max_length - lengths)
+            values.update(last_lengths=list(self._last_lengths),
+                          min_stroke_margin=float(margin.min()),
+                          min_stroke_margin_leg=g.leg_names[int(np.argmin(margin))],
+                          jacobian_condition_number=ik.condition_number(
+                              J, g.characteristic_length))
+        rejected_since = self._rejected - self._reported_rejected
+        self._reported_rejected = self._rejected
+        if self._last_rejection is not None:
+            field, reason = self._last_rejection
+            values.update(last_rejection_field=field, last_rejection=reason)
+            for v in self._last_violations:
+                values[f'violation.{v.leg_name}.{v.limit}'] = v.value
+        if rejected_since:
+            level = WARN
+            message = (f'{rejected_since} target(s) rejected since the last report, last: '
+                       f'{self._last_rejection[0]}')
+        else:
+            level = OK
+            message = 'tracking targets' if self._accepted else 'waiting for target_pose'
+        self._diagnostics.publish(level, message, values)
+
+
+def main(args=None) -> None:
+    """Console entry point ``ik_node``."""
+    exit_with(run(IKNode, args))
+
+
+if __name__ == '__main__':
+    main()

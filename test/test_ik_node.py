@@ -1,0 +1,158 @@
+# Copyright 2026 stewart_ros contributors
+# SPDX-License-Identifier: Apache-2.0
+"""The IK node in-process: lengths arrive and are correct, bad targets publish nothing."""
+
+import math
+
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+from geometry_msgs.msg import PoseStamped, TwistStamped
+import numpy as np
+from numpy.testing import assert_allclose
+import pytest
+from rclpy.parameter import Parameter
+from scipy.spatial.transform import Rotation
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64MultiArray
+
+from conftest import CONFIG_DIR, DATA_DIR
+from ros_harness import RosHarness
+from stewart_ros.core import ik
+from stewart_ros.core.config import geometry_from_file
+from stewart_ros.nodes.common import StartupError
+from stewart_ros.nodes.ik_node import IKNode
+
+HEXAPOD_FILE = CONFIG_DIR / 'hexapod.yaml'
+HEXAPOD = geometry_from_file(HEXAPOD_FILE)
+
+
+def pose_msg(p, q, frame='base', sec=12, nanosec=345):
+    msg = PoseStamped()
+    msg.header.frame_id = frame
+    msg.header.stamp.sec, msg.header.stamp.nanosec = sec, nanosec
+    msg.pose.position.x, msg.pose.position.y, msg.pose.position.z = map(float, p)
+    o = msg.pose.orientation
+    o.x, o.y, o.z, o.w = map(float, q)
+    return msg
+
+
+@pytest.fixture
+def ros():
+    with RosHarness() as harness:
+        harness.node = harness.add(IKNode, HEXAPOD_FILE, diagnostics_period=0.2)
+        harness.target = harness.probe.create_publisher(PoseStamped, 'target_pose', 10)
+        harness.twist = harness.probe.create_publisher(TwistStamped, 'target_twist', 10)
+        harness.lengths = harness.collect(JointState, 'leg_lengths')
+        harness.commands = harness.collect(Float64MultiArray, 'leg_length_commands')
+        harness.diagnostics = harness.collect(DiagnosticArray, '/diagnostics')
+        assert harness.wait_for_subscribers(harness.target)
+        assert harness.wait_for(lambda: harness.node.count_subscribers('leg_lengths') >= 1)
+        yield harness
+
+
+def test_lengths_arrive_correct_with_stamp(ros):
+    p = np.array([0.01, -0.02, 0.57])
+    q = Rotation.from_euler('xyz', [0.05, -0.04, 0.1]).as_quat()
+    ros.target.publish(pose_msg(p, q))
+    assert ros.wait_for(lambda: ros.lengths and ros.commands)
+    expected = ik.leg_lengths(HEXAPOD, p, Rotation.from_quat(q).as_matrix())
+    msg = ros.lengths[0]
+    assert list(msg.name) == list(HEXAPOD.leg_names)
+    assert_allclose(msg.position, expected, atol=1e-12)
+    assert len(msg.velocity) == 0
+    assert (msg.header.stamp.sec, msg.header.stamp.nanosec) == (12, 345)
+    assert_allclose(ros.commands[0].data, expected, atol=1e-12)
+
+
+def test_empty_frame_is_base_and_twist_gives_rates(ros):
+    twist = TwistStamped()
+    twist.header.frame_id = 'base'
+    twist.twist.linear.z = 0.1
+    twist.twist.angular.x = 0.2
+    ros.twist.publish(twist)
+    ros.spin_for(0.05)
+    p, q = HEXAPOD.home_position, [0.0, 0.0, 0.0, 1.0]
+    ros.target.publish(pose_msg(p, q, frame=''))
+    assert ros.wait_for(lambda: ros.lengths)
+    expected = ik.jacobian(HEXAPOD, p, np.eye(3)) @ [0, 0, 0.1, 0.2, 0, 0]
+    assert_allclose(ros.lengths[0].velocity, expected, atol=1e-12)
+
+
+BAD_TARGETS = {
+    'nan_position': (lambda: pose_msg([math.nan, 0, 0.55], [0, 0, 0, 1]),
+                     'target_pose.pose.position'),
+    'inf_orientation': (lambda: pose_msg([0, 0, 0.55], [math.inf, 0, 0, 1]),
+                        'target_pose.pose.orientation'),
+    'zero_quaternion': (lambda: pose_msg([0, 0, 0.55], [0, 0, 0, 0]),
+                        'target_pose.pose.orientation'),
+    'far_from_unit': (lambda: pose_msg([0, 0, 0.55], [0, 0, 0, 1.2]),
+                      'target_pose.pose.orientation'),
+    'wrong_frame': (lambda: pose_msg([0, 0, 0.55], [0, 0, 0, 1], frame='world'),
+                    'target_pose.header.frame_id'),
+    'beyond_stroke': (lambda: pose_msg([0, 0, 0.80], [0, 0, 0, 1]), 'limits'),
+    'beyond_cone': (lambda: pose_msg([0, 0, 0.55], Rotation.from_euler(
+        'x', 30, degrees=True).as_quat()), 'limits'),
+}
+
+
+@pytest.mark.parametrize('case', sorted(BAD_TARGETS))
+def test_bad_target_publishes_nothing_and_diagnoses(ros, case):
+    make, field = BAD_TARGETS[case]
+    ros.target.publish(make())
+
+    def rejected():
+        return [s for a in ros.diagnostics for s in a.status
+                if s.level == DiagnosticStatus.WARN
+                and {kv.key: kv.value for kv in s.values}.get('last_rejection_field') == field]
+    assert ros.wait_for(rejected)
+    ros.spin_for(0.1)
+    assert not ros.lengths and not ros.commands
+    status = rejected()[0]
+    values = {kv.key: kv.value for kv in status.values}
+    if field == 'limits':
+        assert any(k.startswith('violation.leg_') for k in values)
+    # Still alive and correct on the next good target.
+    ros.target.publish(pose_msg(HEXAPOD.home_position, [0, 0, 0, 1]))
+    assert ros.wait_for(lambda: ros.lengths)
+    assert_allclose(ros.lengths[0].position, 0.609747, atol=2e-5)
+
+
+def test_stroke_violation_names_leg(ros):
+    ros.target.publish(pose_msg([0.0, 0.0, 0.69], [0, 0, 0, 1]))
+    assert ros.wait_for(lambda: any(s.level == DiagnosticStatus.WARN
+                                    for a in ros.diagnostics for s in a.status))
+    status = next(s for a in ros.diagnostics for s in a.status
+                  if s.level == DiagnosticStatus.WARN)
+    values = {kv.key: kv.value for kv in status.values}
+    assert 'violation.leg_1.max_length' in values
+    assert 'max_length above bound 0.7 m' in values['last_rejection']
+
+
+def test_periodic_diagnostics_ok(ros):
+    ros.target.publish(pose_msg(HEXAPOD.home_position, [0, 0, 0, 1]))
+    assert ros.wait_for(lambda: any(
+        s.level == DiagnosticStatus.OK and s.message == 'tracking targets'
+        for a in ros.diagnostics for s in a.status))
+    status = [s for a in ros.diagnostics for s in a.status][-1]
+    values = {kv.key: kv.value for kv in status.values}
+    assert float(values['jacobian_condition_number']) > 1.0
+    assert float(values['min_stroke_margin']) == pytest.approx(0.0903, abs=1e-3)
+
+
+def test_geometry_read_only_and_tuning_validated(ros):
+    node = ros.node
+    result = node.set_parameters([Parameter('leg_max_length', value=[0.9] * 6)])[0]
+    assert not result.successful
+    result = node.set_parameters([Parameter('quaternion_tolerance', value=5.0)])[0]
+    assert not result.successful
+    result = node.set_parameters([Parameter('quaternion_tolerance', value=0.3)])[0]
+    assert result.successful
+    ros.target.publish(pose_msg(HEXAPOD.home_position, [0, 0, 0, 1.2]))
+    assert ros.wait_for(lambda: ros.lengths)
+
+
+def test_bad_params_file_stops_start_up():
+    with RosHarness() as harness:
+        with pytest.raises(StartupError, match='leg_max_length: leg leg_3'):
+            harness.add(IKNode, DATA_DIR / 'broken.yaml')
+        with pytest.raises(StartupError, match='base_joints: required parameter is missing'):
+            harness.add(IKNode)
