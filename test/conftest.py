@@ -22,7 +22,8 @@ os.environ.setdefault('ROS_LOG_DIR', str(ROOT / 'build' / 'ros_log'))
 
 
 def random_geometry(rng, *, six_three=False, coplanar=False):
-    """A random, non-symmetric hexapod with limits wide enough for its home pose.
+    """
+    Build a random, non-symmetric hexapod with limits wide enough for its home pose.
 
     Base joints on a perturbed circle of radius about 0.5 m (heights up to 0.1 m unless
     coplanar), platform joints about 0.3 m; home pose 0.6 m above the base.
@@ -46,5 +47,5 @@ def random_geometry(rng, *, six_three=False, coplanar=False):
 
 @pytest.fixture
 def rng():
-    """A seeded generator (each test gets the same sequence)."""
+    """Return a seeded generator (each test gets the same sequence)."""
     return np.random.default_rng(20261214)

@@ -1,6 +1,7 @@
 # Copyright 2026 stewart_ros contributors
 # SPDX-License-Identifier: Apache-2.0
-"""In-process ROS test harness: a private context, one executor, a probe node.
+"""
+In-process ROS test harness: a private context, one executor, a probe node.
 
 Usage::
 

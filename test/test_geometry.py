@@ -4,14 +4,13 @@
 
 import math
 
+from conftest import CONFIG_DIR, DATA_DIR, random_geometry
 import numpy as np
 import pytest
-import yaml
-
-from conftest import CONFIG_DIR, DATA_DIR, random_geometry
 from stewart_ros.core.config import (ConfigError, geometry_from_file, load_params_file,
                                      stewart_geometry_from_parameters)
 from stewart_ros.core.geometry import find_pairs, GeometryError, make_stewart_geometry
+import yaml
 
 HEXAPOD = CONFIG_DIR / 'hexapod.yaml'
 GENG = CONFIG_DIR / 'geng1992_example.yaml'
@@ -110,8 +109,8 @@ def test_invalid_geometry_named(case):
 def test_degenerate_layouts_rejected():
     b = np.array(load_params_file(HEXAPOD)['base_joints']).reshape(6, 3)
     a = np.array(load_params_file(HEXAPOD)['platform_joints']).reshape(6, 3)
-    common = dict(leg_min_length=[0.1] * 6, leg_max_length=[2.0] * 6,
-                  home_pose=[0.0, 0.0, 0.55, 0.0, 0.0, 0.0, 1.0])
+    common = {'leg_min_length': [0.1] * 6, 'leg_max_length': [2.0] * 6,
+              'home_pose': [0.0, 0.0, 0.55, 0.0, 0.0, 0.0, 1.0]}
     line = np.c_[np.linspace(-0.3, 0.3, 6), np.zeros(6), np.zeros(6)]
     with pytest.raises(GeometryError, match='base_joints: all base joints lie on one line'):
         make_stewart_geometry(base_joints=line, platform_joints=a, **common)

@@ -4,12 +4,12 @@
 
 import math
 
+from conftest import CONFIG_DIR, random_geometry
 import numpy as np
 from numpy.testing import assert_allclose
 import pytest
 from scipy.spatial.transform import Rotation
 
-from conftest import CONFIG_DIR, random_geometry
 from stewart_ros.core import ik
 from stewart_ros.core.config import geometry_from_file
 from stewart_ros.core.geometry import make_stewart_geometry

@@ -4,18 +4,18 @@
 
 import math
 
+from conftest import CONFIG_DIR, DATA_DIR
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from geometry_msgs.msg import PoseStamped, TwistStamped
 import numpy as np
 from numpy.testing import assert_allclose
 import pytest
 from rclpy.parameter import Parameter
+from ros_harness import RosHarness
 from scipy.spatial.transform import Rotation
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 
-from conftest import CONFIG_DIR, DATA_DIR
-from ros_harness import RosHarness
 from stewart_ros.core import ik
 from stewart_ros.core.config import geometry_from_file
 from stewart_ros.nodes.common import StartupError

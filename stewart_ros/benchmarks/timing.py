@@ -9,7 +9,8 @@ import time
 
 @dataclass(frozen=True)
 class Row:
-    """One benchmark figure, optionally next to a baseline measured in the same run.
+    """
+    One benchmark figure, optionally next to a baseline measured in the same run.
 
     :ivar name: what was measured.
     :ivar value: the figure, in ``unit``.
@@ -29,7 +30,7 @@ class Row:
 
     @property
     def ratio(self) -> float | None:
-        """value / baseline for times, baseline / value for rates (<1: faster than it)."""
+        """Ratio value / baseline for times, baseline / value for rates (<1: faster than it)."""
         if self.baseline is None or self.value == 0 or self.baseline == 0:
             return None
         return self.value / self.baseline if self.lower_is_better else self.baseline / self.value
@@ -43,7 +44,8 @@ class Row:
 
 
 def time_per_call(fn, *, repeat: int = 7, min_time: float = 0.05) -> float:
-    """Median over ``repeat`` rounds of the time of one call of ``fn()``, in seconds.
+    """
+    Median over ``repeat`` rounds of the time of one call of ``fn()``, in seconds.
 
     Each round calls ``fn`` often enough to last at least ``min_time`` seconds.
     """

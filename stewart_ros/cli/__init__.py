@@ -1,6 +1,7 @@
 # Copyright 2026 stewart_ros contributors
 # SPDX-License-Identifier: Apache-2.0
-"""The ``stewart`` command: a thin layer over :mod:`stewart_ros.core`.
+"""
+The ``stewart`` command: a thin layer over :mod:`stewart_ros.core`.
 
 Each subcommand lives in a module of this package exposing ``register(subparsers)``,
 which adds its parser and sets ``func`` (called with the parsed arguments, returning the
@@ -16,7 +17,7 @@ SUBCOMMAND_MODULES = ('ik', 'check_config')
 
 
 def build_parser() -> argparse.ArgumentParser:
-    """The argument parser with every subcommand registered."""
+    """Build the argument parser with every subcommand registered."""
     parser = argparse.ArgumentParser(
         prog='stewart', description='Kinematics and dynamics of parallel manipulators.')
     subparsers = parser.add_subparsers(dest='command', required=True)

@@ -3,13 +3,13 @@
 """``stewart check-config``: validate a params file and explain what is wrong."""
 
 from stewart_ros.cli.common import fail
-from stewart_ros.core.config import (check_types, ConfigError, GEOMETRY_PARAMETERS,
-                                     geometry_from_file, load_params_file,
+from stewart_ros.core.config import (check_types, ConfigError, geometry_from_file,
+                                     GEOMETRY_PARAMETERS, load_params_file,
                                      unknown_parameters)
 
 
 def known_parameters():
-    """Every public parameter spec of the suite (geometry and node parameters)."""
+    """Return every public parameter spec of the suite (geometry and node parameters)."""
     from stewart_ros.nodes.specs import all_parameter_specs
     return all_parameter_specs()
 

@@ -16,7 +16,7 @@ def fail(message: str) -> int:
 
 
 def load_geometry(path):
-    """The validated geometry of a params file, or ``None`` after printing why not."""
+    """Load the validated geometry of a params file, or print why not and return None."""
     try:
         return geometry_from_file(path)
     except ConfigError as err:

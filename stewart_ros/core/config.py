@@ -1,6 +1,7 @@
 # Copyright 2026 stewart_ros contributors
 # SPDX-License-Identifier: Apache-2.0
-"""The public parameter schema and loading of ROS params files without ROS.
+"""
+The public parameter schema and loading of ROS params files without ROS.
 
 Every node of the suite reads one params file whose keys sit under
 ``/**: ros__parameters:``. The schema below is the single source for the nodes' parameter
@@ -12,9 +13,8 @@ from dataclasses import dataclass
 import difflib
 import math
 
-import yaml
-
 from stewart_ros.core.geometry import GeometryError, make_stewart_geometry, StewartGeometry
+import yaml
 
 DOUBLE = 'double'
 DOUBLE_ARRAY = 'double_array'
@@ -26,7 +26,8 @@ BOOL = 'bool'
 
 @dataclass(frozen=True)
 class ParamSpec:
-    """One public parameter.
+    """
+    One public parameter.
 
     :ivar default: value when absent; ``None`` marks a required parameter.
     :ivar size: required length of an array parameter (``None``: any).
@@ -83,7 +84,8 @@ class ConfigError(ValueError):
 
 
 def load_params_file(path, node_name: str | None = None) -> dict:
-    """Parameters of a ROS 2 params file, as a flat dict.
+    """
+    Parameters of a ROS 2 params file, as a flat dict.
 
     Sections are merged in file order: ``/**`` first, then the section of ``node_name``
     (with or without a leading slash), or every other section when no name is given.
@@ -115,7 +117,8 @@ def load_params_file(path, node_name: str | None = None) -> dict:
 
 
 def check_types(params: dict, specs) -> list:
-    """Problems a ROS node would refuse at start-up: wrong types, sizes and ranges.
+    """
+    Problems a ROS node would refuse at start-up: wrong types, sizes and ranges.
 
     Integers where doubles are expected are reported, because rclpy does not coerce them
     (write ``1.0``, not ``1``). Returns a list of messages (empty when all is well).
@@ -162,13 +165,14 @@ def unknown_parameters(params: dict, specs) -> list:
     for key in params:
         if key not in known and not key.startswith(('qos_overrides', 'use_sim_time')):
             close = difflib.get_close_matches(key, known, n=1)
-            out.append(f'{key}: unknown parameter' + (f' (did you mean {close[0]}?)'
-                                                       if close else ''))
+            hint = f' (did you mean {close[0]}?)' if close else ''
+            out.append(f'{key}: unknown parameter{hint}')
     return out
 
 
 def stewart_geometry_from_parameters(params: dict) -> StewartGeometry:
-    """Build the hexapod geometry from a flat parameter dict (ROS parameters or YAML).
+    """
+    Build the hexapod geometry from a flat parameter dict (ROS parameters or YAML).
 
     :raises GeometryError: naming the missing or invalid parameter.
     """

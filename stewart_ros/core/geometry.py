@@ -1,6 +1,7 @@
 # Copyright 2026 stewart_ros contributors
 # SPDX-License-Identifier: Apache-2.0
-"""Frozen, validated geometry of a Gough-Stewart platform (general 6-6 and the 6-3 class).
+"""
+Frozen, validated geometry of a Gough-Stewart platform (general 6-6 and the 6-3 class).
 
 Leg i joins the base joint ``b_i = p_BBi`` (base frame B) to the platform joint
 ``a_i = p_PPi`` (platform frame P); its length is ``l_i = |p + R a_i - b_i|``. Build a
@@ -14,7 +15,7 @@ import math
 import numpy as np
 
 from stewart_ros.core.pose import PoseError, quaternion_to_matrix, validate_pose
-from stewart_ros.core.types import FloatArray, JointPoints, Quaternion, Vector3
+from stewart_ros.core.shapes import FloatArray, JointPoints, Quaternion, Vector3
 
 #: Two platform joints closer than this (m) count as one point (the 6-3 class).
 COINCIDENCE_TOLERANCE = 1e-9
@@ -30,7 +31,8 @@ class GeometryError(ValueError):
 
 @dataclass(frozen=True, eq=False)
 class StewartGeometry:
-    """Geometry and limits of a hexapod. All arrays are read-only; all values SI.
+    """
+    Geometry and limits of a hexapod. All arrays are read-only; all values SI.
 
     :ivar base_joints: ``b_i`` in the base frame, shape (6, 3), m.
     :ivar platform_joints: ``a_i`` in the platform frame, shape (6, 3), m.
@@ -70,12 +72,12 @@ class StewartGeometry:
 
     @property
     def is_6_3(self) -> bool:
-        """True when the platform joints coincide pairwise at three points (6-3 class)."""
+        """Tell whether the platform joints coincide pairwise at three points (6-3 class)."""
         return self.pairs is not None
 
     @property
     def num_legs(self) -> int:
-        """Number of actuated legs (6)."""
+        """Return the number of actuated legs (6)."""
         return 6
 
 
@@ -116,7 +118,8 @@ def _collinear(points: FloatArray, tol: float) -> bool:
 
 
 def find_pairs(platform_joints: JointPoints, tol: float = COINCIDENCE_TOLERANCE):
-    """Index pairs of coinciding platform joints when they form exactly three pairs.
+    """
+    Index pairs of coinciding platform joints when they form exactly three pairs.
 
     :returns: e.g. ``((0, 1), (2, 3), (4, 5))`` sorted by first index, or ``None`` when the
         joints do not meet pairwise at three distinct points.
@@ -139,7 +142,8 @@ def make_stewart_geometry(*, base_joints, platform_joints, leg_min_length, leg_m
                           platform_joint_axes=None, base_joint_max_angle=math.pi,
                           platform_joint_max_angle=math.pi, base_frame='base',
                           platform_frame='platform') -> StewartGeometry:
-    """Validate a hexapod description and build its :class:`StewartGeometry`.
+    """
+    Validate a hexapod description and build its :class:`StewartGeometry`.
 
     :param base_joints: 18 values, b_1..b_6 in the base frame, m.
     :param platform_joints: 18 values, a_1..a_6 in the platform frame, m (a 6-3 platform has

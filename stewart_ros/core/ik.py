@@ -1,6 +1,7 @@
 # Copyright 2026 stewart_ros contributors
 # SPDX-License-Identifier: Apache-2.0
-"""Inverse kinematics of a Gough-Stewart platform: lengths, rates, Jacobian, limits.
+"""
+Inverse kinematics of a Gough-Stewart platform: lengths, rates, Jacobian, limits.
 
 For the pose ``(p, R)`` of the platform in the base frame, leg i is the vector
 ``s_i = p + R a_i - b_i`` with length ``l_i = |s_i|`` and unit direction ``n_i = s_i / l_i``.
@@ -19,7 +20,7 @@ import numpy as np
 
 from stewart_ros.core.geometry import StewartGeometry
 from stewart_ros.core.pose import quaternion_to_matrix, quaternion_to_matrix_tuple
-from stewart_ros.core.types import FloatArray, Jacobian, LegLengths, Rotation3, Vector3
+from stewart_ros.core.shapes import FloatArray, Jacobian, LegLengths, Rotation3, Vector3
 
 MIN_LENGTH = 'min_length'
 MAX_LENGTH = 'max_length'
@@ -57,7 +58,8 @@ class LimitViolation:
 
 @dataclass(frozen=True)
 class IKSolution:
-    """Inverse kinematics of one pose.
+    """
+    Inverse kinematics of one pose.
 
     :ivar lengths: leg lengths, shape (6,), m.
     :ivar directions: unit leg vectors n_i (base to platform, base frame), shape (6, 3).
@@ -76,7 +78,7 @@ class IKSolution:
 
     @property
     def within_limits(self) -> bool:
-        """True when no stroke or joint-angle limit is violated."""
+        """Tell whether no stroke or joint-angle limit is violated."""
         return not self.violations
 
 
@@ -91,14 +93,15 @@ def leg_lengths(geometry: StewartGeometry, position: Vector3, R: Rotation3) -> L
 
 
 def jacobian(geometry: StewartGeometry, position: Vector3, R: Rotation3) -> Jacobian:
-    """The 6x6 Jacobian J with ``ldot = J @ (v, w)``; rows ``[n_i, (R a_i) x n_i]``."""
+    """Return the 6x6 Jacobian J with ``ldot = J @ (v, w)``; rows ``[n_i, (R a_i) x n_i]``."""
     s = leg_vectors(geometry, position, R)
     n = s / np.linalg.norm(s, axis=1)[:, None]
     return np.hstack((n, np.cross(geometry.platform_joints @ R.T, n)))
 
 
 def condition_number(J: Jacobian, length_scale: float) -> float:
-    """2-norm condition number of J with the rotation columns scaled by ``length_scale`` (m).
+    """
+    2-norm condition number of J with the rotation columns scaled by ``length_scale`` (m).
 
     Scaling makes the translational and rotational columns commensurate, so the number
     does not depend on the choice of length unit. ``inf`` at a singularity.
@@ -129,7 +132,8 @@ def check_limits(geometry: StewartGeometry, lengths, base_angles, platform_angle
 
 def solve(geometry: StewartGeometry, position: Vector3, R: Rotation3,
           twist=None) -> IKSolution:
-    """Inverse kinematics of one pose, with joint angles, limit checks and optional rates.
+    """
+    Inverse kinematics of one pose, with joint angles, limit checks and optional rates.
 
     :param position: platform origin in the base frame, m.
     :param R: rotation matrix R_BP.
@@ -153,7 +157,8 @@ def solve(geometry: StewartGeometry, position: Vector3, R: Rotation3,
 
 
 class FastIK:
-    """Single-pose inverse kinematics in pure Python for the control-rate hot path.
+    """
+    Single-pose inverse kinematics in pure Python for the control-rate hot path.
 
     Takes a unit quaternion, so that no numpy or scipy call is made; produces the same
     numbers as :func:`solve` (the tests compare them).
@@ -171,7 +176,7 @@ class FastIK:
         self._cos_platform = math.cos(geometry.platform_joint_max_angle)
 
     def lengths(self, x, y, z, qx, qy, qz, qw) -> list:
-        """Leg lengths (m) of the pose; the quaternion must be unit."""
+        """Compute the length of each leg, m, for a pose given with a unit quaternion."""
         r0, r1, r2, r3, r4, r5, r6, r7, r8 = quaternion_to_matrix_tuple(qx, qy, qz, qw)
         out = []
         for (ax, ay, az), (bx, by, bz), _, _, _, _ in self._legs:
@@ -182,7 +187,8 @@ class FastIK:
         return out
 
     def solve(self, x, y, z, qx, qy, qz, qw, twist=None):
-        """Lengths, rates and limit violations of one pose.
+        """
+        Lengths, rates and limit violations of one pose.
 
         :param twist: optional (vx, vy, vz, wx, wy, wz) of the platform origin, base frame.
         :returns: ``(lengths, rates or None, violations)``; lengths and rates are lists.
@@ -221,7 +227,8 @@ class FastIK:
 
 
 class BatchIK:
-    """Inverse kinematics of many poses at once (quaternions must be unit).
+    """
+    Inverse kinematics of many poses at once (quaternions must be unit).
 
     The leg vector components are linear in the ten quadratic monomials of the quaternion,
     the position and 1, so a chunk of poses becomes one (n, 14) x (14, 18) matrix product;
@@ -300,7 +307,8 @@ def batch_leg_lengths(geometry: StewartGeometry, positions, quaternions) -> Floa
 
 
 def batch_solve(geometry: StewartGeometry, positions, quaternions):
-    """Lengths and reachability of N poses (unit quaternions).
+    """
+    Lengths and reachability of N poses (unit quaternions).
 
     :returns: ``(lengths (N, 6), within (N,) bool)``; ``within`` is False where any stroke
         or joint-angle limit is violated (use :func:`solve` on a pose to learn which).

@@ -1,6 +1,7 @@
 # Copyright 2026 stewart_ros contributors
 # SPDX-License-Identifier: Apache-2.0
-"""Platform poses: validation of position/quaternion input and rotation conversions.
+"""
+Platform poses: validation of position/quaternion input and rotation conversions.
 
 A pose is the pose ``X_BP`` of the platform frame P in the base frame B, given as a position
 ``p_BP`` (m) and a unit quaternion in x, y, z, w order. Rotations go through
@@ -14,7 +15,7 @@ import math
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from stewart_ros.core.types import FloatArray, Quaternion, Rotation3, Vector3
+from stewart_ros.core.shapes import FloatArray, Quaternion, Rotation3, Vector3
 
 #: Default tolerance on | |q| - 1 | for an incoming quaternion to be accepted (and normalised).
 QUATERNION_NORM_TOLERANCE = 1e-3
@@ -31,7 +32,8 @@ class PoseError(ValueError):
 
 def validate_pose(position, quaternion, *,
                   norm_tolerance: float = QUATERNION_NORM_TOLERANCE):
-    """Check a pose and return it as float arrays with the quaternion normalised.
+    """
+    Check a pose and return it as float arrays with the quaternion normalised.
 
     :param position: platform origin in the base frame, 3 values, m.
     :param quaternion: orientation, 4 values x, y, z, w.
@@ -58,18 +60,19 @@ def validate_pose(position, quaternion, *,
 
 
 def quaternion_to_matrix(quaternion: Quaternion) -> Rotation3:
-    """Rotation matrix R_BP of a quaternion (x, y, z, w); also works on shape (N, 4)."""
+    """Return the rotation matrix R_BP of a quaternion (x, y, z, w), or of shape (N, 4)."""
     return Rotation.from_quat(quaternion).as_matrix()
 
 
 def matrix_to_quaternion(matrix: Rotation3) -> Quaternion:
-    """Unit quaternion (x, y, z, w) with w >= 0 of a rotation matrix (or a stack of them)."""
+    """Return the unit quaternion (x, y, z, w), w >= 0, of a rotation matrix (or stack)."""
     q = Rotation.from_matrix(matrix).as_quat()
     return np.where(q[..., 3:4] < 0.0, -q, q)
 
 
 def quaternion_to_matrix_tuple(qx: float, qy: float, qz: float, qw: float):
-    """Row-major entries of the rotation matrix of a unit quaternion, in pure Python.
+    """
+    Row-major entries of the rotation matrix of a unit quaternion, in pure Python.
 
     This is the hot path of single-pose inverse kinematics, where one scipy call (about
     8 µs) would cost more than the whole solve; the quaternion must already be unit.

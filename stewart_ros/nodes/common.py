@@ -1,6 +1,7 @@
 # Copyright 2026 stewart_ros contributors
 # SPDX-License-Identifier: Apache-2.0
-"""Plumbing shared by the nodes: parameters from ParamSpecs, diagnostics, QoS, main().
+"""
+Plumbing shared by the nodes: parameters from ParamSpecs, diagnostics, QoS, main().
 
 Conventions every node follows:
 
@@ -18,8 +19,7 @@ Conventions every node follows:
 import sys
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescriptor,
-                                ParameterType)
+from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
 import rclpy
 from rclpy.exceptions import ParameterUninitializedException
 from rclpy.executors import ExternalShutdownException
@@ -28,7 +28,7 @@ from rclpy.qos import QoSProfile, ReliabilityPolicy
 from rclpy.qos_overriding_options import QoSOverridingOptions
 
 from stewart_ros.core.config import (BOOL, DOUBLE, DOUBLE_ARRAY, GEOMETRY_PARAMETERS, INTEGER,
-                                     STRING, STRING_ARRAY, stewart_geometry_from_parameters)
+                                     stewart_geometry_from_parameters, STRING, STRING_ARRAY)
 
 _TYPES = {DOUBLE: Parameter.Type.DOUBLE, DOUBLE_ARRAY: Parameter.Type.DOUBLE_ARRAY,
           STRING: Parameter.Type.STRING, STRING_ARRAY: Parameter.Type.STRING_ARRAY,
@@ -45,7 +45,7 @@ class StartupError(RuntimeError):
 
 
 def descriptor(spec) -> ParameterDescriptor:
-    """The ROS parameter descriptor of a ParamSpec (description, range, read-only)."""
+    """Build the ROS parameter descriptor of a ParamSpec (description, range, read-only)."""
     d = ParameterDescriptor(description=spec.description, read_only=spec.read_only,
                             type=_TYPES[spec.kind].value)
     if spec.kind == DOUBLE and spec.low is not None and spec.high is not None:
@@ -60,7 +60,8 @@ def descriptor(spec) -> ParameterDescriptor:
 
 
 def declare_parameters(node, specs) -> dict:
-    """Declare every spec on ``node`` and return the values that are set.
+    """
+    Declare every spec on ``node`` and return the values that are set.
 
     Required parameters (no default) are declared statically typed and left out of the
     result when no params file sets them, so the core's factory reports them as missing.
@@ -84,7 +85,8 @@ def declare_parameters(node, specs) -> dict:
 
 
 def declare_stewart_geometry(node):
-    """Declare the hexapod geometry parameters and build the validated geometry.
+    """
+    Declare the hexapod geometry parameters and build the validated geometry.
 
     :raises StartupError: when a parameter is missing or invalid (message names it).
     """

@@ -1,6 +1,7 @@
 # Copyright 2026 stewart_ros contributors
 # SPDX-License-Identifier: Apache-2.0
-"""``ik_node``: target platform pose -> leg-length commands, refusing unreachable targets.
+"""
+``ik_node``: target platform pose -> leg-length commands, refusing unreachable targets.
 
 Subscribes ``target_pose`` (geometry_msgs/PoseStamped, in the base frame; an empty
 frame_id means the base frame) and ``target_twist`` (geometry_msgs/TwistStamped, optional,

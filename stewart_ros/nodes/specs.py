@@ -1,6 +1,7 @@
 # Copyright 2026 stewart_ros contributors
 # SPDX-License-Identifier: Apache-2.0
-"""Every public parameter of the suite, collected without importing ROS.
+"""
+Every public parameter of the suite, collected without importing ROS.
 
 Node parameter modules are the modules ``stewart_ros.nodes.*_params``; each has a tuple
 ``PARAMETERS`` of :class:`stewart_ros.core.config.ParamSpec`.

@@ -1,0 +1,13 @@
+# Copyright 2026 stewart_ros contributors
+# SPDX-License-Identifier: Apache-2.0
+"""Docstring style under the ament pep257 rules."""
+
+from ament_pep257.main import main
+import pytest
+
+
+@pytest.mark.linter
+@pytest.mark.pep257
+def test_pep257():
+    rc = main(argv=['.', 'test'])
+    assert rc == 0, 'Found code style errors / warnings'
