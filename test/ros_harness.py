@@ -19,16 +19,16 @@ import time
 import rclpy
 from rclpy.context import Context
 from rclpy.executors import SingleThreadedExecutor
-from rclpy.parameter import Parameter
 
 from stewart_ros.core.config import load_params_file
+from stewart_ros.parameters import parameter_overrides
 
 
 def overrides(params_file, **extra):
     """Parameter overrides from a params file (``/**`` section) plus keyword values."""
     params = dict(load_params_file(params_file)) if params_file else {}
     params.update(extra)
-    return [Parameter(k, value=v) for k, v in params.items()]
+    return parameter_overrides(params)
 
 
 class RosHarness:
