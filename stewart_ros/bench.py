@@ -1,0 +1,73 @@
+# Copyright 2026 stewart_ros contributors
+# SPDX-License-Identifier: Apache-2.0
+"""
+``stewart_bench``: benchmarks printing figures next to baselines measured in the same run.
+
+Each figure stands beside a baseline measured in the same process minutes apart (a naive
+implementation or a bare relay node), so the ratio column is meaningful on a shared,
+noisy machine; absolute figures depend on the machine, printed in the header.
+"""
+
+import argparse
+import importlib
+import os
+import platform
+import sys
+
+from stewart_ros.benchmarks.timing import format_table
+
+#: Benchmark modules of stewart_ros.benchmarks and the config each one runs on.
+SUITES = {
+    'ik': 'hexapod.yaml',
+    'fk': None,
+    'dynamics': None,
+    'prs3': None,
+}
+
+
+def config_path(name):
+    """Return the path of a shipped config (source tree or installed share folder)."""
+    from stewart_ros.demo import default_config
+    return default_config().with_name(name)
+
+
+def machine() -> str:
+    """Describe the machine the figures come from."""
+    import numpy
+    return (f'{platform.processor() or platform.machine()}, {os.cpu_count()} cores, '
+            f'Python {platform.python_version()}, numpy {numpy.__version__}')
+
+
+def main(argv=None) -> int:
+    """Entry point of ``stewart_bench``."""
+    parser = argparse.ArgumentParser(prog='stewart_bench', description=__doc__.split('\n')[1])
+    parser.add_argument('suites', nargs='*', metavar='SUITE',
+                        help=f'which benchmarks: {", ".join(SUITES)} (default: all)')
+    parser.add_argument('--quick', action='store_true', help='fewer repetitions')
+    args = parser.parse_args(argv)
+    unknown = sorted(set(args.suites) - set(SUITES))
+    if unknown:
+        parser.error(f'unknown suite(s): {", ".join(unknown)}')
+    os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
+    print(f'stewart_bench on {machine()}')
+    rows = []
+    for name in args.suites or list(SUITES):
+        try:
+            module = importlib.import_module(f'stewart_ros.benchmarks.{name}')
+        except ModuleNotFoundError:
+            print(f'{name}: not available', file=sys.stderr)
+            continue
+        config = SUITES[name]
+        result = module.run(config_path(config), args.quick) if config else module.run(
+            quick=args.quick)
+        rows.extend(result)
+        print(format_table(result), flush=True)
+        print()
+    missed = [r.name for r in rows if r.meets_target is False]
+    if missed:
+        print('targets missed: ' + ', '.join(missed))
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
