@@ -1,0 +1,67 @@
+# Copyright 2026 stewart_ros contributors
+# SPDX-License-Identifier: Apache-2.0
+"""``stewart params``: every public parameter as a Markdown table (the README's tables)."""
+
+import math
+from pathlib import Path
+import re
+
+from stewart_ros.core.config import GEOMETRY_PARAMETERS
+from stewart_ros.nodes.specs import node_parameter_modules
+
+
+def register(subparsers) -> None:
+    """Add the ``params`` subcommand."""
+    p = subparsers.add_parser('params', help='print the parameter reference (Markdown)')
+    p.add_argument('--readme', type=Path,
+                   help='rewrite the block between the params markers of this file instead')
+    p.set_defaults(func=run)
+
+
+def _default(spec) -> str:
+    if spec.default is None:
+        return 'required'
+    if isinstance(spec.default, float) and spec.default == math.pi:
+        return 'pi'
+    if isinstance(spec.default, list) and len(spec.default) > 6:
+        return f'{spec.default[:3]} x {len(spec.default) // 3}'.replace("'", '')
+    return str(spec.default).replace("'", '')
+
+
+def table(specs) -> str:
+    """Return a Markdown table of parameter specs."""
+    lines = ['| name | type | default | description |', '|---|---|---|---|']
+    for s in specs:
+        kind = s.kind + (f'[{s.size}]' if s.size else '')
+        ro = ' Read-only.' if s.read_only else ''
+        rng = (f' Range [{s.low:g}, {s.high:g}].' if s.low is not None and s.high is not None
+               else '')
+        text = (s.description + rng + ro).replace('|', '\\|')
+        lines.append(f'| `{s.name}` | {kind} | {_default(s)} | {text} |')
+    return '\n'.join(lines)
+
+
+def reference() -> str:
+    """Return the geometry parameters' table, then each node's own."""
+    parts = ['#### Mechanism (every node)\n', table(GEOMETRY_PARAMETERS)]
+    for node, module in node_parameter_modules().items():
+        parts += [f'\n#### `{node}`\n', table(module.PARAMETERS)]
+    return '\n'.join(parts)
+
+
+README_BLOCK = re.compile(r'<!-- params:begin -->.*<!-- params:end -->', re.S)
+
+
+def readme_block() -> str:
+    """Return the README block (markers included) that :func:`reference` fills."""
+    return f'<!-- params:begin -->\n{reference()}\n<!-- params:end -->'
+
+
+def run(args) -> int:
+    """Print the reference, or write it into a README."""
+    if args.readme is None:
+        print(reference())
+        return 0
+    text = args.readme.read_text(encoding='utf-8')
+    args.readme.write_text(README_BLOCK.sub(lambda _: readme_block(), text), encoding='utf-8')
+    return 0

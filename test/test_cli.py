@@ -1,0 +1,83 @@
+# Copyright 2026 stewart_ros contributors
+# SPDX-License-Identifier: Apache-2.0
+"""The ``stewart`` command: JSON output, exit codes, config checks, docs in step."""
+
+import json
+
+from conftest import CONFIG_DIR, DATA_DIR, ROOT
+import numpy as np
+from numpy.testing import assert_allclose
+import pytest
+
+from stewart_ros.cli import main
+from stewart_ros.cli.params import readme_block
+from stewart_ros.core import ik
+from stewart_ros.core.config import geometry_from_file
+
+HEXAPOD = str(CONFIG_DIR / 'hexapod.yaml')
+
+
+def run(capsys, *argv):
+    code = main(list(argv))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_ik_json_reachable(capsys):
+    code, out, _ = run(capsys, 'ik', '--config', HEXAPOD, '--pose', '0.01', '0', '0.56', '0',
+                       '0', '0', '1', '--twist', '0', '0', '0.1', '0', '0', '0')
+    assert code == 0
+    data = json.loads(out)
+    geometry = geometry_from_file(HEXAPOD)
+    expected = ik.leg_lengths(geometry, np.array([0.01, 0.0, 0.56]), np.eye(3))
+    assert_allclose(data['lengths'], expected, atol=1e-12)
+    assert data['within_limits'] is True and data['violations'] == []
+    assert_allclose(data['leg_rates'], ik.jacobian(geometry, np.array([0.01, 0, 0.56]),
+                                                   np.eye(3))[:, 2] * 0.1, atol=1e-12)
+    assert data['jacobian_condition_number'] > 1.0
+
+
+def test_ik_json_unreachable_names_legs(capsys):
+    code, out, _ = run(capsys, 'ik', '--config', HEXAPOD, '--pose', '0', '0', '0.8', '0', '0',
+                       '0', '1')
+    assert code == 1
+    data = json.loads(out)
+    assert data['within_limits'] is False
+    assert {v['leg'] for v in data['violations']} == set(data['leg_names'])
+    assert {v['limit'] for v in data['violations']} == {'max_length'}
+
+
+def test_ik_bad_input(capsys):
+    code, _, err = run(capsys, 'ik', '--config', HEXAPOD, '--pose', '0', '0', '0.5', '0', '0',
+                       '0', '0')
+    assert code == 2 and 'quaternion norm' in err
+    code, _, err = run(capsys, 'ik', '--config', str(DATA_DIR / 'broken.yaml'), '--pose',
+                       '0', '0', '0.5', '0', '0', '0', '1')
+    assert code == 2 and 'leg_max_length' in err
+
+
+def test_check_config(capsys, tmp_path):
+    code, out, _ = run(capsys, 'check-config', str(CONFIG_DIR / 'geng1992_example.yaml'))
+    assert code == 0 and '6-3 class' in out
+    code, out, _ = run(capsys, 'check-config', str(DATA_DIR / 'broken.yaml'))
+    assert code == 2 and 'error: leg_max_length: leg leg_3' in out
+    bad = tmp_path / 'typo.yaml'
+    text = (CONFIG_DIR / 'hexapod.yaml').read_text()
+    bad.write_text(text.replace('leg_max_length:', 'leg_max_lenght:').replace(
+        'base_joint_max_angle: 0.6981317', 'base_joint_max_angle: 1'))
+    code, out, _ = run(capsys, 'check-config', str(bad))
+    assert code == 2
+    assert 'leg_max_lenght: unknown parameter (did you mean leg_max_length?)' in out
+    assert 'base_joint_max_angle: expected a float, got 1 (write 1.0, not 1)' in out
+
+
+@pytest.mark.parametrize('path', sorted(CONFIG_DIR.glob('*.yaml')), ids=lambda p: p.name)
+def test_every_shipped_config_checks_clean(capsys, path):
+    code, out, _ = run(capsys, 'check-config', str(path))
+    assert code == 0, out
+    assert 'warning' not in out
+
+
+def test_readme_parameter_reference_is_current():
+    readme = (ROOT / 'README.md').read_text(encoding='utf-8')
+    assert readme_block() in readme, 'run: stewart params --readme README.md'
