@@ -25,3 +25,21 @@
     leg_min_length: [0.25, 0.25, 0.25, 0.25, 0.25, 0.25]
     leg_max_length: [0.55, 0.55, 0.55, 0.55, 0.55, 0.55]
     home_pose: [0.1, 0.1, 0.3, 0.0, 0.0, 0.0, 1.0]
+    # --- Mass properties (dynamics_node, stewart dynamics) -------------------------------
+    # The paper gives no masses; these are illustrative. A 2 kg triangular platform (inertia
+    # about the CoM in platform axes, row-major, kg m^2); gravity in the base frame, m/s^2.
+    platform_mass: 2.0
+    platform_com: [0.0, 0.0, 0.02]
+    platform_inertia: [0.02, 0.0, 0.0,
+                       0.0, 0.02, 0.0,
+                       0.0, 0.0, 0.04]
+    gravity: [0.0, 0.0, -9.80665]
+    # The stroke (0.25 m to 0.55 m) is longer than any telescope whose cylinder and rod both
+    # fit inside the shortest leg (2d + eta >= 0.55 m with 2d, eta <= 0.25 m), so the legs are
+    # modelled massless here; the lengths are then unused.
+    leg_cylinder_mass: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
+    leg_cylinder_length: [0.25, 0.25, 0.25, 0.25, 0.25, 0.25]
+    leg_rod_mass: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
+    leg_rod_length: [0.25, 0.25, 0.25, 0.25, 0.25, 0.25]
+    tool_point: [0.0, 0.0, 0.0]
+    leg_force_limit: [500.0, 500.0, 500.0, 500.0, 500.0, 500.0]

@@ -27,3 +27,21 @@
     platform_joint_max_angle: 0.6981317  # 40 degrees
     # x, y, z (m), qx, qy, qz, qw: every leg at 0.6097 m, mid-stroke.
     home_pose: [0.0, 0.0, 0.55, 0.0, 0.0, 0.0, 1.0]
+    # --- Mass properties (dynamics_node, stewart dynamics) -------------------------------
+    # Platform with payload: 10 kg, centre of mass 5 cm above the platform origin, inertia
+    # about the CoM in platform axes (row-major, kg m^2). Gravity in the base frame, m/s^2.
+    platform_mass: 10.0
+    platform_com: [0.0, 0.0, 0.05]
+    platform_inertia: [0.16, 0.0, 0.0,
+                       0.0, 0.16, 0.0,
+                       0.0, 0.0, 0.31]
+    gravity: [0.0, 0.0, -9.80665]
+    # Each leg: a stationary cylinder of length 2d from the base joint and a moving rod of
+    # length eta ending at the platform joint (both uniform); 2d + eta >= leg_max_length.
+    leg_cylinder_mass: [1.5, 1.5, 1.5, 1.5, 1.5, 1.5]
+    leg_cylinder_length: [0.45, 0.45, 0.45, 0.45, 0.45, 0.45]
+    leg_rod_mass: [0.8, 0.8, 0.8, 0.8, 0.8, 0.8]
+    leg_rod_length: [0.35, 0.35, 0.35, 0.35, 0.35, 0.35]
+    # Point of the external wrench in the platform frame, m; force limit of each leg, N.
+    tool_point: [0.0, 0.0, 0.1]
+    leg_force_limit: [2000.0, 2000.0, 2000.0, 2000.0, 2000.0, 2000.0]
