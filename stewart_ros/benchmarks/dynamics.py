@@ -85,7 +85,8 @@ def run(quick: bool = False) -> list:
         lambda: naive_energy_balance(geometry, mass, p, q, xi, xid, wr), repeat=repeat) * us
     rows = [
         Row('lagrange one sample', t_lag, 'us', TARGET_US, 'numerical Lagrangian', t_ref),
-        Row('lagrange one sample (vs canonical form)', t_lag, 'us', TARGET_US, 'M, C, G assembled', t_canon),
+        Row('lagrange one sample (vs canonical form)', t_lag, 'us', TARGET_US,
+            'M, C, G assembled', t_canon),
         Row('energy_balance one sample', t_eb, 'us', None, 'per-sample numpy', t_eb_naive),
     ]
     n = 20_000 if quick else 200_000
