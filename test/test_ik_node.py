@@ -156,3 +156,36 @@ def test_bad_params_file_stops_start_up():
             harness.add(IKNode, DATA_DIR / 'broken.yaml')
         with pytest.raises(StartupError, match='base_joints: required parameter is missing'):
             harness.add(IKNode)
+
+
+def test_prs3_mechanism_commands_sliders_and_reached_pose():
+    from stewart_ros.core import prs3
+    from stewart_ros.core.mechanism import mechanism_from_file
+    config = CONFIG_DIR / 'prs3_li_xu2005.yaml'
+    geometry = mechanism_from_file(config).geometry
+    with RosHarness() as ros:
+        ros.add(IKNode, config)
+        target = ros.probe.create_publisher(PoseStamped, 'target_pose', 10)
+        lengths = ros.collect(JointState, 'leg_lengths')
+        reached = ros.collect(PoseStamped, 'reachable_pose')
+        assert ros.wait_for_subscribers(target)
+        q = Rotation.from_euler('xy', [0.05, -0.03]).as_quat()
+        # x, y and the yaw of the target are not free for a 3-PRS: only z and the tilts count.
+        target.publish(pose_msg([0.3, -0.2, 0.47], q))
+        assert ros.wait_for(lambda: lengths and reached)
+        assert list(lengths[0].name) == list(geometry.leg_names)
+        reached_pose = reached[0].pose
+        p = [reached_pose.position.x, reached_pose.position.y, reached_pose.position.z]
+        o = reached_pose.orientation
+        # Independent check: the reached pose satisfies the limb-plane constraints and the
+        # sliders place each leg at its length from its spherical joint.
+        assert_allclose(prs3.constraint_residuals(geometry, p, [o.x, o.y, o.z, o.w]), 0.0,
+                        atol=1e-12)
+        R = Rotation.from_quat([o.x, o.y, o.z, o.w]).as_matrix()
+        joints = np.array(p) + geometry.platform_points @ R.T
+        sliders = geometry.rail_points + np.array(lengths[0].position)[:, None] \
+            * geometry.rail_directions
+        assert_allclose(np.linalg.norm(joints - sliders, axis=1), geometry.leg_length,
+                        atol=1e-12)
+        assert p[2] == pytest.approx(0.47)
+        assert abs(p[0]) < 0.01 and abs(p[1]) < 0.01

@@ -3,15 +3,10 @@
 """``stewart check-config``: validate a params file and explain what is wrong."""
 
 from stewart_ros.cli.common import fail
-from stewart_ros.core.config import (check_types, ConfigError, geometry_from_file,
-                                     GEOMETRY_PARAMETERS, load_params_file,
+from stewart_ros.core.config import (check_types, ConfigError, load_params_file,
                                      unknown_parameters)
-
-
-def known_parameters():
-    """Return every public parameter spec of the suite (geometry and node parameters)."""
-    from stewart_ros.nodes.specs import all_parameter_specs
-    return all_parameter_specs()
+from stewart_ros.core.mechanism import mechanism_from_file, STEWART
+from stewart_ros.nodes.specs import all_parameter_specs
 
 
 def register(subparsers) -> None:
@@ -21,29 +16,36 @@ def register(subparsers) -> None:
     p.set_defaults(func=run)
 
 
+def describe(mechanism) -> str:
+    """Summarise a mechanism in a few words."""
+    if mechanism.name != STEWART:
+        return f'{mechanism.name} mechanism, actuators ' + ', '.join(mechanism.actuator_names)
+    g = mechanism.geometry
+    if not g.is_6_3:
+        return 'general 6-6 geometry'
+    return '6-3 class, legs meeting at ' + ', '.join(
+        f'{g.leg_names[i]}/{g.leg_names[j]}' for i, j in g.pairs)
+
+
 def run(args) -> int:
     """Print what is wrong (exit 2) or a one-line summary (exit 0)."""
     try:
         params = load_params_file(args.file)
+        specs = all_parameter_specs(params.get('mechanism', STEWART))
     except ConfigError as err:
         return fail(str(err))
-    specs = known_parameters()
     problems = check_types(params, specs)
-    warnings = unknown_parameters(params, specs)
+    for w in unknown_parameters(params, specs):
+        print(f'warning: {w}')
+    mechanism = None
     if not problems:
         try:
-            geometry = geometry_from_file(args.file)
+            mechanism = mechanism_from_file(args.file)
         except ConfigError as err:
             problems.append(str(err).split(': ', 1)[1])
-    for w in warnings:
-        print(f'warning: {w}')
     if problems:
         for p in problems:
             print(f'error: {p}')
         return 2
-    kind = '6-3 class, legs meeting at ' + ', '.join(
-        f'{geometry.leg_names[i]}/{geometry.leg_names[j]}' for i, j in geometry.pairs
-    ) if geometry.is_6_3 else 'general 6-6 geometry'
-    print(f'{args.file}: OK ({kind}; {len(params)} parameters, '
-          f'{len(GEOMETRY_PARAMETERS)} geometry parameters known)')
+    print(f'{args.file}: OK ({describe(mechanism)}; {len(params)} parameters)')
     return 0

@@ -6,7 +6,8 @@ import json
 import math
 import sys
 
-from stewart_ros.core.config import ConfigError, geometry_from_file
+from stewart_ros.core.config import ConfigError
+from stewart_ros.core.mechanism import mechanism_from_file
 
 
 def fail(message: str) -> int:
@@ -15,10 +16,10 @@ def fail(message: str) -> int:
     return 2
 
 
-def load_geometry(path):
-    """Load the validated geometry of a params file, or print why not and return None."""
+def load_mechanism(path):
+    """Load the validated mechanism of a params file, or print why not and return None."""
     try:
-        return geometry_from_file(path)
+        return mechanism_from_file(path)
     except ConfigError as err:
         fail(str(err))
         return None

@@ -1,11 +1,12 @@
 # Copyright 2026 stewart_ros contributors
 # SPDX-License-Identifier: Apache-2.0
-"""``stewart ik``: leg lengths, rates, limits and conditioning of one pose."""
+"""``stewart ik``: actuator positions, rates, limits and conditioning of one pose."""
 
 import numpy as np
 
-from stewart_ros.cli.common import fail, load_geometry, print_json
+from stewart_ros.cli.common import fail, load_mechanism, print_json
 from stewart_ros.core import ik
+from stewart_ros.core.mechanism import STEWART
 from stewart_ros.core.pose import PoseError, quaternion_to_matrix, validate_pose
 
 
@@ -24,27 +25,32 @@ def register(subparsers) -> None:
 
 def run(args) -> int:
     """Solve and print JSON; exit 0 when within limits, 1 when not, 2 on bad input."""
-    geometry = load_geometry(args.config)
-    if geometry is None:
+    mechanism = load_mechanism(args.config)
+    if mechanism is None:
         return 2
     try:
         position, quaternion = validate_pose(args.pose[:3], args.pose[3:])
     except PoseError as err:
         return fail(f'--pose: {err}')
-    twist = None if args.twist is None else np.asarray(args.twist)
+    twist = None if args.twist is None else tuple(args.twist)
     if twist is not None and not np.all(np.isfinite(twist)):
         return fail('--twist: values must be finite')
-    R = quaternion_to_matrix(quaternion)
-    solution = ik.solve(geometry, position, R, twist)
-    J = ik.jacobian(geometry, position, R)
-    print_json({
-        'leg_names': list(geometry.leg_names),
-        'lengths': solution.lengths.tolist(),
-        'leg_rates': None if solution.rates is None else solution.rates.tolist(),
-        'base_joint_angles': solution.base_joint_angles.tolist(),
-        'platform_joint_angles': solution.platform_joint_angles.tolist(),
-        'within_limits': solution.within_limits,
-        'violations': [v.as_dict() for v in solution.violations],
-        'jacobian_condition_number': ik.condition_number(J, geometry.characteristic_length),
-    })
-    return 0 if solution.within_limits else 1
+    answer = mechanism.ik(*position.tolist(), *quaternion.tolist(), twist)
+    data = {
+        'mechanism': mechanism.name,
+        'leg_names': list(mechanism.actuator_names),
+        'lengths': list(answer.commands),
+        'leg_rates': answer.rates,
+        'within_limits': not answer.violations,
+        'violations': [v.as_dict() for v in answer.violations],
+    }
+    reached = (position, quaternion) if answer.reached is None else answer.reached
+    data['jacobian_condition_number'] = mechanism.condition_number(*reached)
+    if answer.reached is not None:
+        data['reached_pose'] = np.r_[answer.reached[0], answer.reached[1]].tolist()
+    if mechanism.name == STEWART:
+        solution = ik.solve(mechanism.geometry, position, quaternion_to_matrix(quaternion))
+        data['base_joint_angles'] = solution.base_joint_angles.tolist()
+        data['platform_joint_angles'] = solution.platform_joint_angles.tolist()
+    print_json(data)
+    return 0 if not answer.violations else 1

@@ -6,7 +6,7 @@ import math
 from pathlib import Path
 import re
 
-from stewart_ros.core.config import GEOMETRY_PARAMETERS
+from stewart_ros.core.mechanism import parameter_specs, PRS3, STEWART
 from stewart_ros.nodes.specs import node_parameter_modules
 
 
@@ -43,7 +43,10 @@ def table(specs) -> str:
 
 def reference() -> str:
     """Return the geometry parameters' table, then each node's own."""
-    parts = ['#### Mechanism (every node)\n', table(GEOMETRY_PARAMETERS)]
+    parts = ['#### Hexapod mechanism, `mechanism: stewart` (every node)\n',
+             table(parameter_specs(STEWART)),
+             '\n#### 3-PRS mechanism, `mechanism: 3prs` (every node)\n',
+             table(parameter_specs(PRS3))]
     for node, module in node_parameter_modules().items():
         parts += [f'\n#### `{node}`\n', table(module.PARAMETERS)]
     return '\n'.join(parts)

@@ -45,9 +45,12 @@ class ParamSpec:
     read_only: bool = False
 
 
+MECHANISM_PARAMETER = ParamSpec(
+    'mechanism', STRING, 'Mechanism type: "stewart" (Gough-Stewart hexapod) or "3prs" '
+    '(3-PRS); chooses which parameter set follows.', 'stewart', read_only=True)
+
 GEOMETRY_PARAMETERS = (
-    ParamSpec('mechanism', STRING, 'Mechanism type: "stewart" (hexapod).', 'stewart',
-              read_only=True),
+    MECHANISM_PARAMETER,
     ParamSpec('base_joints', DOUBLE_ARRAY, 'Base joint points b_1..b_6 in the base frame '
               '(x, y, z each), m.', size=18, read_only=True),
     ParamSpec('platform_joints', DOUBLE_ARRAY, 'Platform joint points a_1..a_6 in the '

@@ -26,7 +26,10 @@ MIN_LENGTH = 'min_length'
 MAX_LENGTH = 'max_length'
 BASE_JOINT_ANGLE = 'base_joint_angle'
 PLATFORM_JOINT_ANGLE = 'platform_joint_angle'
-_UNITS = {MIN_LENGTH: 'm', MAX_LENGTH: 'm', BASE_JOINT_ANGLE: 'rad', PLATFORM_JOINT_ANGLE: 'rad'}
+#: A leg that cannot reach its platform joint at all (mechanisms with fixed-length legs).
+REACH = 'reach'
+_UNITS = {MIN_LENGTH: 'm', MAX_LENGTH: 'm', BASE_JOINT_ANGLE: 'rad', PLATFORM_JOINT_ANGLE: 'rad',
+          REACH: 'm'}
 
 
 @dataclass(frozen=True)
@@ -45,6 +48,8 @@ class LimitViolation:
         return abs(self.value - self.bound)
 
     def __str__(self) -> str:
+        if self.limit == REACH:
+            return f'{self.leg_name}: the leg cannot reach its platform joint'
         unit = _UNITS[self.limit]
         side = 'below' if self.limit == MIN_LENGTH else 'above'
         return (f'{self.leg_name}: {self.limit} {side} bound {self.bound:.6g} {unit} '

@@ -27,8 +27,9 @@ from rclpy.parameter import Parameter
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from rclpy.qos_overriding_options import QoSOverridingOptions
 
-from stewart_ros.core.config import (BOOL, DOUBLE, DOUBLE_ARRAY, GEOMETRY_PARAMETERS, INTEGER,
-                                     stewart_geometry_from_parameters, STRING, STRING_ARRAY)
+from stewart_ros.core.config import (BOOL, ConfigError, DOUBLE, DOUBLE_ARRAY, INTEGER,
+                                     MECHANISM_PARAMETER, STRING, STRING_ARRAY)
+from stewart_ros.core.mechanism import mechanism_from_parameters, parameter_specs
 
 _TYPES = {DOUBLE: Parameter.Type.DOUBLE, DOUBLE_ARRAY: Parameter.Type.DOUBLE_ARRAY,
           STRING: Parameter.Type.STRING, STRING_ARRAY: Parameter.Type.STRING_ARRAY,
@@ -84,17 +85,24 @@ def declare_parameters(node, specs) -> dict:
     return values
 
 
-def declare_stewart_geometry(node):
+def declare_mechanism(node):
     """
-    Declare the hexapod geometry parameters and build the validated geometry.
+    Declare the mechanism parameters of the configured ``mechanism`` and build its adapter.
 
+    ``mechanism`` (read-only, default ``stewart``) is declared first; it chooses which
+    parameter set follows (hexapod geometry or 3-PRS).
+
+    :returns: a :mod:`stewart_ros.core.mechanism` adapter.
     :raises StartupError: when a parameter is missing or invalid (message names it).
     """
-    values = declare_parameters(node, GEOMETRY_PARAMETERS)
-    if values.get('mechanism', 'stewart') != 'stewart':
-        raise StartupError(f'mechanism: unknown mechanism {values["mechanism"]!r}')
+    values = declare_parameters(node, (MECHANISM_PARAMETER,))
     try:
-        return stewart_geometry_from_parameters(values)
+        specs = parameter_specs(values['mechanism'])
+    except ConfigError as err:
+        raise StartupError(str(err)) from err
+    values.update(declare_parameters(node, tuple(s for s in specs if s.name != 'mechanism')))
+    try:
+        return mechanism_from_parameters(values)
     except ValueError as err:
         raise StartupError(f'invalid parameter {err}') from err
 

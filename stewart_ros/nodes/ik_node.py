@@ -1,14 +1,16 @@
 # Copyright 2026 stewart_ros contributors
 # SPDX-License-Identifier: Apache-2.0
 """
-``ik_node``: target platform pose -> leg-length commands, refusing unreachable targets.
+``ik_node``: target platform pose -> actuator commands, refusing unreachable targets.
 
 Subscribes ``target_pose`` (geometry_msgs/PoseStamped, in the base frame; an empty
 frame_id means the base frame) and ``target_twist`` (geometry_msgs/TwistStamped, optional,
-for leg rates). Publishes ``leg_lengths`` (sensor_msgs/JointState: names, lengths in m,
-rates in m/s when a fresh twist is known, stamp of the target) and ``leg_length_commands``
-(std_msgs/Float64MultiArray in leg order, for ros2_control's forward_command_controller).
-An invalid or unreachable target publishes nothing on either topic; the node warns
+for actuator rates). Publishes ``leg_lengths`` (sensor_msgs/JointState: names, positions in
+m, rates in m/s when a fresh twist is known, stamp of the target) and
+``leg_length_commands`` (std_msgs/Float64MultiArray in leg order, for ros2_control's
+forward_command_controller). For a mechanism with parasitic motion (3-PRS) the positions are
+slider positions and ``reachable_pose`` (PoseStamped) carries the pose actually reached.
+An invalid or unreachable target publishes nothing on these topics; the node warns
 (throttled) and reports the leg and limit on ``/diagnostics``.
 """
 
@@ -21,27 +23,27 @@ from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 
-from stewart_ros.core import ik
-from stewart_ros.core.pose import quaternion_to_matrix, unit_quaternion_or_none
+from stewart_ros.core.pose import unit_quaternion_or_none
 from stewart_ros.nodes import ik_params
-from stewart_ros.nodes.common import (command_qos, declare_parameters,
-                                      declare_stewart_geometry, DiagnosticsReporter,
-                                      exit_with, OK, overridable, run, WARN)
+from stewart_ros.nodes.common import (command_qos, declare_mechanism, declare_parameters,
+                                      DiagnosticsReporter, exit_with, OK, overridable, run,
+                                      WARN)
 
 
 class IKNode(Node):
-    """Inverse-kinematics node of a Gough-Stewart platform."""
+    """Inverse-kinematics node of a parallel manipulator (hexapod or 3-PRS)."""
 
     def __init__(self, **kwargs):
         super().__init__('ik_node', **kwargs)
-        self.geometry = declare_stewart_geometry(self)
+        self.mechanism = declare_mechanism(self)
+        self.geometry = self.mechanism.geometry
         p = declare_parameters(self, ik_params.PARAMETERS)
         self._quaternion_tolerance = p['quaternion_tolerance']
         self._twist_timeout_ns = int(p['twist_timeout'] * 1e9)
         self._throttle = p['warn_throttle_period']
         self.add_on_set_parameters_callback(self._on_set_parameters)
-        self._ik = ik.FastIK(self.geometry)
-        self._names = list(self.geometry.leg_names)
+        self._solve = self.mechanism.ik
+        self._names = list(self.mechanism.actuator_names)
         self._base_frame = self.geometry.base_frame
         depth = p['qos_depth']
         self._lengths_pub = self.create_publisher(
@@ -49,6 +51,11 @@ class IKNode(Node):
         self._commands_pub = self.create_publisher(
             Float64MultiArray, 'leg_length_commands', command_qos(depth),
             qos_overriding_options=overridable())
+        self._reached_pub = None
+        if self.mechanism.has_parasitic_motion:
+            self._reached_pub = self.create_publisher(
+                PoseStamped, 'reachable_pose', command_qos(depth),
+                qos_overriding_options=overridable())
         self.create_subscription(PoseStamped, 'target_pose', self._on_target,
                                  command_qos(depth), qos_overriding_options=overridable())
         self.create_subscription(TwistStamped, 'target_twist', self._on_twist,
@@ -116,11 +123,13 @@ class IKNode(Node):
         if twist is not None and (self.get_clock().now().nanoseconds - self._twist_time_ns
                                   > self._twist_timeout_ns):
             twist = None
-        lengths, rates, violations = self._ik.solve(x, y, z, *q, twist)
-        if violations:
-            self._last_violations = violations
-            self._reject('limits', 'target unreachable: ' + '; '.join(map(str, violations)))
+        answer = self._solve(x, y, z, *q, twist)
+        if answer.violations:
+            self._last_violations = answer.violations
+            self._reject('limits', 'target unreachable: ' + '; '.join(
+                map(str, answer.violations)))
             return
+        lengths, rates = answer.commands, answer.rates
         out = JointState()
         out.header.stamp = msg.header.stamp
         out.name = self._names
@@ -129,9 +138,22 @@ class IKNode(Node):
             out.velocity = rates
         self._lengths_pub.publish(out)
         self._commands_pub.publish(Float64MultiArray(data=lengths))
+        if answer.reached is not None:
+            self._publish_reached(msg.header.stamp, *answer.reached)
+            x, y, z = answer.reached[0].tolist()
+            q = tuple(answer.reached[1].tolist())
         self._accepted += 1
         self._last_pose = (x, y, z) + q
         self._last_lengths = lengths
+
+    def _publish_reached(self, stamp, position, quaternion) -> None:
+        out = PoseStamped()
+        out.header.stamp = stamp
+        out.header.frame_id = self._base_frame
+        out.pose.position.x, out.pose.position.y, out.pose.position.z = position.tolist()
+        o = out.pose.orientation
+        o.x, o.y, o.z, o.w = quaternion.tolist()
+        self._reached_pub.publish(out)
 
     def _reject(self, field: str, reason: str) -> None:
         self._rejected += 1
@@ -149,17 +171,14 @@ class IKNode(Node):
         values = {'targets_received': self._received, 'targets_accepted': self._accepted,
                   'targets_rejected': self._rejected}
         if self._last_lengths is not None:
-            g = self.geometry
-            x, y, z, *q = self._last_pose
-            R = quaternion_to_matrix(np.array(q))
-            J = ik.jacobian(g, np.array([x, y, z]), R)
+            m = self.mechanism
             lengths = np.array(self._last_lengths)
-            margin = np.minimum(lengths - g.leg_min_length, g.leg_max_length - lengths)
+            margin = np.minimum(lengths - m.actuator_min, m.actuator_max - lengths)
             values.update(last_lengths=list(self._last_lengths),
                           min_stroke_margin=float(margin.min()),
-                          min_stroke_margin_leg=g.leg_names[int(np.argmin(margin))],
-                          jacobian_condition_number=ik.condition_number(
-                              J, g.characteristic_length))
+                          min_stroke_margin_leg=self._names[int(np.argmin(margin))],
+                          jacobian_condition_number=m.condition_number(
+                              self._last_pose[:3], self._last_pose[3:]))
         rejected_since = self._rejected - self._reported_rejected
         self._reported_rejected = self._rejected
         if self._last_rejection is not None:

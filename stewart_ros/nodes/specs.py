@@ -10,7 +10,7 @@ Node parameter modules are the modules ``stewart_ros.nodes.*_params``; each has 
 import importlib
 import pkgutil
 
-from stewart_ros.core.config import GEOMETRY_PARAMETERS
+from stewart_ros.core.mechanism import parameter_specs, STEWART
 
 
 def node_parameter_modules() -> dict:
@@ -24,10 +24,10 @@ def node_parameter_modules() -> dict:
     return out
 
 
-def all_parameter_specs() -> tuple:
-    """Geometry specs, then each node's specs (first occurrence of a name wins)."""
+def all_parameter_specs(mechanism: str = STEWART) -> tuple:
+    """Return the mechanism's specs, then each node's (first occurrence of a name wins)."""
     seen, out = set(), []
-    for spec in GEOMETRY_PARAMETERS + tuple(
+    for spec in parameter_specs(mechanism) + tuple(
             s for m in node_parameter_modules().values() for s in m.PARAMETERS):
         if spec.name not in seen:
             seen.add(spec.name)

@@ -1,0 +1,154 @@
+# Copyright 2026 stewart_ros contributors
+# SPDX-License-Identifier: Apache-2.0
+"""
+One interface over the supported mechanisms, so that each node is written once.
+
+:func:`mechanism_from_parameters` reads ``mechanism`` (``stewart``, the default, or
+``3prs``) and returns an adapter with the actuator names and strokes, the frames and home
+pose, and the inverse kinematics of a full 6-DOF target pose. For the hexapod the target is
+reached exactly; the 3-PRS takes the target's height and tilts and reaches the pose its
+constraints impose (parasitic x, y and yaw), which the adapter reports.
+"""
+
+from dataclasses import dataclass
+import math
+
+import numpy as np
+
+from stewart_ros.core import ik
+from stewart_ros.core.config import (ConfigError, GEOMETRY_PARAMETERS, check_types,
+                                     load_params_file, stewart_geometry_from_parameters)
+from stewart_ros.core.pose import quaternion_to_matrix
+
+STEWART = 'stewart'
+PRS3 = '3prs'
+MECHANISMS = (STEWART, PRS3)
+
+
+@dataclass(frozen=True)
+class IKAnswer:
+    """
+    Inverse kinematics of one target, as the nodes need it.
+
+    :ivar commands: actuator positions (leg lengths or slider positions), list, m.
+    :ivar rates: actuator rates for the given twist, list, m/s, or None.
+    :ivar violations: limit violations (objects with ``leg_name``, ``limit``, ``value``,
+        ``bound`` and a readable ``str``); empty when the target is reachable.
+    :ivar reached: ``(position, quaternion)`` the mechanism reaches when it differs from
+        the target (parasitic motion), else None.
+    """
+
+    commands: list
+    rates: list | None
+    violations: tuple
+    reached: tuple | None = None
+
+
+class StewartMechanism:
+    """Adapter of a Gough-Stewart hexapod (:class:`~stewart_ros.core.geometry.StewartGeometry`)."""
+
+    name = STEWART
+    has_parasitic_motion = False
+
+    def __init__(self, geometry):
+        self.geometry = geometry
+        self.actuator_names = geometry.leg_names
+        self.actuator_min = geometry.leg_min_length
+        self.actuator_max = geometry.leg_max_length
+        self._fast = ik.FastIK(geometry)
+
+    def ik(self, x, y, z, qx, qy, qz, qw, twist=None) -> IKAnswer:
+        """Leg lengths, rates and violations of a pose (unit quaternion)."""
+        lengths, rates, violations = self._fast.solve(x, y, z, qx, qy, qz, qw, twist)
+        return IKAnswer(lengths, rates, violations)
+
+    def home_actuators(self) -> np.ndarray:
+        """Return the actuator positions at the home pose, m."""
+        g = self.geometry
+        return ik.leg_lengths(g, g.home_position, quaternion_to_matrix(g.home_quaternion))
+
+    def condition_number(self, position, quaternion) -> float:
+        """Condition number of the Jacobian at a pose (rotations scaled, unit-free)."""
+        g = self.geometry
+        J = ik.jacobian(g, np.asarray(position), quaternion_to_matrix(np.asarray(quaternion)))
+        return ik.condition_number(J, g.characteristic_length)
+
+
+class Prs3Mechanism:
+    """Adapter of a 3-PRS mechanism (:class:`~stewart_ros.core.prs3.geometry.Prs3Geometry`)."""
+
+    name = PRS3
+    has_parasitic_motion = True
+
+    def __init__(self, geometry):
+        self.geometry = geometry
+        self.actuator_names = geometry.leg_names
+        self.actuator_min = geometry.slider_min
+        self.actuator_max = geometry.slider_max
+
+    def ik(self, x, y, z, qx, qy, qz, qw, twist=None) -> IKAnswer:
+        """Slider positions for the target's height and tilts, and the pose reached."""
+        from stewart_ros.core import prs3
+        coords, coords_dot, _ = prs3.coordinates_from_motion(
+            (x, y, z), (qx, qy, qz, qw), None if twist is None else twist)
+        solution = prs3.solve_ik(self.geometry, *coords, x_dot=coords_dot)
+        violations = solution.violations + tuple(
+            ik.LimitViolation(i, self.actuator_names[i], ik.REACH, math.nan,
+                              self.geometry.leg_length) for i in solution.unreachable)
+        rates = None if solution.rates is None else solution.rates.tolist()
+        return IKAnswer(solution.sliders.tolist(), rates, violations,
+                        (solution.position, solution.quaternion))
+
+    def home_actuators(self) -> np.ndarray:
+        """Return the slider positions at the home pose, m."""
+        from stewart_ros.core import prs3
+        return prs3.solve_ik(self.geometry, *self.geometry.home).sliders
+
+    def condition_number(self, position, quaternion) -> float:
+        """Condition number of the constrained 3x3 Jacobian at a pose's height and tilts."""
+        from stewart_ros.core import prs3
+        coords = prs3.coordinates_from_pose(position, quaternion)
+        return prs3.condition_number(self.geometry, prs3.jacobian(self.geometry, *coords))
+
+
+def parameter_specs(mechanism: str) -> tuple:
+    """Return the parameter specs that describe a mechanism of the given type."""
+    if mechanism == STEWART:
+        return GEOMETRY_PARAMETERS
+    if mechanism == PRS3:
+        from stewart_ros.core.prs3 import PRS3_PARAMETERS
+        return PRS3_PARAMETERS
+    raise ConfigError(f'mechanism: unknown mechanism {mechanism!r} (expected one of '
+                      f'{", ".join(MECHANISMS)})')
+
+
+def mechanism_from_parameters(params: dict):
+    """
+    Build the adapter of the mechanism a flat parameter dict describes.
+
+    :raises ConfigError: for an unknown ``mechanism``.
+    :raises GeometryError: naming a missing or invalid parameter.
+    """
+    name = params.get('mechanism', STEWART)
+    parameter_specs(name)
+    if name == PRS3:
+        from stewart_ros.core.prs3 import prs3_geometry_from_parameters
+        return Prs3Mechanism(prs3_geometry_from_parameters(params))
+    return StewartMechanism(stewart_geometry_from_parameters(params))
+
+
+def mechanism_from_file(path):
+    """
+    Load, type-check and validate the mechanism of a params file.
+
+    :raises ConfigError: with the file name and every problem found.
+    """
+    params = load_params_file(path)
+    specs = parameter_specs(params.get('mechanism', STEWART))
+    problems = check_types(params, specs)
+    if problems:
+        raise ConfigError(f'{path}: ' + '; '.join(problems))
+    try:
+        return mechanism_from_parameters(params)
+    except ValueError as err:
+        raise ConfigError(f'{path}: {err}') from err
