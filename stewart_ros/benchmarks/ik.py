@@ -32,10 +32,9 @@ def run(config, quick: bool = False) -> list:
     qx, qy, qz, qw = Q[0].tolist()
     p, q = P[0], Q[0]
     t_naive = time_per_call(lambda: naive_lengths(geometry, p, q))
+    t_fast = time_per_call(lambda: fast.lengths(x, y, z, qx, qy, qz, qw))
     rows = [
-        Row('IK one pose (lengths)', time_per_call(lambda: fast.lengths(x, y, z, qx, qy, qz,
-                                                                         qw)) * 1e6,
-            'us', 5.0, 'numpy+scipy', t_naive * 1e6),
+        Row('IK one pose (lengths)', t_fast * 1e6, 'us', 5.0, 'numpy+scipy', t_naive * 1e6),
         Row('IK one pose (lengths, limits)', time_per_call(
             lambda: fast.solve(x, y, z, qx, qy, qz, qw)) * 1e6, 'us', None, 'numpy+scipy',
             t_naive * 1e6),

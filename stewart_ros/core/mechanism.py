@@ -16,7 +16,7 @@ import math
 import numpy as np
 
 from stewart_ros.core import ik
-from stewart_ros.core.config import (ConfigError, GEOMETRY_PARAMETERS, check_types,
+from stewart_ros.core.config import (check_types, ConfigError, GEOMETRY_PARAMETERS,
                                      load_params_file, stewart_geometry_from_parameters)
 from stewart_ros.core.pose import quaternion_to_matrix
 
