@@ -34,6 +34,7 @@ setup(
     entry_points={
         'console_scripts': [
             'ik_node = stewart_ros.nodes.ik_node:main',
+            'sim_node = stewart_ros.nodes.sim_node:main',
             'stewart = stewart_ros.cli:main',
             'stewart_demo = stewart_ros.demo:main',
             'stewart_bench = stewart_ros.bench:main',
