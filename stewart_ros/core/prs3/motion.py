@@ -189,18 +189,34 @@ def _limbs(geometry, joints, vj, aj, roots) -> dict:
     return out
 
 
-def slider_jacobian(motion: Prs3Motion, geometry) -> FloatArray:
+def limb_jacobians(motion: Prs3Motion, geometry) -> tuple:
     """
-    Constrained Jacobian ``J = dd/dx`` (eq. 25) of each sample, shape (N, 3, 3).
+    Jacobians of the slider positions and leg angles with respect to ``x = (z, psi, theta)``.
 
-    Row i holds ``u_i . (dB_i/dx) / (u_i . d0_i)``; the columns are ``z, psi, theta`` (units
-    1 and m/rad).
+    Row i of ``J_d`` is ``u_i . (dB_i/dx) / (u_i . d0_i)`` (eq. 25, the constrained
+    Jacobian); row i of ``J_phi`` is ``w_i . (dB_i/dx) / (l u_i . d0_i)`` with ``w_i`` the
+    in-plane normal of the rail. Columns are ``z, psi, theta``.
+
+    :returns: ``(J_d, J_phi)``, each of shape (N, 3, 3).
     """
     r = motion.joints - motion.position[:, None, :]
     G = motion.twist_matrix
-    # dB_i/dx_k = v_k + w_k x r_i
+    # dB_i/dx_k = v_k + w_k x r_i, shape (N, leg, 3 components, 3 coordinates).
     dB = G[:, None, :3, :] + np.cross(np.moveaxis(G[:, None, 3:, :], 2, 3),
                                       r[:, :, None, :]).transpose(0, 1, 3, 2)
     u = motion.leg_units
     ud0 = np.einsum('nij,ij->ni', u, geometry.rail_directions)
-    return np.einsum('nij,nijk->nik', u, dB) / ud0[:, :, None]
+    s_a, c_a = np.sin(geometry.rail_angle), np.cos(geometry.rail_angle)
+    w = s_a * geometry.radial + c_a * np.array([0.0, 0.0, 1.0])
+    J_d = np.einsum('nij,nijk->nik', u, dB) / ud0[:, :, None]
+    J_phi = np.einsum('ij,nijk->nik', w, dB) / (geometry.leg_length * ud0[:, :, None])
+    return J_d, J_phi
+
+
+def slider_jacobian(motion: Prs3Motion, geometry) -> FloatArray:
+    """
+    Compute the constrained Jacobian ``J = dd/dx`` (eq. 25) of each sample, shape (N, 3, 3).
+
+    The columns are ``z, psi, theta`` (units 1 and m/rad).
+    """
+    return limb_jacobians(motion, geometry)[0]
