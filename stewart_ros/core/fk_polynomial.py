@@ -1,0 +1,188 @@
+# Copyright 2026 stewart_ros contributors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Elimination for the 6-3 forward kinematics: circles, biquadratics, the 16th-order polynomial.
+
+After Geng, Haynes, Lee and Carroll (1992), section 3. The legs of pair c join the base
+joints ``b_i``, ``b_j`` to one platform point. With the lengths fixed, that point lies on a
+circle about the axis ``e_c = (b_j - b_i) / d_c``::
+
+    X_c(theta) = O_c + m_c (cos(theta) u_c + sin(theta) v_c)
+
+with centre ``O_c = b_i + r_c e_c``, ``r_c = (l_i^2 - l_j^2 + d_c^2) / (2 d_c)`` and radius
+``m_c = sqrt(l_i^2 - r_c^2)`` (eqs. 3.1-3.2). The in-plane unit vectors ``u_c``, ``v_c`` are
+built from ``e_c`` by vector algebra (:func:`circle_frame`), not from the paper's
+acos-based angles (eqs. 3.3-3.4), which drop signs for some axis directions.
+
+Each side of the platform triangle gives ``|X_c - X_d|^2 = G^2``, a bilinear form in
+``(1, cos, sin)`` of the two angles; with ``u = tan(theta / 2)`` and a factor
+``(1 + u_c^2)(1 + u_d^2)`` it becomes a biquadratic ``sum C[a, b] u_c^a u_d^b`` (eqs.
+3.11-3.19). The circles are r, s, t (pairs 0, 1, 2); the equations are E1(u_r, u_s) for side
+RS, E2(u_s, u_t) for ST and E3(u_r, u_t) for RT.
+
+Elimination: the resultant of E2 and E3 with respect to u_t is a quartic R(u_s) whose
+coefficients are quartics in u_r; the resultant of E1 and R with respect to u_s is a
+polynomial of degree 16 in u_r, which vanishes at every assembly mode. Instead of the
+paper's two squarings of square-root terms (eqs. 3.20-3.31), the second resultant is
+written with the power sums of the two roots of E1, which keeps it free of spurious factors.
+Products of polynomials are formed by the convolution theorem: every polynomial in u_r is
+held by its values at the 17 roots of unity, where a product of polynomials is the
+pointwise product of values (exact up to degree 16), and the coefficients are recovered by
+one discrete Fourier transform. This is the paper's convolution (eq. 3.32) done for all
+products at once, which is what makes the solve fast in numpy.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from stewart_ros.core.shapes import FloatArray, Vector3
+
+#: Number of sample points: one more than the degree of the eliminant.
+DEGREE = 16
+_K = DEGREE + 1
+_Z = np.exp(2j * np.pi * np.arange(_K) / _K)
+_ZPOW = np.vstack((np.ones(_K), _Z, _Z * _Z))           # (3, K): 1, z, z^2
+_INVERSE_DFT = np.exp(-2j * np.pi * np.outer(np.arange(_K), np.arange(_K)) / _K) / _K
+# (1, cos, sin) * (1 + u^2) = H @ (1, u, u^2)
+_H = np.array([[1.0, 0.0, 1.0], [1.0, 0.0, -1.0], [0.0, 2.0, 0.0]])
+# Products of two quadratics: coefficient m of the product sums the outer product's
+# anti-diagonal i + j = m.
+_ANTIDIAGONAL = np.zeros((5, 9))
+for _i in range(3):
+    for _j in range(3):
+        _ANTIDIAGONAL[_i + _j, 3 * _i + _j] = 1.0
+# Index tables of the weights W_jk (see :func:`eliminant`): rows of a0^min(j, k),
+# a2^(4 - max(j, k)) and of the halved power sum S_|j - k| / 2 (row 5, a2^0 = 1, serves
+# the diagonal).
+_JJ, _KJ = np.meshgrid(np.arange(5), np.arange(5), indexing='ij')
+_MIN = np.minimum(_JJ, _KJ)
+_MAX = 9 - np.maximum(_JJ, _KJ)
+_DIFF = np.abs(_JJ - _KJ)
+_DIFF_ROW = np.where(_DIFF == 0, 5, 9 + _DIFF)
+
+
+@dataclass(frozen=True)
+class Circle:
+    """
+    Locus of the platform point of one leg pair (base frame, m).
+
+    :ivar center: ``O_c``, m.
+    :ivar radius: ``m_c``, m.
+    :ivar u: first in-plane unit vector (angle reference, theta = 0).
+    :ivar v: second in-plane unit vector, ``v = e x u`` (theta = pi / 2).
+    """
+
+    center: Vector3
+    radius: float
+    u: Vector3
+    v: Vector3
+
+    def point(self, theta: float) -> Vector3:
+        """Return the point ``X(theta)`` on the circle, m."""
+        return self.center + self.radius * (np.cos(theta) * self.u + np.sin(theta) * self.v)
+
+
+def circle_frame(axis: Vector3):
+    """
+    Two unit vectors ``(u, v)`` completing the unit ``axis`` to a right-handed frame.
+
+    ``u`` is the coordinate axis least aligned with ``axis``, made orthogonal to it
+    (Gram-Schmidt), and ``v = axis x u``; valid for every direction, unlike angles from acos.
+    """
+    e = np.asarray(axis, dtype=float)
+    helper = np.zeros(3)
+    helper[int(np.argmin(np.abs(e)))] = 1.0
+    u = helper - (helper @ e) * e
+    u /= np.linalg.norm(u)
+    return u, np.cross(e, u)
+
+
+def pair_circle(b_i: Vector3, b_j: Vector3, l_i: float, l_j: float) -> Circle | None:
+    """
+    Circle of the common platform point of legs i and j, or None if they cannot close.
+
+    :param b_i: base joint of leg i, m.
+    :param b_j: base joint of leg j, m.
+    :param l_i: length of leg i, m.
+    :param l_j: length of leg j, m.
+    """
+    b_i = np.asarray(b_i, dtype=float)
+    d_vec = np.asarray(b_j, dtype=float) - b_i
+    d = float(np.linalg.norm(d_vec))
+    e = d_vec / d
+    r = (l_i * l_i - l_j * l_j + d * d) / (2.0 * d)
+    m2 = l_i * l_i - r * r
+    if m2 < 0.0:
+        return None
+    u, v = circle_frame(e)
+    return Circle(b_i + r * e, float(np.sqrt(m2)), u, v)
+
+
+def side_coefficients(delta: FloatArray, m_c: FloatArray, m_d: FloatArray,
+                      projections: FloatArray, frame_dots: FloatArray,
+                      sides: FloatArray) -> FloatArray:
+    """
+    Biquadratic coefficients ``C[a, b]`` of ``|X_c - X_d|^2 - G^2`` for several sides.
+
+    :param delta: ``O_c - O_d`` for each side, shape (n, 3), m.
+    :param m_c: radii of the first circles, shape (n,), m.
+    :param m_d: radii of the second circles, shape (n,), m.
+    :param projections: ``delta . (u_c, v_c, u_d, v_d)`` for each side, shape (n, 4), m.
+    :param frame_dots: ``[[u_c . u_d, u_c . v_d], [v_c . u_d, v_c . v_d]]``, shape (n, 2, 2).
+    :param sides: side lengths G, shape (n,), m.
+    :returns: shape (n, 3, 3); entry ``[k, a, b]`` multiplies ``u_c^a u_d^b`` in side k.
+    """
+    n = delta.shape[0]
+    K = np.empty((n, 3, 3))
+    K[:, 0, 0] = (delta * delta).sum(axis=1) + m_c * m_c + m_d * m_d - sides * sides
+    K[:, 1:, 0] = 2.0 * m_c[:, None] * projections[:, 0:2]
+    K[:, 0, 1:] = -2.0 * m_d[:, None] * projections[:, 2:4]
+    K[:, 1:, 1:] = (-2.0 * m_c * m_d)[:, None, None] * frame_dots
+    return _H.T @ K @ _H
+
+
+def eliminant(c_rs: FloatArray, c_st: FloatArray, c_rt: FloatArray) -> FloatArray:
+    """
+    Coefficients of the degree-16 eliminant in ``u_r``, constant term first.
+
+    :param c_rs: biquadratic E1 in ``(u_r, u_s)``, shape (3, 3).
+    :param c_st: biquadratic E2 in ``(u_s, u_t)``, shape (3, 3).
+    :param c_rt: biquadratic E3 in ``(u_r, u_t)``, shape (3, 3).
+    :returns: 17 real coefficients; the polynomial is zero at ``u_r = tan(theta_r / 2)`` of
+        every real and complex assembly mode.
+    """
+    a0, a1, a2 = c_rs.T @ _ZPOW     # coefficients of u_s^0..2 in E1, as values in u_r
+    # Resultant in u_t of E2 = f2 u_t^2 + f1 u_t + f0 (f_k quadratic in u_s, constant in
+    # u_r) and E3 = q2 u_t^2 + q1 u_t + q0 (q_k quadratic in u_r):
+    # (f2 q0 - f0 q2)^2 - (f2 q1 - f1 q2)(f1 q0 - f0 q1). The three brackets are linear in
+    # q, so one product gives their u_s-coefficients x, y, w at every sample point.
+    f0, f1, f2 = c_st.T
+    zero = np.zeros(3)
+    B = np.empty((9, 3))
+    B[0:3] = np.column_stack((f2, zero, -f0))
+    B[3:6] = np.column_stack((zero, f2, -f1))
+    B[6:9] = np.column_stack((f1, -f0, zero))
+    xyw = (B @ c_rt.T) @ _ZPOW
+    x, y, w = xyw[0:3], xyw[3:6], xyw[6:9]
+    outer = x[:, None, :] * x[None, :, :] - y[:, None, :] * w[None, :, :]
+    r = _ANTIDIAGONAL @ outer.reshape(9, -1)           # r[j]: coefficient of u_s^j
+    # Resultant in u_s of E1 = a2 u_s^2 + a1 u_s + a0 and R = sum r_j u_s^j, without
+    # division: a2^4 R(s1) R(s2) = sum_(j, k) r_j r_k W_jk with
+    # W_jk = a0^min(j, k) a2^(4 - max(j, k)) S_|j - k| (halved off the diagonal, S_0 = 2),
+    # where S_m = a2^m (s1^m + s2^m) are the scaled power sums of the roots s1, s2 of E1.
+    a0a2 = a0 * a2
+    a1sq = a1 * a1
+    table = np.empty((14, _K), dtype=complex)          # a0^0..4, a2^0..4, S_1..S_4 / 2
+    table[0] = table[5] = 1.0
+    table[1], table[6] = a0, a2
+    table[2], table[7] = a0 * a0, a2 * a2
+    table[3], table[8] = table[2] * a0, table[7] * a2
+    table[4], table[9] = table[2] * table[2], table[7] * table[7]
+    table[10] = -0.5 * a1
+    table[11] = 0.5 * a1sq - a0a2
+    table[12] = a1 * (1.5 * a0a2 - 0.5 * a1sq)
+    table[13] = 0.5 * a1sq * (a1sq - 4.0 * a0a2) + a0a2 * a0a2
+    weights = table[_MIN] * table[_MAX] * table[_DIFF_ROW]
+    values = ((r[:, None, :] * r[None, :, :]) * weights).sum(axis=(0, 1))
+    return (_INVERSE_DFT @ values).real
