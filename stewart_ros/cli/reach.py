@@ -1,0 +1,52 @@
+# Copyright 2026 stewart_ros contributors
+# SPDX-License-Identifier: Apache-2.0
+"""``stewart check-pose`` and ``stewart check-trajectory``: reachability with reasons."""
+
+from stewart_ros.cli.common import fail, load_mechanism, print_json
+from stewart_ros.core.pose import PoseError, validate_pose
+from stewart_ros.core.reachability import check_poses
+from stewart_ros.core.trajectory_csv import read_trajectory, TrajectoryFileError
+
+
+def register(subparsers) -> None:
+    """Add the ``check-pose`` and ``check-trajectory`` subcommands."""
+    p = subparsers.add_parser('check-pose', help='is a pose reachable, and if not why (JSON)')
+    p.add_argument('--config', required=True, help='params file (YAML)')
+    p.add_argument('--pose', required=True, nargs=7, type=float,
+                   metavar=('X', 'Y', 'Z', 'QX', 'QY', 'QZ', 'QW'))
+    p.set_defaults(func=run_pose)
+    t = subparsers.add_parser('check-trajectory',
+                              help='is a trajectory reachable, where does it first fail (JSON)')
+    t.add_argument('--config', required=True, help='params file (YAML)')
+    t.add_argument('--trajectory', required=True,
+                   help='CSV file with columns t,px,py,pz,qx,qy,qz,qw (more are ignored)')
+    t.set_defaults(func=run_trajectory)
+
+
+def _report(answer) -> int:
+    print_json(answer.as_dict())
+    return 0 if answer.reachable else 1
+
+
+def run_pose(args) -> int:
+    """Check one pose; exit 0 when reachable, 1 when not, 2 on bad input."""
+    mechanism = load_mechanism(args.config)
+    if mechanism is None:
+        return 2
+    try:
+        p, q = validate_pose(args.pose[:3], args.pose[3:])
+    except PoseError as err:
+        return fail(f'--pose: {err}')
+    return _report(check_poses(mechanism, [p], [q]))
+
+
+def run_trajectory(args) -> int:
+    """Check every sample of a trajectory file; exit 0 when all reachable, else 1 (2: bad)."""
+    mechanism = load_mechanism(args.config)
+    if mechanism is None:
+        return 2
+    try:
+        table = read_trajectory(args.trajectory)
+    except TrajectoryFileError as err:
+        return fail(str(err))
+    return _report(check_poses(mechanism, table.positions, table.quaternions, table.t))
