@@ -33,6 +33,7 @@ setup(
     license='Apache-2.0',
     entry_points={
         'console_scripts': [
+            'dynamics_node = stewart_ros.nodes.dynamics_node:main',
             'ik_node = stewart_ros.nodes.ik_node:main',
             'sim_node = stewart_ros.nodes.sim_node:main',
             'stewart = stewart_ros.cli:main',

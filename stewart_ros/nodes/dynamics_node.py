@@ -1,0 +1,311 @@
+# Copyright 2026 stewart_ros contributors
+# SPDX-License-Identifier: Apache-2.0
+"""
+``dynamics_node``: desired platform trajectory -> leg forces (inverse dynamics).
+
+Subscribes ``desired_trajectory`` (trajectory_msgs/MultiDOFJointTrajectory, header frame
+empty or the base frame). In each point ``transforms[0]`` is the platform pose in the base
+frame, ``velocities[0]`` the twist of the platform origin in the base frame and
+``accelerations[0]`` its time derivative; a missing velocity or acceleration is taken as
+zero. ``external_wrench`` (geometry_msgs/WrenchStamped, optional) is a force and moment
+acting on the platform at the tool point, in the base frame (empty frame id) or in the
+platform frame; it is applied to every point while younger than ``wrench_timeout``.
+
+Publishes, for the first point, ``leg_forces`` (sensor_msgs/JointState: leg names, lengths
+in m, leg rates in m/s, forces in N as effort; positive extends the leg) and
+``leg_force_commands`` (std_msgs/Float64MultiArray, N, leg order); when the input has several
+points also ``leg_trajectory`` (trajectory_msgs/JointTrajectory with lengths, rates,
+accelerations and forces of every point). A trajectory with an invalid or unreachable point
+(stroke or joint-angle limits) publishes nothing; forces above ``leg_force_limit`` are
+published and reported on ``/diagnostics`` with the leg and the time of the point.
+"""
+
+import dataclasses
+import math
+
+from geometry_msgs.msg import WrenchStamped
+import numpy as np
+from rcl_interfaces.msg import SetParametersResult
+from rclpy.node import Node
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64MultiArray
+
+from stewart_ros.core import ik
+from stewart_ros.core.dynamics import make_dynamics_model
+from stewart_ros.core.dynamics_base import DynamicsError, LegForces, make_trajectory
+from stewart_ros.core.mass_properties import MASS_PARAMETERS, mass_properties_from_parameters
+from stewart_ros.core.mechanism import STEWART
+from stewart_ros.nodes import dynamics_params
+from stewart_ros.nodes.common import (command_qos, declare_mechanism, declare_parameters,
+                                      DiagnosticsReporter, exit_with, OK, overridable, run,
+                                      StartupError, WARN)
+from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint, MultiDOFJointTrajectory
+
+_MODEL_PARAMETERS = {'dynamics_model'} | {s.name for s in MASS_PARAMETERS}
+
+
+def _point_arrays(points):
+    """Poses, twists and accelerations of trajectory points as (N, .) arrays and times."""
+    n = len(points)
+    P, Q = np.empty((n, 3)), np.empty((n, 4))
+    XI, XID = np.zeros((n, 6)), np.zeros((n, 6))
+    times = np.empty(n)
+    for k, pt in enumerate(points):
+        if not pt.transforms:
+            raise ValueError(f'desired_trajectory.points[{k}].transforms',
+                             'missing transforms[0] (the platform pose)')
+        tr, rot = pt.transforms[0].translation, pt.transforms[0].rotation
+        P[k] = tr.x, tr.y, tr.z
+        Q[k] = rot.x, rot.y, rot.z, rot.w
+        for target, values in ((XI, pt.velocities), (XID, pt.accelerations)):
+            if values:
+                lin, ang = values[0].linear, values[0].angular
+                target[k] = lin.x, lin.y, lin.z, ang.x, ang.y, ang.z
+        times[k] = pt.time_from_start.sec + 1e-9 * pt.time_from_start.nanosec
+    return P, Q, XI, XID, times
+
+
+class DynamicsNode(Node):
+    """Inverse-dynamics node of a Gough-Stewart hexapod (massive-leg or massless-rod)."""
+
+    def __init__(self, **kwargs):
+        super().__init__('dynamics_node', **kwargs)
+        self.mechanism = declare_mechanism(self)
+        if self.mechanism.name != STEWART:
+            raise StartupError(f'mechanism: dynamics_node supports "{STEWART}" only, got '
+                               f'"{self.mechanism.name}"')
+        self.geometry = self.mechanism.geometry
+        p = declare_parameters(self, dynamics_params.PARAMETERS)
+        self._model_values = {k: v for k, v in p.items() if k in _MODEL_PARAMETERS}
+        try:
+            self.mass, self.model = self._build(self._model_values)
+        except ValueError as err:
+            raise StartupError(f'invalid parameter {err}') from err
+        self._quaternion_tolerance = p['quaternion_tolerance']
+        self._wrench_timeout_ns = int(p['wrench_timeout'] * 1e9)
+        self._throttle = p['warn_throttle_period']
+        self.add_on_set_parameters_callback(self._on_set_parameters)
+        self._names = list(self.geometry.leg_names)
+        self._base_frame = self.geometry.base_frame
+        self._platform_frame = self.geometry.platform_frame
+        depth = p['qos_depth']
+        qos = command_qos(depth)
+        self._forces_pub = self.create_publisher(JointState, 'leg_forces', qos,
+                                                 qos_overriding_options=overridable())
+        self._commands_pub = self.create_publisher(Float64MultiArray, 'leg_force_commands', qos,
+                                                   qos_overriding_options=overridable())
+        self._trajectory_pub = self.create_publisher(JointTrajectory, 'leg_trajectory', qos,
+                                                     qos_overriding_options=overridable())
+        self.create_subscription(MultiDOFJointTrajectory, 'desired_trajectory',
+                                 self._on_trajectory, qos, qos_overriding_options=overridable())
+        self.create_subscription(WrenchStamped, 'external_wrench', self._on_wrench, qos,
+                                 qos_overriding_options=overridable())
+        self._diagnostics = DiagnosticsReporter(self, f'{self.get_name()}: inverse dynamics',
+                                                self.geometry.platform_frame)
+        self._wrench = None
+        self._received = self._accepted = self._rejected = self._over_limit = 0
+        self._reported = (0, 0)
+        self._last_rejection = None
+        self._last_excess = {}
+        self._peak = None
+        self._last_immediate_ns = None
+        self._diag_timer = self.create_timer(p['diagnostics_period'],
+                                             self._publish_diagnostics)
+
+    def _build(self, values):
+        mass = mass_properties_from_parameters(values, self.geometry)
+        try:
+            model = make_dynamics_model(values['dynamics_model'], self.geometry, mass)
+        except DynamicsError as err:
+            raise ValueError(str(err)) from err
+        return mass, model
+
+    def _on_set_parameters(self, params):
+        values = dict(self._model_values)
+        for param in params:
+            if param.name in _MODEL_PARAMETERS:
+                value = param.value
+                values[param.name] = list(value) if not isinstance(value, str) and hasattr(
+                    value, '__len__') else value
+        if values != self._model_values:
+            try:
+                self.mass, self.model = self._build(values)
+            except ValueError as err:
+                return SetParametersResult(successful=False, reason=str(err))
+            self._model_values = values
+        for param in params:
+            if param.name == 'quaternion_tolerance':
+                self._quaternion_tolerance = param.value
+            elif param.name == 'wrench_timeout':
+                self._wrench_timeout_ns = int(param.value * 1e9)
+            elif param.name == 'warn_throttle_period':
+                self._throttle = param.value
+            elif param.name == 'diagnostics_period':
+                self._diag_timer.timer_period_ns = int(param.value * 1e9)
+        return SetParametersResult(successful=True)
+
+    def _on_wrench(self, msg: WrenchStamped) -> None:
+        frame = msg.header.frame_id
+        if frame and frame not in (self._base_frame, self._platform_frame):
+            self._reject('external_wrench.header.frame_id', f'wrench frame "{frame}" is '
+                         f'neither "{self._base_frame}" nor "{self._platform_frame}"')
+            return
+        f, m = msg.wrench.force, msg.wrench.torque
+        values = (f.x, f.y, f.z, m.x, m.y, m.z)
+        if not all(math.isfinite(v) for v in values):
+            self._reject('external_wrench.wrench', f'non-finite wrench {values}')
+            self._wrench = None
+            return
+        self._wrench = (np.array(values), frame == self._platform_frame,
+                        self.get_clock().now().nanoseconds)
+
+    def _wrenches(self, rotations):
+        if self._wrench is None:
+            return None
+        values, in_platform, stamp = self._wrench
+        age = self.get_clock().now().nanoseconds - stamp
+        if self._wrench_timeout_ns and age > self._wrench_timeout_ns:
+            return None
+        if not in_platform:
+            return np.tile(values, (len(rotations), 1))
+        return np.concatenate((rotations @ values[:3], rotations @ values[3:]), axis=1)
+
+    def _on_trajectory(self, msg: MultiDOFJointTrajectory) -> None:
+        self._received += 1
+        frame = msg.header.frame_id
+        if frame and frame != self._base_frame:
+            self._reject('desired_trajectory.header.frame_id', f'trajectory frame "{frame}" '
+                         f'is not the base frame "{self._base_frame}"')
+            return
+        if not msg.points:
+            self._reject('desired_trajectory.points', 'the trajectory has no points')
+            return
+        try:
+            P, Q, XI, XID, times = _point_arrays(msg.points)
+        except ValueError as err:
+            self._reject(*err.args)
+            return
+        finite = np.all(np.isfinite(np.c_[P, Q, XI, XID]), axis=1)
+        norms = np.linalg.norm(Q, axis=1)
+        bad = np.flatnonzero(~finite | (np.abs(norms - 1.0) > self._quaternion_tolerance))
+        if bad.size:
+            k = int(bad[0])
+            self._reject(f'desired_trajectory.points[{k}]', 'non-finite values or a '
+                         f'quaternion not within {self._quaternion_tolerance:g} of unit norm')
+            return
+        Q /= norms[:, None]
+        _, within = ik.batch_solve(self.geometry, P, Q)
+        if not np.all(within):
+            k = int(np.flatnonzero(~within)[0])
+            traj = make_trajectory(P[k], Q[k])
+            violations = ik.solve(self.geometry, P[k], traj.rotations[0]).violations
+            self._reject('limits', f'point {k} (t = {times[k]:.6g} s) unreachable: '
+                         + '; '.join(map(str, violations)))
+            return
+        traj = make_trajectory(P, Q, XI, XID)
+        wrenches = self._wrenches(traj.rotations)
+        if wrenches is not None:
+            traj = dataclasses.replace(traj, wrenches=wrenches)
+        try:
+            if len(traj) == 1:      # the pure-Python per-sample path
+                one = self.model.forces(P[0], traj.rotations[0], XI[0], XID[0],
+                                        traj.wrenches[0])
+                out = LegForces(*(a[None, :] for a in (one.forces, one.lengths, one.rates,
+                                                       one.accelerations)))
+            else:
+                out = self.model.trajectory_forces(traj)
+        except DynamicsError as err:
+            self._reject('dynamics', str(err))
+            return
+        self._publish(msg, out)
+        self._check_limits(out.forces, times)
+        self._accepted += 1
+
+    def _publish(self, msg, out) -> None:
+        state = JointState()
+        state.header.stamp = msg.header.stamp
+        state.name = self._names
+        state.position = out.lengths[0].tolist()
+        state.velocity = out.rates[0].tolist()
+        state.effort = out.forces[0].tolist()
+        self._forces_pub.publish(state)
+        self._commands_pub.publish(Float64MultiArray(data=out.forces[0].tolist()))
+        if len(msg.points) > 1:
+            traj = JointTrajectory()
+            traj.header.stamp = msg.header.stamp
+            traj.header.frame_id = self._base_frame
+            traj.joint_names = self._names
+            traj.points = [
+                JointTrajectoryPoint(positions=out.lengths[k].tolist(),
+                                     velocities=out.rates[k].tolist(),
+                                     accelerations=out.accelerations[k].tolist(),
+                                     effort=out.forces[k].tolist(),
+                                     time_from_start=pt.time_from_start)
+                for k, pt in enumerate(msg.points)]
+            self._trajectory_pub.publish(traj)
+        peak = np.abs(out.forces).max(axis=0)
+        leg = int(np.argmax(peak))
+        self._peak = (self._names[leg], float(peak[leg]))
+
+    def _check_limits(self, forces, times) -> None:
+        excess = np.abs(forces) > self.mass.leg_force_limit
+        if not excess.any():
+            return
+        self._over_limit += 1
+        self._last_excess = {}
+        for i in np.flatnonzero(excess.any(axis=0)):
+            k = int(np.argmax(np.abs(forces[:, i]) * excess[:, i]))
+            self._last_excess[f'force_limit.{self._names[i]}'] = (
+                f'{forces[k, i]:.6g} N at t = {times[k]:.6g} s (point {k}), limit '
+                f'{self.mass.leg_force_limit[i]:.6g} N')
+        self.get_logger().warning('leg force limit exceeded: ' + '; '.join(
+            f'{k.split(".", 1)[1]}: {v}' for k, v in self._last_excess.items()),
+            throttle_duration_sec=self._throttle)
+        self._immediate_diagnostics()
+
+    def _reject(self, field: str, reason: str) -> None:
+        self._rejected += 1
+        self._last_rejection = (field, reason)
+        self.get_logger().warning(f'{field}: {reason}; nothing published',
+                                  throttle_duration_sec=self._throttle)
+        self._immediate_diagnostics()
+
+    def _immediate_diagnostics(self) -> None:
+        now = self.get_clock().now().nanoseconds
+        if self._last_immediate_ns is None or now - self._last_immediate_ns > 100_000_000:
+            self._last_immediate_ns = now
+            self._publish_diagnostics()
+
+    def _publish_diagnostics(self) -> None:
+        values = {'dynamics_model': self.model.name, 'trajectories_received': self._received,
+                  'trajectories_accepted': self._accepted,
+                  'trajectories_rejected': self._rejected,
+                  'trajectories_over_force_limit': self._over_limit}
+        if self._peak is not None:
+            values.update(last_peak_force_leg=self._peak[0], last_peak_force=self._peak[1])
+        if self._last_rejection is not None:
+            values.update(last_rejection_field=self._last_rejection[0],
+                          last_rejection=self._last_rejection[1])
+        values.update(self._last_excess)
+        rejected = self._rejected - self._reported[0]
+        over = self._over_limit - self._reported[1]
+        self._reported = (self._rejected, self._over_limit)
+        if rejected or over:
+            level = WARN
+            parts = [f'{rejected} trajectory(ies) rejected'] if rejected else []
+            parts += [f'{over} over the leg force limit'] if over else []
+            message = ', '.join(parts) + ' since the last report'
+        else:
+            level = OK
+            message = 'computing leg forces' if self._accepted else \
+                'waiting for desired_trajectory'
+        self._diagnostics.publish(level, message, values)
+
+
+def main(args=None) -> None:
+    """Console entry point ``dynamics_node``."""
+    exit_with(run(DynamicsNode, args))
+
+
+if __name__ == '__main__':
+    main()
