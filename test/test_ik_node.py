@@ -189,3 +189,44 @@ def test_prs3_mechanism_commands_sliders_and_reached_pose():
                         atol=1e-12)
         assert p[2] == pytest.approx(0.47)
         assert abs(p[0]) < 0.01 and abs(p[1]) < 0.01
+
+
+def _reach_values(status):
+    return {kv.key: kv.value for kv in status.values}
+
+
+def test_reachability_queries_name_first_failure(ros):
+    from builtin_interfaces.msg import Duration
+    from geometry_msgs.msg import Transform, Twist
+    from trajectory_msgs.msg import MultiDOFJointTrajectory, MultiDOFJointTrajectoryPoint
+    answers = ros.collect(DiagnosticArray, 'reachability')
+    pose_pub = ros.probe.create_publisher(PoseStamped, 'check_pose', 10)
+    traj_pub = ros.probe.create_publisher(MultiDOFJointTrajectory, 'check_trajectory', 10)
+    assert ros.wait_for_subscribers(pose_pub) and ros.wait_for_subscribers(traj_pub)
+    pose_pub.publish(pose_msg(HEXAPOD.home_position, [0, 0, 0, 1]))
+    assert ros.wait_for(lambda: answers)
+    assert answers[0].status[0].level == DiagnosticStatus.OK
+    traj = MultiDOFJointTrajectory()
+    for k, z in enumerate(np.linspace(0.55, 0.69, 8)):
+        point = MultiDOFJointTrajectoryPoint(time_from_start=Duration(sec=k))
+        tf = Transform()
+        tf.translation.z = float(z)
+        tf.rotation.w = 1.0
+        point.transforms = [tf]
+        point.velocities = [Twist()]
+        traj.points.append(point)
+    traj_pub.publish(traj)
+    assert ros.wait_for(lambda: len(answers) >= 2)
+    status = answers[1].status[0]
+    values = _reach_values(status)
+    assert status.level == DiagnosticStatus.ERROR
+    expected = next(k for k, z in enumerate(np.linspace(0.55, 0.69, 8))
+                    if ik.solve(HEXAPOD, np.array([0, 0, z]), np.eye(3)).violations)
+    assert values['first_failure_index'] == str(expected)
+    assert values['first_failure_time'] == str(float(expected))
+    assert 'violation.leg_1.max_length' in values
+    # A query in another frame is an invalid query, and commands nothing.
+    pose_pub.publish(pose_msg(HEXAPOD.home_position, [0, 0, 0, 1], frame='world'))
+    assert ros.wait_for(lambda: len(answers) >= 3)
+    assert 'invalid query' in answers[2].status[0].message
+    assert not ros.lengths

@@ -16,15 +16,20 @@ An invalid or unreachable target publishes nothing on these topics; the node war
 
 import math
 
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import PoseStamped, TwistStamped
 import numpy as np
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
+from trajectory_msgs.msg import MultiDOFJointTrajectory
 
-from stewart_ros.core.pose import unit_quaternion_or_none
+from stewart_ros.core.pose import PoseError, unit_quaternion_or_none, validate_pose
+from stewart_ros.core.reachability import check_poses
 from stewart_ros.nodes import ik_params
+from stewart_ros.nodes.conversions import (MessageError, pose_arrays, pose_stamped,
+                                           trajectory_arrays)
 from stewart_ros.nodes.common import (command_qos, declare_mechanism, declare_parameters,
                                       DiagnosticsReporter, exit_with, OK, overridable, run,
                                       WARN)
@@ -60,6 +65,12 @@ class IKNode(Node):
                                  command_qos(depth), qos_overriding_options=overridable())
         self.create_subscription(TwistStamped, 'target_twist', self._on_twist,
                                  command_qos(depth), qos_overriding_options=overridable())
+        self._reach_pub = self.create_publisher(DiagnosticArray, 'reachability',
+                                                command_qos(depth))
+        self.create_subscription(PoseStamped, 'check_pose', self._on_check_pose,
+                                 command_qos(depth))
+        self.create_subscription(MultiDOFJointTrajectory, 'check_trajectory',
+                                 self._on_check_trajectory, command_qos(depth))
         self._diagnostics = DiagnosticsReporter(self, f'{self.get_name()}: inverse kinematics',
                                                 self.geometry.platform_frame)
         self._twist = None
@@ -147,13 +158,53 @@ class IKNode(Node):
         self._last_lengths = lengths
 
     def _publish_reached(self, stamp, position, quaternion) -> None:
-        out = PoseStamped()
-        out.header.stamp = stamp
-        out.header.frame_id = self._base_frame
-        out.pose.position.x, out.pose.position.y, out.pose.position.z = position.tolist()
-        o = out.pose.orientation
-        o.x, o.y, o.z, o.w = quaternion.tolist()
-        self._reached_pub.publish(out)
+        self._reached_pub.publish(pose_stamped(position, quaternion, stamp, self._base_frame))
+
+    def _on_check_pose(self, msg: PoseStamped) -> None:
+        self._answer_query(msg.header, 'check_pose', lambda: ([pose_arrays(msg.pose)], None))
+
+    def _on_check_trajectory(self, msg: MultiDOFJointTrajectory) -> None:
+        def poses():
+            arrays = trajectory_arrays(msg.points, 'check_trajectory.points')
+            return list(zip(arrays.positions, arrays.quaternions)), arrays.times
+        self._answer_query(msg.header, 'check_trajectory', poses)
+
+    def _answer_query(self, header, topic: str, extract) -> None:
+        # extract() -> ([(position, quaternion), ...], times or None)
+        status = DiagnosticStatus(name=f'{self.get_name()}: {topic}',
+                                  hardware_id=self.geometry.platform_frame)
+        try:
+            if header.frame_id and header.frame_id != self._base_frame:
+                raise MessageError(f'{topic}.header.frame_id', f'"{header.frame_id}" is not '
+                                   f'the base frame "{self._base_frame}"')
+            poses, times = extract()
+            if not poses:
+                raise MessageError(f'{topic}.points', 'no points to check')
+            checked = []
+            for k, (p, q) in enumerate(poses):
+                try:
+                    checked.append(validate_pose(p, q, norm_tolerance=self._quaternion_tolerance))
+                except PoseError as err:
+                    raise MessageError(f'{topic}[{k}].{err.field}', str(err)) from err
+            answer = check_poses(self.mechanism, [p for p, _ in checked],
+                                 [q for _, q in checked], times)
+        except MessageError as err:
+            status.level, status.message = DiagnosticStatus.ERROR, f'invalid query: {err}'
+            status.values = [KeyValue(key='invalid_field', value=err.field)]
+        else:
+            data = answer.as_dict()
+            status.level = DiagnosticStatus.OK if answer.reachable else DiagnosticStatus.ERROR
+            status.message = 'reachable' if answer.reachable else (
+                f'unreachable from point {answer.first_failure}: '
+                + '; '.join(str(v) for v in answer.violations))
+            status.values = [KeyValue(key=k, value=str(data[k])) for k in (
+                'reachable', 'poses', 'unreachable_poses', 'first_failure_index',
+                'first_failure_time')] + [
+                KeyValue(key=f'violation.{v.leg_name}.{v.limit}', value=f'{v.value:.6g}')
+                for v in answer.violations]
+        out = DiagnosticArray(status=[status])
+        out.header.stamp = header.stamp
+        self._reach_pub.publish(out)
 
     def _reject(self, field: str, reason: str) -> None:
         self._rejected += 1
