@@ -23,16 +23,16 @@ from rcl_interfaces.msg import SetParametersResult
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
-from trajectory_msgs.msg import MultiDOFJointTrajectory
 
 from stewart_ros.core.pose import PoseError, unit_quaternion_or_none, validate_pose
 from stewart_ros.core.reachability import check_poses
 from stewart_ros.nodes import ik_params
-from stewart_ros.nodes.conversions import (MessageError, pose_arrays, pose_stamped,
-                                           trajectory_arrays)
 from stewart_ros.nodes.common import (command_qos, declare_mechanism, declare_parameters,
                                       DiagnosticsReporter, exit_with, OK, overridable, run,
                                       WARN)
+from stewart_ros.nodes.conversions import (MessageError, pose_arrays, pose_stamped,
+                                           trajectory_arrays)
+from trajectory_msgs.msg import MultiDOFJointTrajectory
 
 
 class IKNode(Node):
