@@ -36,6 +36,7 @@ setup(
             'dynamics_node = stewart_ros.nodes.dynamics_node:main',
             'ik_node = stewart_ros.nodes.ik_node:main',
             'sim_node = stewart_ros.nodes.sim_node:main',
+            'marker_node = stewart_ros.nodes.marker_node:main',
             'stewart = stewart_ros.cli:main',
             'stewart_demo = stewart_ros.demo:main',
             'stewart_bench = stewart_ros.bench:main',

@@ -1,0 +1,93 @@
+# Copyright 2026 stewart_ros contributors
+# SPDX-License-Identifier: Apache-2.0
+"""
+``marker_node``: RViz markers of the mechanism at the estimated pose.
+
+Subscribes ``estimated_pose`` (geometry_msgs/PoseStamped, from ``fk_node``) and publishes
+``markers`` (visualization_msgs/MarkerArray, frame = base frame, stamp of the pose): the
+base outline (grey), the platform outline (blue), the rails of a 3-PRS (grey), and each leg
+coloured by its stroke usage (:func:`stewart_ros.core.visual.usage_colour`: green at
+mid-stroke, red at a limit), at most ``marker_rate`` times a second.
+"""
+
+import math
+
+from geometry_msgs.msg import Point, PoseStamped
+from rclpy.node import Node
+from std_msgs.msg import ColorRGBA
+from visualization_msgs.msg import Marker, MarkerArray
+
+from stewart_ros.core.visual import scene, usage_colour
+from stewart_ros.nodes import marker_params
+from stewart_ros.nodes.common import declare_mechanism, declare_parameters, exit_with, run
+
+
+def _points(array):
+    return [Point(x=float(p[0]), y=float(p[1]), z=float(p[2])) for p in array]
+
+
+class MarkerNode(Node):
+    """Publishes MarkerArray views of the mechanism for RViz."""
+
+    def __init__(self, **kwargs):
+        super().__init__('marker_node', **kwargs)
+        self.mechanism = declare_mechanism(self)
+        p = declare_parameters(self, marker_params.PARAMETERS)
+        self._period_ns = int(1e9 / p['marker_rate'])
+        self._width = p['leg_width']
+        self._frame = self.mechanism.geometry.base_frame
+        self._last_ns = None
+        self._pub = self.create_publisher(MarkerArray, 'markers', 10)
+        self.create_subscription(PoseStamped, 'estimated_pose', self._on_pose, 10)
+
+    def _marker(self, stamp, ns, kind, points, rgb, width, colours=None) -> Marker:
+        m = Marker(ns=ns, id=0, type=kind, action=Marker.ADD, points=_points(points))
+        m.header.stamp = stamp
+        m.header.frame_id = self._frame
+        m.pose.orientation.w = 1.0
+        m.scale.x = width
+        m.color = ColorRGBA(r=rgb[0], g=rgb[1], b=rgb[2], a=1.0)
+        if colours is not None:
+            m.colors = colours
+        return m
+
+    def _on_pose(self, msg: PoseStamped) -> None:
+        now = self.get_clock().now().nanoseconds
+        if self._last_ns is not None and now - self._last_ns < self._period_ns:
+            return
+        p, o = msg.pose.position, msg.pose.orientation
+        values = (p.x, p.y, p.z, o.x, o.y, o.z, o.w)
+        norm = math.sqrt(o.x ** 2 + o.y ** 2 + o.z ** 2 + o.w ** 2)
+        if not all(math.isfinite(v) for v in values) or abs(norm - 1.0) > 1e-3:
+            self.get_logger().warning('estimated_pose: not a finite pose with a unit '
+                                      'quaternion; not drawn', throttle_duration_sec=1.0)
+            return
+        self._last_ns = now
+        s = scene(self.mechanism, values[:3], [v / norm for v in values[3:]])
+        stamp = msg.header.stamp
+        colours = []
+        for u in s.usage:
+            r, g, b = usage_colour(float(u))
+            colours += [ColorRGBA(r=r, g=g, b=b, a=1.0)] * 2
+        markers = [
+            self._marker(stamp, 'base', Marker.LINE_STRIP, s.base_outline, (0.6, 0.6, 0.6),
+                         self._width),
+            self._marker(stamp, 'platform', Marker.LINE_STRIP, s.platform_outline,
+                         (0.2, 0.4, 1.0), self._width),
+            self._marker(stamp, 'legs', Marker.LINE_LIST, s.legs.reshape(-1, 3), (0, 1, 0),
+                         self._width, colours),
+        ]
+        if len(s.rails):
+            markers.append(self._marker(stamp, 'rails', Marker.LINE_LIST,
+                                        s.rails.reshape(-1, 3), (0.6, 0.6, 0.6),
+                                        self._width / 2))
+        self._pub.publish(MarkerArray(markers=markers))
+
+
+def main(args=None) -> None:
+    """Console entry point ``marker_node``."""
+    exit_with(run(MarkerNode, args))
+
+
+if __name__ == '__main__':
+    main()
