@@ -22,6 +22,7 @@ from stewart_ros.core.prs3 import (constraint_residuals, coordinates_from_motion
                                    solve_ik)
 from stewart_ros.core.prs3.fk_result import AMBIGUOUS, CONVERGED, OUT_OF_NEIGHBOURHOOD
 from stewart_ros.core.prs3.kinematics import LIMIT, OK, SLIDER_MAX, UNREACHABLE
+from stewart_ros.core.prs3.motion import slider_jacobian
 from stewart_ros.core.prs3.orientation import euler_to_matrix, matrix_to_euler, parasitic_yaw
 
 CONFIG = Path(__file__).resolve().parents[1] / 'config' / 'prs3_li_xu2005.yaml'
@@ -319,3 +320,35 @@ def test_geometry_is_frozen():
     with pytest.raises(ValueError):
         g.slider_min[0] = 0.0
     assert replace(g, leg_mass=0.0).leg_mass == 0.0
+
+
+@pytest.mark.parametrize('roots', [(ROOT_LOWER,) * 3, (ROOT_UPPER, ROOT_LOWER, ROOT_UPPER)])
+def test_pure_python_path_matches_the_vectorised_motion(roots):
+    g = GEOMETRIES['wide_alpha45']
+    rng = np.random.default_rng(7)
+    x = rng.uniform([0.45, -0.4, -0.4], [0.55, 0.4, 0.4], size=(30, 3))
+    m = platform_motion(g, x, roots=roots)
+    jacobian_batch = slider_jacobian(m, g)
+    for k in range(len(x)):
+        s = solve_ik(g, *x[k], roots=roots)
+        assert_allclose(s.sliders, m.sliders[k], atol=1e-14)
+        assert_allclose(s.leg_angles, m.leg_angles[k], atol=1e-13)
+        assert_allclose(s.position, m.position[k], atol=1e-15)
+        assert_allclose(s.R, m.R[k], atol=1e-15)
+        assert_allclose(s.quaternion, Rotation.from_matrix(m.R[k]).as_quat()
+                        * np.sign(Rotation.from_matrix(m.R[k]).as_quat()[3]), atol=1e-14)
+        J = jacobian(g, *x[k], roots=roots)
+        assert_allclose(J, jacobian_batch[k], atol=1e-13)
+        rates = solve_ik(g, *x[k], roots=roots, x_dot=(0.1, -0.2, 0.3)).rates
+        assert_allclose(rates, J @ [0.1, -0.2, 0.3], atol=1e-14)
+
+
+def test_newton_reports_failures_with_a_status():
+    g = GEOMETRIES['table1_alpha30']
+    d = solve_ik(g, *g.home).sliders
+    r = forward_kinematics_newton(g, d, g.home, max_iterations=0)
+    assert r.status == CONVERGED and r.iterations == 0
+    r = forward_kinematics_newton(g, d + 0.05, (0.40, 0.3, 0.3), max_iterations=1)
+    assert not r.ok and r.status == 'max_iterations' and 'no convergence' in r.reason
+    r = forward_kinematics_newton(g, d, (1.5, 0.0, 0.0))
+    assert r.status == 'unreachable'

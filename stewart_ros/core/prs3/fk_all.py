@@ -25,6 +25,7 @@ import math
 
 import numpy as np
 
+from stewart_ros.core.prs3.fast import solve3
 from stewart_ros.core.prs3.fk_result import (CONVERGED, mode_from_leg_angles, NO_SOLUTION,
                                              Prs3FKResult)
 
@@ -58,63 +59,66 @@ def _biquadratic(e) -> np.ndarray:
             + e7 * np.outer(_W, _W))
 
 
-def _sylvester(p, q) -> complex:
-    """Resultant of two polynomials given by coefficients in increasing powers."""
-    m, n = len(p) - 1, len(q) - 1
-    S = np.zeros((m + n, m + n), dtype=complex)
-    for r in range(n):
-        S[r, r:r + m + 1] = p[::-1]
-    for r in range(m):
-        S[n + r, r:r + n + 1] = q[::-1]
-    return np.linalg.det(S)
+def _convolve(p, q) -> np.ndarray:
+    """Products of polynomials row by row: ``(n, a)`` and ``(n, b)`` to ``(n, a + b - 1)``."""
+    n, a = p.shape
+    out = np.zeros((n, a + q.shape[1] - 1), dtype=np.result_type(p, q))
+    for i in range(a):
+        out[:, i:i + q.shape[1]] += p[:, i:i + 1] * q
+    return out
 
 
 def univariate_polynomial(C12, C23, C31) -> np.ndarray:
     """Coefficients (increasing powers of ``t_2``, 17 of them) of the eliminant."""
     count = 17
-    samples = np.exp(2j * np.pi * np.arange(count) / count)
-    values = np.empty(count, dtype=complex)
-    # (3, 1) equation as a quadratic in t1 with coefficients polynomial in t3: B[q](t3).
-    B = [C31[:, q] for q in range(3)]
-    mul = np.polynomial.polynomial.polymul
-    sub = np.polynomial.polynomial.polysub
-    for k, t2 in enumerate(samples):
-        powers = np.array([1.0, t2, t2 * t2])
-        A = C12 @ powers                       # (1, 2) equation: sum A[p] t1^p
-        D = powers @ C23                       # (2, 3) equation: sum D[q] t3^q
-        r1 = sub(A[2] * B[0], A[0] * B[2])
-        r2 = sub(A[2] * B[1], A[1] * B[2])
-        r3 = sub(A[1] * B[0], A[0] * B[1])
-        res = sub(mul(r1, r1), mul(r2, r3))    # resultant in t1, a quartic in t3
-        res = np.concatenate((res, np.zeros(5 - len(res))))
-        values[k] = _sylvester(res, D)
-    return (np.fft.fft(values) / count).real
+    t2 = np.exp(2j * np.pi * np.arange(count) / count)
+    powers = np.stack((np.ones(count), t2, t2 * t2), axis=1)          # (17, 3)
+    A = powers @ C12.T                     # (1, 2) equation: sum A[p] t1^p
+    D = powers @ C23                       # (2, 3) equation: sum D[q] t3^q
+    # (3, 1) equation as a quadratic in t1 whose coefficients B[q] are polynomials in t3.
+    B = [np.broadcast_to(C31[:, q], (count, 3)) for q in range(3)]
+
+    def lin(x, y):
+        return x[:, None] * y
+    r1 = lin(A[:, 2], B[0]) - lin(A[:, 0], B[2])
+    r2 = lin(A[:, 2], B[1]) - lin(A[:, 1], B[2])
+    r3 = lin(A[:, 1], B[0]) - lin(A[:, 0], B[1])
+    res = _convolve(r1, r1) - _convolve(r2, r3)      # resultant in t1: quartic in t3
+    # Sylvester matrix of the quartic res(t3) and the quadratic D(t3), highest power first.
+    S = np.zeros((count, 6, 6), dtype=complex)
+    for r in range(2):
+        S[:, r, r:r + 5] = res[:, ::-1]
+    for r in range(4):
+        S[:, 2 + r, r:r + 3] = D[:, ::-1]
+    return (np.fft.fft(np.linalg.det(S)) / count).real
 
 
 def _residuals(E, phi):
-    c, s = np.cos(phi), np.sin(phi)
-    f = np.empty(3)
-    J = np.zeros((3, 3))
-    for r, ((i, j), e) in enumerate(zip(_PAIRS, E)):
-        e1, e2, e3, e4, e5, e6, e7 = e
+    """Residuals of the three pair equations and their Jacobian in ``phi`` (pure Python)."""
+    c = [math.cos(p) for p in phi]
+    s = [math.sin(p) for p in phi]
+    f = [0.0, 0.0, 0.0]
+    J = [[0.0, 0.0, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]]
+    for r, ((i, j), (e1, e2, e3, e4, e5, e6, e7)) in enumerate(zip(_PAIRS, E)):
         f[r] = (e1 * c[i] * c[j] + e2 * s[i] * s[j] + e3 * c[i] + e4 * s[i] + e5 * c[j]
                 + e6 * s[j] + e7)
-        J[r, i] += -e1 * s[i] * c[j] + e2 * c[i] * s[j] - e3 * s[i] + e4 * c[i]
-        J[r, j] += -e1 * c[i] * s[j] + e2 * s[i] * c[j] - e5 * s[j] + e6 * c[j]
+        J[r][i] += -e1 * s[i] * c[j] + e2 * c[i] * s[j] - e3 * s[i] + e4 * c[i]
+        J[r][j] += -e1 * c[i] * s[j] + e2 * s[i] * c[j] - e5 * s[j] + e6 * c[j]
     return f, J
 
 
 def _polish(E, phi, iterations: int):
+    """Newton steps on the pair equations; returns ``(phi, largest residual)``."""
+    phi = [float(p) for p in phi]
     for _ in range(iterations):
         f, J = _residuals(E, phi)
-        try:
-            step = np.linalg.solve(J, f)
-        except np.linalg.LinAlgError:
+        step = solve3(J, f)
+        if step is None:
             break
-        phi = phi - step
-        if np.max(np.abs(step)) < 1e-15:
+        phi = [p - d for p, d in zip(phi, step)]
+        if max(abs(d) for d in step) < 1e-15:
             break
-    return phi, float(np.max(np.abs(_residuals(E, phi)[0])))
+    return phi, max(abs(v) for v in _residuals(E, phi)[0])
 
 
 def _real_roots(coefficients, imag_tolerance: float) -> list:
@@ -127,16 +131,26 @@ def _real_roots(coefficients, imag_tolerance: float) -> list:
 
 
 def _quadratic_roots(coefficients) -> list:
-    c = np.trim_zeros(np.asarray(coefficients, dtype=float), 'b')
-    if c.size < 2:
-        return []
-    roots = np.roots(c[::-1])
-    return [float(r.real) for r in roots if abs(r.imag) <= 1e-6 * (1.0 + abs(r))]
+    """Real roots of ``c0 + c1 t + c2 t^2`` (pure Python; a tiny ``c2`` leaves the linear)."""
+    c0, c1, c2 = (float(c) for c in coefficients)
+    if abs(c2) <= 1e-14 * max(abs(c0), abs(c1), 1e-300):
+        return [] if c1 == 0.0 else [-c0 / c1]
+    disc = c1 * c1 - 4.0 * c2 * c0
+    if disc < 0.0:
+        # Keep a nearly double root, which rounding can push to a negative discriminant.
+        if disc < -1e-10 * c1 * c1:
+            return []
+        disc = 0.0
+    q = -0.5 * (c1 + math.copysign(math.sqrt(disc), c1))
+    if q == 0.0:
+        return [0.0]
+    return [q / c2, c0 / q]
 
 
 def forward_kinematics_all(geometry, sliders, *, imag_tolerance: float = 1e-5,
                            residual_tolerance: float = 1e-9, polish_iterations: int = 8,
-                           merge_tolerance: float = 1e-7) -> Prs3FKResult:
+                           merge_tolerance: float = 1e-7,
+                           screen_tolerance: float = 1e-4) -> Prs3FKResult:
     """
     Every real assembly mode for slider positions ``d`` (shape (3,), m).
 
@@ -146,6 +160,8 @@ def forward_kinematics_all(geometry, sliders, *, imag_tolerance: float = 1e-5,
         relative to ``l^2`` (they are squared distances).
     :param polish_iterations: Newton steps on the trigonometric equations per candidate.
     :param merge_tolerance: leg angle difference (rad) under which two candidates are one.
+    :param screen_tolerance: back-substituted candidates whose (3, 1) residual exceeds this
+        (relative to ``l^2``) are dropped before polishing.
     :returns: status :data:`CONVERGED` with all modes (``index`` None: choose one with
         :func:`~stewart_ros.core.prs3.fk_result.select_mode`), or :data:`NO_SOLUTION`.
     """
@@ -159,15 +175,19 @@ def forward_kinematics_all(geometry, sliders, *, imag_tolerance: float = 1e-5,
         powers = np.array([1.0, t2, t2 * t2])
         for t3 in _quadratic_roots(powers @ C23):
             for t1 in _quadratic_roots(C12 @ powers):
-                phi = 2.0 * np.arctan(np.array([t1, t2, t3]))
+                phi = [2.0 * math.atan(t1), 2.0 * math.atan(t2), 2.0 * math.atan(t3)]
+                # The (1, 2) and (2, 3) equations hold by construction; a combination that
+                # misses the (3, 1) one by far is not a solution and is not polished.
+                if abs(_residuals(E, phi)[0][2]) > screen_tolerance * scale:
+                    continue
                 phi, res = _polish(E, phi, polish_iterations)
                 if not res <= residual_tolerance * scale:
                     continue
-                phi = np.angle(np.exp(1j * phi))
-                if all(np.max(np.abs(np.angle(np.exp(1j * (phi - f))))) > merge_tolerance
-                       for f in found):
+                phi = [math.remainder(p, 2.0 * math.pi) for p in phi]
+                if all(max(abs(math.remainder(p - q, 2.0 * math.pi)) for p, q in zip(phi, f))
+                       > merge_tolerance for f in found):
                     found.append(phi)
-    modes = tuple(sorted((mode_from_leg_angles(geometry, d, phi) for phi in found),
+    modes = tuple(sorted((mode_from_leg_angles(geometry, d, np.array(phi)) for phi in found),
                          key=lambda m: (not m.physical_branch, -m.position[2])))
     if not modes:
         return Prs3FKResult(NO_SOLUTION, (), None, 0, math.nan,

@@ -11,17 +11,17 @@ previous one, and falls back to :func:`~stewart_ros.core.prs3.fk_all.forward_kin
 with unique-mode selection at start-up or when Newton fails or jumps.
 """
 
-from dataclasses import replace
 import math
 
 import numpy as np
 
 from stewart_ros.core.pose import matrix_to_quaternion
 
+from stewart_ros.core.prs3.fast import fast_kinematics, solve3
 from stewart_ros.core.prs3.fk_all import forward_kinematics_all
-from stewart_ros.core.prs3.fk_result import (CONVERGED, MAX_ITERATIONS, mode_from_leg_angles,
+from stewart_ros.core.prs3.fk_result import (CONVERGED, MAX_ITERATIONS, Prs3FKMode,
                                              Prs3FKResult, select_mode, SINGULAR, UNREACHABLE)
-from stewart_ros.core.prs3.motion import DEFAULT_ROOTS, platform_motion, slider_jacobian
+from stewart_ros.core.prs3.motion import DEFAULT_ROOTS, platform_motion
 from stewart_ros.core.prs3.poses import pose_distance
 
 
@@ -39,41 +39,48 @@ def forward_kinematics_newton(geometry, sliders, seed, *, roots=DEFAULT_ROOTS,
     :param max_step: largest step per iteration (m, with angles scaled by the platform
         radius); longer steps are shortened, which keeps the iteration inside one mode.
     :returns: a result with one mode (or none) and the status :data:`CONVERGED`,
-        :data:`MAX_ITERATIONS`, :data:`SINGULAR` or :data:`UNREACHABLE`.
+        :data:`MAX_ITERATIONS`, :data:`SINGULAR` or :data:`UNREACHABLE`; its ``residual``
+        is the final largest slider error, m.
     """
-    target = np.asarray(sliders, dtype=float).reshape(3)
-    x = np.asarray(seed, dtype=float).reshape(3).copy()
-    scale = np.array([1.0, geometry.platform_radius, geometry.platform_radius])
+    fast = fast_kinematics(geometry)
+    t0, t1, t2 = (float(v) for v in np.asarray(sliders, dtype=float).reshape(3))
+    z, psi, theta = (float(v) for v in np.asarray(seed, dtype=float).reshape(3))
+    roots = tuple(roots)
+    b = geometry.platform_radius
     error = math.inf
     for iteration in range(max_iterations + 1):
-        m = platform_motion(geometry, x, roots=roots)
-        f = m.sliders[0] - target
-        if not np.all(np.isfinite(f)):
+        out = fast.evaluate(z, psi, theta, roots, jacobian=iteration < max_iterations)
+        if out is None:
             return Prs3FKResult(UNREACHABLE, (), None, iteration, math.nan,
-                                f'a leg cannot reach at x = {np.round(x, 6).tolist()}')
-        error = float(np.max(np.abs(f)))
+                                f'a leg cannot reach at x = {[z, psi, theta]}')
+        (d0, d1, d2), J = out
+        f = (d0 - t0, d1 - t1, d2 - t2)
+        error = max(abs(f[0]), abs(f[1]), abs(f[2]))
         if error <= tolerance:
-            mode = mode_from_leg_angles(geometry, target, m.leg_angles[0])
-            mode = replace(mode, x=x.copy())
-            return Prs3FKResult(CONVERGED, (mode,), 0, iteration, error,
-                                f'converged in {iteration} iterations')
+            return Prs3FKResult(CONVERGED, (_mode(geometry, fast, z, psi, theta, roots),), 0,
+                                iteration, error, f'converged in {iteration} iterations')
         if iteration == max_iterations:
             break
-        J = slider_jacobian(m, geometry)[0]
-        try:
-            step = np.linalg.solve(J, f)
-        except np.linalg.LinAlgError:
-            return Prs3FKResult(SINGULAR, (), None, iteration, error,
-                                'singular Jacobian')
-        length = float(np.linalg.norm(step * scale))
+        step = solve3(J, f)
+        if step is None:
+            return Prs3FKResult(SINGULAR, (), None, iteration, error, 'singular Jacobian')
+        length = math.sqrt(step[0] ** 2 + (b * step[1]) ** 2 + (b * step[2]) ** 2)
         if not math.isfinite(length):
             return Prs3FKResult(SINGULAR, (), None, iteration, error, 'singular Jacobian')
-        if length > max_step:
-            step *= max_step / length
-        x -= step
+        k = max_step / length if length > max_step else 1.0
+        z, psi, theta = z - k * step[0], psi - k * step[1], theta - k * step[2]
     return Prs3FKResult(MAX_ITERATIONS, (), None, max_iterations, error,
                         f'no convergence in {max_iterations} iterations '
                         f'(slider error {error:.3g} m)')
+
+
+def _mode(geometry, fast, z, psi, theta, roots) -> Prs3FKMode:
+    position, quaternion, _, _, _, angles, joints = fast.pose(z, psi, theta, roots)
+    side = math.sqrt(3.0) * geometry.platform_radius
+    residual = max(abs(math.dist(joints[i], joints[(i + 1) % 3]) - side) for i in range(3))
+    return Prs3FKMode(position=np.array(position), quaternion=np.array(quaternion),
+                      leg_angles=np.array(angles), roots=roots, residual=residual,
+                      physical_branch=True, x=np.array([z, psi, theta]))
 
 
 class Prs3FKTracker:

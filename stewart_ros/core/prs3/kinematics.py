@@ -15,7 +15,7 @@ import math
 
 import numpy as np
 
-from stewart_ros.core.pose import matrix_to_quaternion
+from stewart_ros.core.prs3.fast import fast_kinematics
 from stewart_ros.core.prs3.motion import DEFAULT_ROOTS, platform_motion, slider_jacobian
 from stewart_ros.core.shapes import FloatArray, Quaternion, Rotation3, Vector3
 
@@ -121,17 +121,23 @@ def solve_ik(geometry, z: float, psi: float, theta: float, *, roots=DEFAULT_ROOT
     :param roots: root of eq. 30 per leg (default: the paper's, legs inclined inward).
     :param x_dot: optional ``(z_dot, psi_dot, theta_dot)`` for slider rates.
     """
-    m = platform_motion(geometry, (z, psi, theta), x_dot, roots=roots)
-    d = m.sliders[0]
-    unreachable = tuple(int(i) for i in np.flatnonzero(~np.isfinite(d)))
+    fast = fast_kinematics(geometry)
+    roots = tuple(int(r) for r in roots)
+    position, quaternion, R, yaw, sliders, angles, _ = fast.pose(z, psi, theta, roots)
+    d = np.array(sliders)
+    unreachable = tuple(i for i in range(3) if not math.isfinite(sliders[i]))
     violations = check_limits(geometry, d) if not unreachable else ()
     status = UNREACHABLE if unreachable else (LIMIT if violations else OK)
-    rates = None if m.slider_rates is None else m.slider_rates[0]
+    rates = None
+    if x_dot is not None and not unreachable:
+        zd, pd, td = (float(v) for v in x_dot)
+        rows = fast.evaluate(z, psi, theta, roots)[1]
+        rates = np.array([r[0] * zd + r[1] * pd + r[2] * td for r in rows])
     return Prs3IKSolution(
-        status=status, x=m.x[0], sliders=d, leg_angles=m.leg_angles[0],
-        position=m.position[0], quaternion=matrix_to_quaternion(m.R[0]), R=m.R[0],
-        yaw=float(m.yaw[0]), roots=tuple(int(r) for r in roots), violations=violations,
-        unreachable=unreachable, rates=rates)
+        status=status, x=np.array([z, psi, theta], dtype=float), sliders=d,
+        leg_angles=np.array(angles), position=np.array(position),
+        quaternion=np.array(quaternion), R=np.array(R), yaw=yaw, roots=roots,
+        violations=violations, unreachable=unreachable, rates=rates)
 
 
 def slider_positions(geometry, x, *, roots=DEFAULT_ROOTS) -> FloatArray:
