@@ -199,3 +199,16 @@ def test_bad_start_up_parameters_stop_the_node():
             harness.add(DynamicsNode, HEXAPOD_FILE, dynamics_model='newton')
         with pytest.raises(StartupError, match='platform_inertia'):
             harness.add(DynamicsNode, HEXAPOD_FILE, platform_inertia=[1.0] * 9)
+
+
+def test_point_without_pose_or_in_wrong_frame_is_rejected(ros):
+    P, Q, XI, XID = samples(2)
+    msg = trajectory_msg(P, Q, XI, XID)
+    msg.points[1].transforms = []
+    ros.trajectory.publish(msg)
+    assert ros.wait_for(lambda: _warnings(ros, 'last_rejection_field'))
+    values = {kv.key: kv.value for kv in _warnings(ros, 'last_rejection_field')[0].values}
+    assert values['last_rejection_field'] == 'desired_trajectory.points[1].transforms'
+    ros.trajectory.publish(trajectory_msg(P, Q, XI, XID, frame='world'))
+    ros.spin_for(0.2)
+    assert not ros.forces and not ros.legs

@@ -39,30 +39,10 @@ from stewart_ros.nodes import dynamics_params
 from stewart_ros.nodes.common import (command_qos, declare_mechanism, declare_parameters,
                                       DiagnosticsReporter, exit_with, OK, overridable, run,
                                       StartupError, WARN)
+from stewart_ros.nodes.conversions import MessageError, trajectory_arrays
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint, MultiDOFJointTrajectory
 
 _MODEL_PARAMETERS = {'dynamics_model'} | {s.name for s in MASS_PARAMETERS}
-
-
-def _point_arrays(points):
-    """Poses, twists and accelerations of trajectory points as (N, .) arrays and times."""
-    n = len(points)
-    P, Q = np.empty((n, 3)), np.empty((n, 4))
-    XI, XID = np.zeros((n, 6)), np.zeros((n, 6))
-    times = np.empty(n)
-    for k, pt in enumerate(points):
-        if not pt.transforms:
-            raise ValueError(f'desired_trajectory.points[{k}].transforms',
-                             'missing transforms[0] (the platform pose)')
-        tr, rot = pt.transforms[0].translation, pt.transforms[0].rotation
-        P[k] = tr.x, tr.y, tr.z
-        Q[k] = rot.x, rot.y, rot.z, rot.w
-        for target, values in ((XI, pt.velocities), (XID, pt.accelerations)):
-            if values:
-                lin, ang = values[0].linear, values[0].angular
-                target[k] = lin.x, lin.y, lin.z, ang.x, ang.y, ang.z
-        times[k] = pt.time_from_start.sec + 1e-9 * pt.time_from_start.nanosec
-    return P, Q, XI, XID, times
 
 
 class DynamicsNode(Node):
@@ -181,10 +161,13 @@ class DynamicsNode(Node):
             self._reject('desired_trajectory.points', 'the trajectory has no points')
             return
         try:
-            P, Q, XI, XID, times = _point_arrays(msg.points)
-        except ValueError as err:
-            self._reject(*err.args)
+            arrays = trajectory_arrays(msg.points, 'desired_trajectory.points')
+        except MessageError as err:
+            self._reject(err.field, str(err).split(': ', 1)[1])
             return
+        P, Q, XI, XID = (arrays.positions, arrays.quaternions, arrays.twists,
+                         arrays.accelerations)
+        times = arrays.times
         finite = np.all(np.isfinite(np.c_[P, Q, XI, XID]), axis=1)
         norms = np.linalg.norm(Q, axis=1)
         bad = np.flatnonzero(~finite | (np.abs(norms - 1.0) > self._quaternion_tolerance))
