@@ -18,7 +18,7 @@ setup(
         ('share/' + PACKAGE + '/config', sorted(glob('config/*.yaml'))),
     ],
     python_requires='>=3.11',
-    install_requires=['setuptools', 'numpy', 'scipy', 'PyYAML'],
+    install_requires=['setuptools', 'numpy', 'scipy', 'PyYAML', 'matplotlib', 'tqdm'],
     extras_require={
         'ros': ['ros-jazzy-rclpy[fastrtps]', 'ros-jazzy-common-interfaces'],
         'test': ['pytest', 'hypothesis', 'flake8', 'flake8-builtins', 'flake8-comprehensions',

@@ -1,0 +1,154 @@
+# Copyright 2026 stewart_ros contributors
+# SPDX-License-Identifier: Apache-2.0
+"""
+``stewart workspace``: reachable workspace slices, orientation range, plots, all cores.
+
+Hexapod: constant-orientation slices of reachable positions at several heights, with the
+Jacobian condition number, and the tilt/yaw range at the home position. 3-PRS: maps of the
+reachable tilts at several heights. Slices run in parallel processes (``--jobs``) with a
+progress bar; a JSON summary goes to stdout and PNG plots to ``--out``.
+"""
+
+from concurrent.futures import ProcessPoolExecutor
+import os
+from pathlib import Path
+
+import numpy as np
+
+from stewart_ros.cli.common import fail, load_mechanism, print_json
+from stewart_ros.core.mechanism import mechanism_from_file
+
+
+def register(subparsers) -> None:
+    """Add the ``workspace`` subcommand."""
+    p = subparsers.add_parser('workspace', help='reachable workspace slices and plots')
+    p.add_argument('--config', required=True, help='params file (YAML)')
+    p.add_argument('--z', nargs='+', type=float,
+                   help='slice heights, m (default: five within half a stroke of the home '
+                        'height)')
+    p.add_argument('--extent', type=float,
+                   help='half-width of the grid: m for positions (hexapod), rad for tilts '
+                        '(3-PRS); default from the mechanism size')
+    p.add_argument('--points', type=int, default=81, help='grid points per axis (default 81)')
+    p.add_argument('--orientation', nargs=4, type=float, metavar=('QX', 'QY', 'QZ', 'QW'),
+                   help='orientation of the position slices (default: home)')
+    p.add_argument('--out', type=Path, default=Path('workspace'),
+                   help='folder for the plots (default ./workspace)')
+    p.add_argument('--jobs', type=int, default=os.cpu_count() or 1,
+                   help='parallel processes (default: all cores)')
+    p.add_argument('--no-plots', action='store_true', help='skip the PNG plots')
+    p.set_defaults(func=run)
+
+
+def compute_slice(task):
+    """Compute one slice in a worker process: ``task = (config, z, quaternion, grid)``."""
+    from stewart_ros.core.workspace import position_slice, tilt_slice
+    config, z, quaternion, grid = task
+    mechanism = mechanism_from_file(config)
+    if mechanism.has_parasitic_motion:
+        return tilt_slice(mechanism.geometry, z, grid, grid)
+    return position_slice(mechanism.geometry, z, quaternion, grid, grid)
+
+
+def _progress(iterable, total):
+    try:
+        from tqdm import tqdm
+    except ImportError:
+        return iterable
+    return tqdm(iterable, total=total, desc='slices', unit='slice')
+
+
+def _summary(s) -> dict:
+    cond = s.condition[s.reachable]
+    return {'z': s.level, 'axes': list(s.axes), 'reachable_fraction': float(s.reachable.mean()),
+            'area': s.area,
+            'condition_min': float(cond.min()) if cond.size else None,
+            'condition_median': float(np.median(cond)) if cond.size else None,
+            'condition_max': float(cond.max()) if cond.size else None}
+
+
+def _plot_slice(s, path) -> None:
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(5.5, 4.5))
+    image = ax.pcolormesh(s.u, s.v, np.where(s.reachable, s.condition, np.nan),
+                          shading='nearest', cmap='viridis')
+    fig.colorbar(image, ax=ax, label='Jacobian condition number')
+    unit = 'm' if s.axes[0] == 'x' else 'rad'
+    ax.set_xlabel(f'{s.axes[0]} [{unit}]')
+    ax.set_ylabel(f'{s.axes[1]} [{unit}]')
+    ax.set_title(f'reachable {s.axes[0]}-{s.axes[1]} at z = {s.level:.3f} m')
+    ax.set_aspect('equal')
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def _plot_orientation(r, path) -> None:
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+    fig = plt.figure(figsize=(4.5, 4.5))
+    ax = fig.add_subplot(projection='polar')
+    ax.plot(np.r_[r.directions, r.directions[:1]], np.degrees(np.r_[r.max_tilt,
+                                                                     r.max_tilt[:1]]))
+    ax.set_title('largest tilt [deg] about each horizontal axis\n'
+                 f'yaw range {np.degrees(r.yaw_range[0]):.1f} .. '
+                 f'{np.degrees(r.yaw_range[1]):.1f} deg', fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def run(args) -> int:
+    """Compute the slices (in parallel), print a JSON summary, write plots."""
+    mechanism = load_mechanism(args.config)
+    if mechanism is None:
+        return 2
+    if args.points < 3 or args.jobs < 1:
+        return fail('--points must be >= 3 and --jobs >= 1')
+    g = mechanism.geometry
+    home_z = float(g.home_position[2])
+    half_stroke = 0.5 * float(np.mean(mechanism.actuator_max - mechanism.actuator_min))
+    heights = args.z or list(home_z + np.linspace(-1.0, 1.0, 5) * half_stroke)
+    if mechanism.has_parasitic_motion:
+        extent = args.extent or 1.0
+    else:
+        extent = args.extent or 1.2 * float(np.linalg.norm(g.base_joints[:, :2], axis=1).max())
+    grid = np.linspace(-extent, extent, args.points)
+    quaternion = g.home_quaternion if args.orientation is None else np.asarray(
+        args.orientation) / np.linalg.norm(args.orientation)
+    tasks = [(str(args.config), float(z), quaternion, grid) for z in heights]
+    if args.jobs == 1:
+        slices = [compute_slice(t) for t in _progress(tasks, len(tasks))]
+    else:
+        with ProcessPoolExecutor(max_workers=min(args.jobs, len(tasks))) as pool:
+            slices = list(_progress(pool.map(compute_slice, tasks), len(tasks)))
+    result = {'mechanism': mechanism.name, 'grid_points': args.points, 'extent': extent,
+              'slices': [_summary(s) for s in slices]}
+    if len(slices) > 1 and not mechanism.has_parasitic_motion:
+        dz = np.diff(sorted(heights)).mean()
+        result['volume_estimate'] = float(sum(s.area for s in slices) * dz)
+    orientation = None
+    if not mechanism.has_parasitic_motion:
+        from stewart_ros.core.workspace import orientation_range
+        orientation = orientation_range(g, g.home_position)
+        result['orientation_range_at_home'] = {
+            'max_tilt_min': float(orientation.max_tilt.min()),
+            'max_tilt_max': float(orientation.max_tilt.max()),
+            'yaw_range': list(orientation.yaw_range)}
+    if not args.no_plots:
+        args.out.mkdir(parents=True, exist_ok=True)
+        files = []
+        for s in slices:
+            path = args.out / f'slice_z{s.level:+.4f}.png'
+            _plot_slice(s, path)
+            files.append(str(path))
+        if orientation is not None:
+            path = args.out / 'orientation_range.png'
+            _plot_orientation(orientation, path)
+            files.append(str(path))
+        result['plots'] = files
+    print_json(result)
+    return 0
