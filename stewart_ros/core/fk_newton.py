@@ -1,0 +1,222 @@
+# Copyright 2026 stewart_ros contributors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Iterative forward kinematics of a general (6-6) Gough-Stewart platform: damped Newton.
+
+The unknown is the pose ``(p, R)``; the residual is ``f_i = |p + R a_i - b_i| - L_i``. Its
+derivative along a twist increment ``(dp, dtheta)`` of the platform origin, with the
+rotation updated on SO(3) as ``R <- exp([dtheta]x) R``, is the inverse-kinematics Jacobian
+(:func:`stewart_ros.core.ik.jacobian`, rows ``[n_i, (R a_i) x n_i]``). Each iteration
+solves ``J (dp, dtheta) = -f`` and takes the step, halving it while the residual does not
+decrease (damping), so a seed from the previous control cycle converges in one or two
+iterations and a poor seed does not run away.
+
+The hot path is pure Python (six legs, a 6x6 elimination with partial pivoting): at this
+size numpy's per-call overhead would cost more than the arithmetic. The rows it forms are
+those of :func:`stewart_ros.core.ik.jacobian`, which the tests check.
+"""
+
+from dataclasses import dataclass
+import enum
+import math
+
+import numpy as np
+
+from stewart_ros.core.geometry import StewartGeometry
+from stewart_ros.core.pose import quaternion_to_matrix_tuple
+from stewart_ros.core.shapes import LegLengths
+
+
+class NewtonStatus(enum.Enum):
+    """Outcome of a Newton solve."""
+
+    CONVERGED = 'converged'                   #: every leg error below the tolerance
+    MAX_ITERATIONS = 'max_iterations'         #: iteration limit reached first
+    SINGULAR_JACOBIAN = 'singular_jacobian'   #: the Jacobian lost rank (singular pose)
+    DIVERGED = 'diverged'                     #: residual not finite, or no descent found
+
+
+@dataclass(frozen=True)
+class NewtonResult:
+    """
+    Result of a Newton forward-kinematics solve.
+
+    :ivar status: see :class:`NewtonStatus`.
+    :ivar position: platform origin in the base frame, m (the last iterate).
+    :ivar quaternion: orientation x, y, z, w (unit, w >= 0).
+    :ivar residual: largest leg length error at that pose, m.
+    :ivar iterations: number of Jacobian solves performed.
+    """
+
+    status: NewtonStatus
+    position: tuple
+    quaternion: tuple
+    residual: float
+    iterations: int
+
+    @property
+    def converged(self) -> bool:
+        """Tell whether the status is CONVERGED."""
+        return self.status is NewtonStatus.CONVERGED
+
+
+def _solve6(A: list, b: list, tiny: float):
+    """
+    Solve the 6x6 system ``A x = b`` in place (Gaussian elimination, partial pivoting).
+
+    :returns: the solution list, or None when a pivot is below ``tiny``.
+    """
+    for k in range(6):
+        p, big = k, abs(A[k][k])
+        for i in range(k + 1, 6):
+            v = abs(A[i][k])
+            if v > big:
+                p, big = i, v
+        if big <= tiny:
+            return None
+        if p != k:
+            A[k], A[p] = A[p], A[k]
+            b[k], b[p] = b[p], b[k]
+        rk = A[k]
+        inv = 1.0 / rk[k]
+        for i in range(k + 1, 6):
+            ri = A[i]
+            factor = ri[k] * inv
+            if factor != 0.0:
+                for j in range(k + 1, 6):
+                    ri[j] -= factor * rk[j]
+                b[i] -= factor * b[k]
+    x = [0.0] * 6
+    for k in range(5, -1, -1):
+        rk = A[k]
+        s = b[k]
+        for j in range(k + 1, 6):
+            s -= rk[j] * x[j]
+        x[k] = s / rk[k]
+    return x
+
+
+class NewtonFK:
+    """
+    Damped Newton forward kinematics for one geometry (precomputed joint tuples).
+
+    :param geometry: any hexapod geometry (6-6 or 6-3).
+    """
+
+    def __init__(self, geometry: StewartGeometry):
+        self.geometry = geometry
+        self._legs = tuple((tuple(geometry.platform_joints[i].tolist()),
+                            tuple(geometry.base_joints[i].tolist())) for i in range(6))
+        self._length_scale = geometry.characteristic_length
+
+    def residuals(self, lengths, x, y, z, qx, qy, qz, qw):
+        """
+        Leg errors ``l_i(pose) - L_i`` (m) and Jacobian rows, as lists.
+
+        The rows are ``[n_i, (R a_i) x n_i]`` with the rotation columns scaled by the
+        characteristic length, which keeps the elimination well scaled.
+        """
+        r0, r1, r2, r3, r4, r5, r6, r7, r8 = quaternion_to_matrix_tuple(qx, qy, qz, qw)
+        f = []
+        rows = []
+        c = self._length_scale
+        for ((ax, ay, az), (bx, by, bz)), target in zip(self._legs, lengths):
+            rax = r0 * ax + r1 * ay + r2 * az
+            ray = r3 * ax + r4 * ay + r5 * az
+            raz = r6 * ax + r7 * ay + r8 * az
+            sx, sy, sz = x + rax - bx, y + ray - by, z + raz - bz
+            length = math.sqrt(sx * sx + sy * sy + sz * sz)
+            f.append(length - target)
+            nx, ny, nz = sx / length, sy / length, sz / length
+            rows.append([nx, ny, nz, (ray * nz - raz * ny) / c, (raz * nx - rax * nz) / c,
+                         (rax * ny - ray * nx) / c])
+        return f, rows
+
+    def solve(self, lengths: LegLengths, position, quaternion, *, tolerance: float = 1e-12,
+              max_iterations: int = 20, max_halvings: int = 8,
+              singular_tolerance: float = 1e-10) -> NewtonResult:
+        """
+        Pose whose leg lengths are ``lengths``, iterating from the seed pose.
+
+        :param lengths: six leg lengths, m (finite, positive; validate before the hot path).
+        :param position: seed platform origin in the base frame, m.
+        :param quaternion: seed orientation x, y, z, w (normalised here).
+        :param tolerance: convergence when every leg error is at most this, m.
+        :param max_iterations: largest number of Jacobian solves.
+        :param max_halvings: largest number of step halvings per iteration (damping).
+        :param singular_tolerance: smallest accepted pivot of the scaled Jacobian (its
+            entries are of order 1).
+        """
+        lengths = [float(v) for v in lengths]
+        x, y, z = (float(v) for v in position)
+        qx, qy, qz, qw = (float(v) for v in quaternion)
+        n = math.sqrt(qx * qx + qy * qy + qz * qz + qw * qw)
+        qx, qy, qz, qw = qx / n, qy / n, qz / n, qw / n
+        f, rows = self.residuals(lengths, x, y, z, qx, qy, qz, qw)
+        err = _max_abs(f)
+        c = self._length_scale
+        status = NewtonStatus.MAX_ITERATIONS
+        iterations = 0
+        while True:
+            if not math.isfinite(err):
+                status = NewtonStatus.DIVERGED
+                break
+            if err <= tolerance:
+                status = NewtonStatus.CONVERGED
+                break
+            if iterations >= max_iterations:
+                break
+            step = _solve6(rows, [-v for v in f], singular_tolerance)
+            iterations += 1
+            if step is None:
+                status = NewtonStatus.SINGULAR_JACOBIAN
+                break
+            dx, dy, dz = step[0], step[1], step[2]
+            wx, wy, wz = step[3] / c, step[4] / c, step[5] / c
+            for _ in range(max_halvings + 1):
+                cand = (x + dx, y + dy, z + dz) + _rotate(wx, wy, wz, qx, qy, qz, qw)
+                f_new, rows_new = self.residuals(lengths, *cand)
+                err_new = _max_abs(f_new)
+                if err_new < err:           # NaN compares False: keep halving
+                    break
+                dx, dy, dz, wx, wy, wz = (0.5 * v for v in (dx, dy, dz, wx, wy, wz))
+            else:
+                status = NewtonStatus.DIVERGED
+                break
+            (x, y, z, qx, qy, qz, qw), f, rows, err = cand, f_new, rows_new, err_new
+        if qw < 0.0:
+            qx, qy, qz, qw = -qx, -qy, -qz, -qw
+        return NewtonResult(status, (x, y, z), (qx, qy, qz, qw), err, iterations)
+
+
+def _max_abs(values) -> float:
+    """Return the largest absolute value, inf when any value is not finite."""
+    big = max(abs(v) for v in values)
+    return big if math.isfinite(sum(values)) else math.inf
+
+
+def _rotate(wx, wy, wz, qx, qy, qz, qw):
+    """Quaternion of ``exp([w]x) R(q)``: the left product with the rotation vector w (rad)."""
+    angle = math.sqrt(wx * wx + wy * wy + wz * wz)
+    if angle < 1e-8:
+        s, cw = 0.5, 1.0 - angle * angle / 8.0       # sin(a/2)/a and cos(a/2), series
+    else:
+        s, cw = math.sin(0.5 * angle) / angle, math.cos(0.5 * angle)
+    px, py, pz = s * wx, s * wy, s * wz
+    rx = cw * qx + px * qw + py * qz - pz * qy
+    ry = cw * qy - px * qz + py * qw + pz * qx
+    rz = cw * qz + px * qy - py * qx + pz * qw
+    rw = cw * qw - px * qx - py * qy - pz * qz
+    n = math.sqrt(rx * rx + ry * ry + rz * rz + rw * rw)
+    return rx / n, ry / n, rz / n, rw / n
+
+
+def solve_newton(geometry: StewartGeometry, lengths, position, quaternion,
+                 **options) -> NewtonResult:
+    """
+    Newton forward kinematics from a seed (see :meth:`NewtonFK.solve`).
+
+    Builds the per-geometry data on every call; keep a :class:`NewtonFK` for tracking.
+    """
+    return NewtonFK(geometry).solve(np.asarray(lengths, dtype=float), position, quaternion,
+                                    **options)

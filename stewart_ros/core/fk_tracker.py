@@ -1,0 +1,338 @@
+# Copyright 2026 stewart_ros contributors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Assembly-mode tracking: the delta-neighbourhood selection of Geng et al. (1992), section 3.3.
+
+In one control cycle the platform moves at most a distance delta, estimated from its current
+velocity. The tracker keeps the previous pose, computes the candidates of the new leg
+lengths (every real mode of the closed form for a 6-3 platform, Newton's answer from the
+previous pose otherwise) and accepts only a candidate inside delta of the previous pose, so
+it never jumps silently to another assembly mode. When several lie inside delta (two modes
+about to merge near a singular pose) the status is AMBIGUOUS and the one nearest to the
+motion extrapolated at constant velocity (on the platform joints) is taken.
+
+Pose metric (m): ``d = |p_1 - p_2| + angle(R_1^T R_2) * geometry.characteristic_length``.
+Radius: ``delta = delta_floor + delta_margin * speed * dt_since_last_accepted``, with
+``speed = |v| + |w| * characteristic_length`` from a measured twist when given, else from
+the last two accepted poses, capped at ``max_linear_speed + max_angular_speed * length``;
+the cap is the estimate right after a reset, when the velocity is unknown.
+
+Start-up without a previous pose (after construction without ``initial_pose``, or
+:meth:`FKTracker.reset` without a pose): the modes are filtered by the stroke and joint
+limits (:func:`stewart_ros.core.ik.solve`) and by "platform above the base" (every platform
+joint higher than the highest base joint); one survivor is accepted; among several, the
+one nearest to the home pose is accepted only if the next is at least
+``acquisition_margin`` farther; otherwise the tracker refuses to guess (NOT_ACQUIRED).
+"""
+
+from dataclasses import dataclass, field
+import enum
+import math
+
+import numpy as np
+
+from stewart_ros.core import ik
+from stewart_ros.core.fk_closed_form import check_lengths, ClosedFormFK, FKInputError, FKStatus
+from stewart_ros.core.fk_newton import NewtonFK
+from stewart_ros.core.geometry import StewartGeometry
+from stewart_ros.core.pose import quaternion_to_matrix, validate_pose
+
+CLOSED_FORM = 'closed_form'
+NEWTON = 'newton'
+AUTO = 'auto'
+
+
+class TrackStatus(enum.Enum):
+    """Outcome of one tracking cycle."""
+
+    OK = 'ok'                                        #: one candidate inside delta: accepted
+    AMBIGUOUS = 'ambiguous'                          #: several inside delta: nearest accepted
+    NO_SOLUTION_IN_DELTA = 'no_solution_in_delta'    #: nothing inside delta: pose kept
+    NO_REAL_SOLUTION = 'no_real_solution'            #: the lengths admit no real pose
+    INVALID_INPUT = 'invalid_input'                  #: NaN, wrong size, negative lengths, dt
+    NOT_ACQUIRED = 'not_acquired'                    #: start-up rule undecided: no guess
+
+
+@dataclass(frozen=True)
+class TrackResult:
+    """
+    Result of one tracking cycle.
+
+    :ivar status: see :class:`TrackStatus`.
+    :ivar position: accepted platform origin (base frame, m), or None.
+    :ivar quaternion: accepted orientation x, y, z, w, or None.
+    :ivar method: ``'closed_form'`` or ``'newton'``.
+    :ivar delta: radius of the neighbourhood used, m (pose metric); inf at acquisition.
+    :ivar distance: pose distance of the chosen candidate to the reference pose (the
+        previous pose, or home at acquisition), m; inf when none.
+    :ivar next_distance: distance of the next-nearest candidate, m; inf when there is none.
+    :ivar chosen: index of the chosen candidate in ``candidate_positions``, or -1.
+    :ivar candidate_positions: every candidate, shape (n, 3), m.
+    :ivar candidate_quaternions: every candidate, shape (n, 4).
+    :ivar residual: largest leg length error of the chosen candidate, m (nan: none).
+    :ivar iterations: Newton iterations (0 for the closed form).
+    :ivar acquired: True when this cycle (re)acquired the pose by the start-up rule.
+    :ivar reason: explanation for every status but OK.
+    """
+
+    status: TrackStatus
+    position: np.ndarray | None
+    quaternion: np.ndarray | None
+    method: str
+    delta: float = math.inf
+    distance: float = math.inf
+    next_distance: float = math.inf
+    chosen: int = -1
+    candidate_positions: np.ndarray = field(default_factory=lambda: np.empty((0, 3)))
+    candidate_quaternions: np.ndarray = field(default_factory=lambda: np.empty((0, 4)))
+    residual: float = math.nan
+    iterations: int = 0
+    acquired: bool = False
+    reason: str = ''
+
+    @property
+    def accepted(self) -> bool:
+        """Tell whether this cycle produced a publishable pose (OK or AMBIGUOUS)."""
+        return self.status in (TrackStatus.OK, TrackStatus.AMBIGUOUS)
+
+    @property
+    def num_modes(self) -> int:
+        """Count the candidates of this cycle."""
+        return int(self.candidate_positions.shape[0])
+
+
+def _second(d, best: int) -> float:
+    """Smallest entry of ``d`` other than ``d[best]`` (inf when there is none)."""
+    others = np.delete(d, best)
+    return float(others.min()) if others.size else math.inf
+
+
+def pose_distance(p_a, R_a, p_b, R_b, length_scale: float) -> float:
+    """Pose metric (m): translation distance + rotation angle (rad) x ``length_scale`` (m)."""
+    c = (np.trace(R_a.T @ R_b) - 1.0) / 2.0
+    angle = math.acos(min(1.0, max(-1.0, float(c))))
+    return float(np.linalg.norm(np.asarray(p_a) - np.asarray(p_b))) + angle * length_scale
+
+
+class FKTracker:
+    """
+    Forward kinematics that follows one assembly mode from cycle to cycle.
+
+    :param geometry: the mechanism.
+    :param method: ``'auto'`` (closed form for 6-3, Newton otherwise), ``'closed_form'``
+        (6-3 only) or ``'newton'``.
+    :param delta_floor: smallest neighbourhood radius, m (covers noise and estimate lag).
+    :param delta_margin: factor on the distance predicted from the speed.
+    :param max_linear_speed: cap on the platform speed, m/s.
+    :param max_angular_speed: cap on the platform angular speed, rad/s.
+    :param acquisition_margin: at start-up, how much farther from home (m, pose metric) the
+        second-nearest admissible mode must be for the nearest to be accepted.
+    :param initial_pose: optional known start pose ``(position, quaternion)``; without it
+        the first update acquires by the start-up rule.
+    :param newton_tolerance: Newton convergence tolerance on leg lengths, m.
+    :param newton_max_iterations: Newton iteration limit.
+    """
+
+    def __init__(self, geometry: StewartGeometry, *, method: str = AUTO,
+                 delta_floor: float = 1e-3, delta_margin: float = 2.0,
+                 max_linear_speed: float = 0.5, max_angular_speed: float = 2.0,
+                 acquisition_margin: float = 0.01, initial_pose=None,
+                 newton_tolerance: float = 1e-10, newton_max_iterations: int = 20):
+        if method not in (AUTO, CLOSED_FORM, NEWTON):
+            raise ValueError(f'fk_method: unknown method {method!r} (auto, closed_form, '
+                             'newton)')
+        if method == CLOSED_FORM and not geometry.is_6_3:
+            raise ValueError('fk_method: closed_form needs a 6-3 geometry (platform joints '
+                             'meeting pairwise); use newton or auto')
+        for name, value in (('delta_floor', delta_floor), ('delta_margin', delta_margin),
+                            ('max_linear_speed', max_linear_speed),
+                            ('max_angular_speed', max_angular_speed),
+                            ('acquisition_margin', acquisition_margin)):
+            if not (math.isfinite(value) and value >= 0.0):
+                raise ValueError(f'{name}: {value!r} is not a finite value >= 0')
+        self.geometry = geometry
+        self.method = CLOSED_FORM if (method == AUTO and geometry.is_6_3) else (
+            NEWTON if method == AUTO else method)
+        self._closed = ClosedFormFK(geometry) if self.method == CLOSED_FORM else None
+        self._newton = NewtonFK(geometry)
+        self.delta_floor, self.delta_margin = float(delta_floor), float(delta_margin)
+        self.acquisition_margin = float(acquisition_margin)
+        self._length = geometry.characteristic_length
+        self._speed_cap = max_linear_speed + max_angular_speed * self._length
+        self._newton_options = {'tolerance': newton_tolerance,
+                                'max_iterations': newton_max_iterations}
+        self._home_R = quaternion_to_matrix(geometry.home_quaternion)
+        self.reset(*(initial_pose if initial_pose is not None else (None, None)))
+
+    # -- state ------------------------------------------------------------------------
+
+    def reset(self, position=None, quaternion=None) -> None:
+        """
+        Forget the tracked pose; with a pose, continue from it, otherwise re-acquire.
+
+        :raises stewart_ros.core.pose.PoseError: for an invalid pose.
+        """
+        if position is None:
+            self._p = self._q = self._R = self._joints = None
+        else:
+            self._p, self._q = validate_pose(position, quaternion)
+            self._R = quaternion_to_matrix(self._q)
+            self._joints = self._p + self.geometry.platform_joints @ self._R.T
+        self._joint_rate = np.zeros((6, 3))
+        self._speed = self._speed_cap
+        self._since = 0.0
+        self.consecutive_failures = 0
+
+    @property
+    def acquired(self) -> bool:
+        """Tell whether the tracker holds a pose."""
+        return self._p is not None
+
+    @property
+    def pose(self):
+        """Return the tracked ``(position, quaternion)`` (copies), or None if not acquired."""
+        return None if self._p is None else (self._p.copy(), self._q.copy())
+
+    # -- one cycle --------------------------------------------------------------------
+
+    def delta(self, dt: float, twist=None) -> float:
+        """Neighbourhood radius (m) for a cycle of ``dt`` s since the last measurement."""
+        speed = self._speed
+        if twist is not None:
+            t = np.asarray(twist, dtype=float)
+            speed = float(np.linalg.norm(t[:3]) + np.linalg.norm(t[3:]) * self._length)
+        speed = min(speed, self._speed_cap)
+        return self.delta_floor + self.delta_margin * speed * (self._since + dt)
+
+    def update(self, lengths, dt: float, *, twist=None) -> TrackResult:
+        """
+        Process one measurement of the six leg lengths.
+
+        :param lengths: six leg lengths, m, in leg order.
+        :param dt: time since the previous measurement, s (> 0).
+        :param twist: optional measured twist (v, w) of the platform, m/s and rad/s.
+        """
+        method = self.method
+        try:
+            L = check_lengths(lengths)
+            if not (math.isfinite(dt) and dt > 0.0):
+                raise FKInputError(f'dt = {dt!r} s is not a positive time step')
+            if twist is not None and not np.all(np.isfinite(np.asarray(twist, float))):
+                raise FKInputError('twist has non-finite values')
+        except (FKInputError, TypeError, ValueError) as err:
+            return TrackResult(TrackStatus.INVALID_INPUT, None, None, method, reason=str(err))
+        if self._p is None:
+            return self._acquire(L)
+        delta = self.delta(dt, twist)
+        if self._closed is not None:
+            cf = self._closed.solve(L)
+            if cf.status is not FKStatus.OK:
+                return self._fail(TrackStatus.NO_REAL_SOLUTION, delta, dt, cf.reason)
+            positions, quats, rots, res, its = (cf.positions, cf.quaternions, cf.rotations,
+                                                cf.residuals, 0)
+        else:
+            nr = self._newton.solve(L, self._p, self._q, **self._newton_options)
+            if not nr.converged:
+                return self._fail(TrackStatus.NO_SOLUTION_IN_DELTA, delta, dt,
+                                  f'Newton from the previous pose: {nr.status.value} after '
+                                  f'{nr.iterations} iterations (residual {nr.residual:.3g} m)')
+            positions, quats = np.array([nr.position]), np.array([nr.quaternion])
+            rots, res, its = quaternion_to_matrix(quats), np.array([nr.residual]), nr.iterations
+        d = np.array([pose_distance(self._p, self._R, p, R, self._length)
+                      for p, R in zip(positions, rots)])
+        inside = np.flatnonzero(d <= delta)
+        if inside.size == 0:
+            best = int(np.argmin(d))
+            return self._fail(TrackStatus.NO_SOLUTION_IN_DELTA, delta, dt,
+                              f'nearest solution is {d[best]:.4g} m away, outside delta = '
+                              f'{delta:.4g} m: not accepted', distance=float(d[best]),
+                              next_distance=_second(d, best), candidate_positions=positions,
+                              candidate_quaternions=quats, iterations=its)
+        status, reason = TrackStatus.OK, ''
+        best = int(inside[0])
+        if inside.size > 1:
+            # Several inside delta (modes about to merge): take the one that continues the
+            # motion, judged on the platform joints extrapolated at constant velocity.
+            predicted = self._joints + self._joint_rate * (self._since + dt)
+            joints = positions[inside, None, :] + np.einsum('kij,nj->kni', rots[inside],
+                                                            self.geometry.platform_joints)
+            miss = np.abs(joints - predicted).max(axis=(1, 2))
+            best = int(inside[np.argmin(miss)])
+            status = TrackStatus.AMBIGUOUS
+            reason = (f'{inside.size} solutions inside delta = {delta:.4g} m; chosen at '
+                      f'{d[best]:.4g} m (nearest to the extrapolated motion), next at '
+                      f'{_second(d, best):.4g} m')
+        self._accept(positions[best], quats[best], rots[best], dt, float(d[best]))
+        return TrackResult(status, positions[best].copy(), quats[best].copy(), self.method,
+                           delta=delta, distance=float(d[best]),
+                           next_distance=_second(d, best), chosen=best,
+                           candidate_positions=positions, candidate_quaternions=quats,
+                           residual=float(res[best]), iterations=its, reason=reason)
+
+    def _accept(self, p, q, R, dt, distance) -> None:
+        elapsed = self._since + dt
+        self._speed = distance / elapsed
+        self._p, self._q, self._R = np.array(p), np.array(q), np.array(R)
+        joints = self._p + self.geometry.platform_joints @ self._R.T
+        self._joint_rate = (joints - self._joints) / elapsed
+        self._joints = joints
+        self._since = 0.0
+        self.consecutive_failures = 0
+
+    def _fail(self, status, delta, dt, reason, **extra) -> TrackResult:
+        self._since += dt
+        self.consecutive_failures += 1
+        return TrackResult(status, None, None, self.method, delta=delta, reason=reason,
+                           **extra)
+
+    def _admissible(self, p, R) -> bool:
+        g = self.geometry
+        if not ik.solve(g, p, R).within_limits:
+            return False
+        joints_z = p[2] + g.platform_joints @ R[2]
+        return bool(joints_z.min() > g.base_joints[:, 2].max())
+
+    def _acquire(self, L) -> TrackResult:
+        """Start-up rule: limits, platform above the base, nearest to home, unique."""
+        g = self.geometry
+        if self._closed is not None:
+            cf = self._closed.solve(L)
+            if cf.status is not FKStatus.OK:
+                return TrackResult(TrackStatus.NO_REAL_SOLUTION, None, None, self.method,
+                                   reason=cf.reason)
+            positions, quats, rots, res = (cf.positions, cf.quaternions, cf.rotations,
+                                           cf.residuals)
+            source = f'{cf.num_modes} modes'
+        else:
+            nr = self._newton.solve(L, g.home_position, g.home_quaternion,
+                                    **self._newton_options)
+            if not nr.converged:
+                return TrackResult(TrackStatus.NOT_ACQUIRED, None, None, self.method,
+                                   reason=f'Newton from home: {nr.status.value}; not '
+                                   'guessing a pose')
+            positions, quats = np.array([nr.position]), np.array([nr.quaternion])
+            rots, res = quaternion_to_matrix(quats), np.array([nr.residual])
+            source = 'Newton from home'
+        d = np.array([pose_distance(g.home_position, self._home_R, p, R, self._length)
+                      for p, R in zip(positions, rots)])
+        ok = np.array([self._admissible(p, R) for p, R in zip(positions, rots)])
+        common = {'candidate_positions': positions, 'candidate_quaternions': quats}
+        if not ok.any():
+            return TrackResult(TrackStatus.NOT_ACQUIRED, None, None, self.method,
+                               reason=f'{source}: none within the limits with the platform '
+                               'above the base; not guessing a pose', **common)
+        idx = np.flatnonzero(ok)[np.argsort(d[ok], kind='stable')]
+        best = int(idx[0])
+        nxt = float(d[idx[1]]) if idx.size > 1 else math.inf
+        common.update(distance=float(d[best]), next_distance=nxt)
+        if nxt - d[best] < self.acquisition_margin:
+            return TrackResult(TrackStatus.NOT_ACQUIRED, None, None, self.method,
+                               reason=f'{source}: {idx.size} admissible modes at '
+                               f'{d[best]:.4g} m and {nxt:.4g} m from home, closer than the '
+                               f'acquisition margin {self.acquisition_margin:.4g} m; not '
+                               'guessing a pose', **common)
+        self.reset(positions[best], quats[best])
+        return TrackResult(TrackStatus.OK, positions[best].copy(), quats[best].copy(),
+                           self.method, chosen=best, residual=float(res[best]),
+                           acquired=True, reason=f'acquired by the start-up rule from '
+                           f'{source} ({idx.size} admissible)', **common)

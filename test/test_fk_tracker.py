@@ -1,0 +1,203 @@
+# Copyright 2026 stewart_ros contributors
+# SPDX-License-Identifier: Apache-2.0
+"""Assembly-mode tracking: no branch jumps near other modes, jumps flagged, re-acquisition."""
+
+import math
+
+from conftest import CONFIG_DIR, random_geometry
+import numpy as np
+from numpy.testing import assert_allclose
+import pytest
+from scipy.spatial.transform import Rotation, Slerp
+
+from stewart_ros.core import ik
+from stewart_ros.core.config import geometry_from_file
+from stewart_ros.core.fk_closed_form import ClosedFormFK
+from stewart_ros.core.fk_tracker import FKTracker, pose_distance, TrackStatus
+from stewart_ros.core.pose import quaternion_to_matrix
+
+GENG = geometry_from_file(CONFIG_DIR / 'geng1992_example.yaml')
+HEXAPOD = geometry_from_file(CONFIG_DIR / 'hexapod.yaml')
+
+
+def lengths_of(geometry, p, q):
+    return ik.leg_lengths(geometry, np.asarray(p), quaternion_to_matrix(q))
+
+
+def joint_error(geometry, p_a, q_a, p_b, q_b):
+    return np.abs(p_a + geometry.platform_joints @ quaternion_to_matrix(q_a).T
+                  - p_b - geometry.platform_joints @ quaternion_to_matrix(q_b).T).max()
+
+
+def path(p0, q0, p1, q1, steps):
+    """Straight line and slerp from pose 0 to pose 1: positions (n, 3), quaternions (n, 4)."""
+    s = np.linspace(0.0, 1.0, steps)
+    slerp = Slerp([0.0, 1.0], Rotation.from_quat([q0, q1]))
+    return p0 + s[:, None] * (np.asarray(p1) - p0), slerp(s).as_quat()
+
+
+def pose_near_another_mode(rng, geometry, draws=300):
+    """Find a random pose whose nearest other assembly mode is 1..10 mm away."""
+    fk = ClosedFormFK(geometry)
+    best = None
+    for _ in range(draws):
+        p = geometry.home_position + rng.normal(0.0, 0.05, 3)
+        q = Rotation.from_rotvec(rng.normal(0.0, 0.2, 3)).as_quat()
+        modes = fk.solve(lengths_of(geometry, p, q))
+        R = quaternion_to_matrix(q)
+        d = sorted(pose_distance(p, R, x, S, geometry.characteristic_length)
+                   for x, S in zip(modes.positions, modes.rotations))
+        if len(d) > 1 and d[0] < 1e-8 and 1e-3 < d[1] < 1e-2 and (best is None
+                                                                  or d[1] < best[2]):
+            best = (p, q, d[1])
+    return best
+
+
+@pytest.mark.parametrize('seed', [2, 3, 4])
+def test_trajectory_past_another_mode_is_tracked_without_jump(seed):
+    rng = np.random.default_rng(seed)
+    geometry = random_geometry(rng, six_three=True)
+    found = pose_near_another_mode(rng, geometry)
+    assert found is not None
+    p1, q1, separation = found
+    p0, q0 = geometry.home_position, geometry.home_quaternion
+    dt = 1e-3
+    tracker = FKTracker(geometry, delta_floor=2e-4, delta_margin=2.0,
+                        initial_pose=(p0, q0))
+    positions, quats = path(p0, q0, p1, q1, 500)
+    closest_other = math.inf
+    for p, q in zip(positions[1:], quats[1:]):
+        result = tracker.update(lengths_of(geometry, p, q), dt)
+        assert result.accepted, result.reason
+        assert joint_error(geometry, result.position, result.quaternion, p, q) < 1e-8
+        closest_other = min(closest_other, result.next_distance)
+    # The path came within a few millimetres of another assembly mode (pose metric).
+    assert closest_other < 1.5 * separation < 1.5e-2
+
+
+def test_newton_tracks_a_6_6_trajectory():
+    p0, q0 = HEXAPOD.home_position, HEXAPOD.home_quaternion
+    p1 = p0 + [0.04, -0.03, 0.05]
+    q1 = Rotation.from_rotvec([0.1, 0.05, -0.2]).as_quat()
+    tracker = FKTracker(HEXAPOD, initial_pose=(p0, q0))
+    assert tracker.method == 'newton'
+    for p, q in zip(*path(p0, q0, p1, q1, 200)):
+        result = tracker.update(lengths_of(HEXAPOD, p, q), 0.005)
+        assert result.status is TrackStatus.OK, result.reason
+        assert joint_error(HEXAPOD, result.position, result.quaternion, p, q) < 1e-9
+        assert result.iterations <= 3
+
+
+@pytest.mark.parametrize('geometry', [GENG, HEXAPOD], ids=['6-3', '6-6'])
+def test_measurement_jump_is_flagged_and_pose_kept(geometry):
+    p0, q0 = geometry.home_position, geometry.home_quaternion
+    tracker = FKTracker(geometry, initial_pose=(p0, q0), delta_floor=1e-3)
+    for k in range(1, 11):                     # 1 mm/s at 100 Hz: 0.01 mm per cycle
+        result = tracker.update(lengths_of(geometry, p0 + [0.0, 0.0, 1e-5 * k], q0), 0.01)
+        assert result.status is TrackStatus.OK
+    before = tracker.pose
+    jumped = tracker.update(lengths_of(geometry, p0 + [0.03, 0.0, 0.0], q0), 0.01)
+    assert jumped.status is TrackStatus.NO_SOLUTION_IN_DELTA
+    assert jumped.position is None
+    assert jumped.distance > jumped.delta
+    assert_allclose(tracker.pose[0], before[0], atol=0.0)
+    # The next plausible measurement is accepted again.
+    result = tracker.update(lengths_of(geometry, p0 + [0.0, 0.0, 1.1e-4], q0), 0.01)
+    assert result.status is TrackStatus.OK
+    assert_allclose(result.position, p0 + [0.0, 0.0, 1.1e-4], atol=1e-9)
+
+
+def test_restart_reacquires_by_rule():
+    tracker = FKTracker(GENG)
+    assert not tracker.acquired
+    p = GENG.home_position + [0.01, -0.005, 0.02]
+    q = Rotation.from_rotvec([0.05, 0.0, 0.02]).as_quat()
+    first = tracker.update(lengths_of(GENG, p, q), 0.01)
+    assert first.status is TrackStatus.OK and first.acquired
+    assert first.num_modes == 8 or first.num_modes >= 2
+    assert joint_error(GENG, first.position, first.quaternion, p, q) < 1e-9
+    tracker.reset()
+    assert tracker.pose is None
+    again = tracker.update(lengths_of(GENG, p, q), 0.01)
+    assert again.acquired
+    assert_allclose(again.position, first.position, atol=1e-12)
+    # Reset onto a known pose: continues from it without the start-up rule.
+    tracker.reset(GENG.home_position, GENG.home_quaternion)
+    result = tracker.update(lengths_of(GENG, GENG.home_position, GENG.home_quaternion), 0.01)
+    assert result.status is TrackStatus.OK and not result.acquired
+
+
+def test_startup_refuses_to_guess_between_admissible_modes():
+    for seed in range(40):
+        rng = np.random.default_rng(300 + seed)
+        geometry = random_geometry(rng, six_three=True)
+        p = geometry.home_position + rng.normal(0.0, 0.02, 3)
+        q = Rotation.from_rotvec(rng.normal(0.0, 0.1, 3)).as_quat()
+        probe = FKTracker(geometry, acquisition_margin=0.0)
+        result = probe.update(lengths_of(geometry, p, q), 0.01)
+        if result.acquired and math.isfinite(result.next_distance):
+            break
+    else:
+        pytest.fail('no geometry with two admissible modes found')
+    # Two modes pass limits and "above the base"; the rule picks the nearer to home only
+    # with a clear margin.
+    strict = FKTracker(geometry, acquisition_margin=result.next_distance + 1.0)
+    refused = strict.update(lengths_of(geometry, p, q), 0.01)
+    assert refused.status is TrackStatus.NOT_ACQUIRED
+    assert 'not guessing' in refused.reason
+    assert not strict.acquired
+
+
+def test_ambiguity_is_reported_with_the_margin():
+    lengths = lengths_of(GENG, GENG.home_position, GENG.home_quaternion)
+    tracker = FKTracker(GENG, delta_floor=1.0, initial_pose=(GENG.home_position,
+                                                             GENG.home_quaternion))
+    result = tracker.update(lengths, 0.01)
+    assert result.status is TrackStatus.AMBIGUOUS
+    assert result.distance < 1e-9                   # the nearest is still the home pose
+    assert result.distance < result.next_distance <= result.delta
+    assert 'inside delta' in result.reason
+
+
+@pytest.mark.parametrize('lengths, dt', [
+    ([0.3] * 5, 0.01),
+    ([0.3, 0.3, math.nan, 0.3, 0.3, 0.3], 0.01),
+    ([0.3, -0.3, 0.3, 0.3, 0.3, 0.3], 0.01),
+    ([0.3] * 6, 0.0),
+    ([0.3] * 6, math.nan),
+])
+def test_invalid_input(lengths, dt):
+    tracker = FKTracker(GENG, initial_pose=(GENG.home_position, GENG.home_quaternion))
+    result = tracker.update(lengths, dt)
+    assert result.status is TrackStatus.INVALID_INPUT
+    assert result.reason
+    assert tracker.pose is not None
+
+
+def test_no_real_solution_keeps_pose():
+    tracker = FKTracker(GENG, initial_pose=(GENG.home_position, GENG.home_quaternion))
+    result = tracker.update([0.25, 0.9, 0.3, 0.4, 0.4, 0.3], 0.01)
+    assert result.status is TrackStatus.NO_REAL_SOLUTION
+    assert_allclose(tracker.pose[0], GENG.home_position)
+    assert tracker.consecutive_failures == 1
+
+
+def test_delta_grows_with_speed_and_time_without_acceptance():
+    tracker = FKTracker(HEXAPOD, delta_floor=1e-3, delta_margin=2.0,
+                        initial_pose=(HEXAPOD.home_position, HEXAPOD.home_quaternion))
+    assert tracker.delta(0.01, twist=[0.1, 0.0, 0.0, 0.0, 0.0, 0.0]) == pytest.approx(
+        1e-3 + 2.0 * 0.1 * 0.01)
+    w = 0.5
+    assert tracker.delta(0.01, twist=[0.0, 0.0, 0.0, 0.0, 0.0, w]) == pytest.approx(
+        1e-3 + 2.0 * w * HEXAPOD.characteristic_length * 0.01)
+    slow = tracker.delta(0.01, twist=np.zeros(6))
+    assert slow == pytest.approx(1e-3)
+
+
+def test_bad_configuration_rejected():
+    with pytest.raises(ValueError, match='closed_form'):
+        FKTracker(HEXAPOD, method='closed_form')
+    with pytest.raises(ValueError, match='unknown'):
+        FKTracker(HEXAPOD, method='magic')
+    with pytest.raises(ValueError, match='delta_floor'):
+        FKTracker(HEXAPOD, delta_floor=-1.0)
