@@ -294,3 +294,14 @@ def test_trajectory_input_is_validated():
         make_trajectory(np.zeros(3), [0.0, 0.0, 0.0, 1.0], [np.nan] * 6)
     traj = make_trajectory(np.zeros(3), [0.0, 0.0, 0.0, 1.0])
     assert len(traj) == 1 and np.all(traj.twists == 0.0) and np.all(traj.wrenches == 0.0)
+
+
+@pytest.mark.parametrize('model_name', MODEL_NAMES)
+def test_chunked_passes_equal_one_pass(case, rng, model_name):
+    """Splitting a trajectory into chunks changes nothing."""
+    model = make_dynamics_model(model_name, case.geometry, case.mass)
+    traj = _random_states(case, rng, 37)
+    whole = model.trajectory_forces(traj, chunk=1000)
+    parts = model.trajectory_forces(traj, chunk=8)
+    for field in ('forces', 'lengths', 'rates', 'accelerations'):
+        assert_allclose(getattr(parts, field), getattr(whole, field), rtol=0, atol=0)

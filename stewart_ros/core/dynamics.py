@@ -34,8 +34,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from stewart_ros.core.dynamics_base import (
-    cross, DynamicsError, external_generalized_force, leg_kinematics, LegForces,
-    single_sample, skew, solve_leg_forces, Trajectory, transpose_jacobians)
+    CHUNK, cross, DynamicsError, external_generalized_force, in_chunks, leg_kinematics,
+    LegForces, single_sample, skew, solve_leg_forces, Trajectory, transpose_jacobians)
 from stewart_ros.core.dynamics_fast import FastForces
 from stewart_ros.core.geometry import StewartGeometry
 from stewart_ros.core.mass_properties import MassProperties
@@ -127,12 +127,16 @@ class LagrangeDynamics:
                               moment + cross(kin.arms, h).sum(axis=1)), axis=1)
         return tau - external_generalized_force(R, mp.tool_point, traj.wrenches)
 
-    def trajectory_forces(self, traj: Trajectory) -> LegForces:
+    def trajectory_forces(self, traj: Trajectory, *, chunk: int = CHUNK) -> LegForces:
         """
         Leg forces of every sample in one vectorised call; arrays of shape (N, 6).
 
+        :param chunk: samples per vectorised pass (memory and cache use).
         :raises DynamicsError: when the Jacobian is singular at a sample.
         """
+        return in_chunks(self._forces, traj, chunk)
+
+    def _forces(self, traj: Trajectory) -> LegForces:
         kin = leg_kinematics(self._b, self._a, traj)
         forces = solve_leg_forces(transpose_jacobians(kin), self._tau(traj, kin))
         return LegForces(forces, kin.lengths, kin.rates, kin.accelerations)

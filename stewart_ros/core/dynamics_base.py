@@ -18,6 +18,10 @@ from scipy.spatial.transform import Rotation
 from stewart_ros.core.shapes import FloatArray
 
 
+#: Default number of samples per vectorised pass.
+CHUNK = 4096
+
+
 class DynamicsError(ValueError):
     """Input the dynamics cannot use: wrong shapes, non-finite values, a singular pose."""
 
@@ -95,6 +99,13 @@ class Trajectory:
         """Return the number of samples N."""
         return self.positions.shape[0]
 
+    def chunks(self, size: int):
+        """Yield consecutive sub-trajectories of at most ``size`` samples (views, no copy)."""
+        for start in range(0, len(self), size):
+            s = slice(start, start + size)
+            yield Trajectory(self.positions[s], self.rotations[s], self.twists[s],
+                             self.accelerations[s], self.wrenches[s])
+
 
 def make_trajectory(positions, quaternions, twists=None, accelerations=None,
                     wrenches=None, *, norm_tolerance: float = 1e-3) -> Trajectory:
@@ -142,6 +153,20 @@ def single_sample(position, R, twist, acceleration, wrench) -> Trajectory:
         zeros if acceleration is None else np.reshape(np.asarray(acceleration, dtype=float),
                                                       (1, 6)),
         zeros if wrench is None else np.reshape(np.asarray(wrench, dtype=float), (1, 6)))
+
+
+def in_chunks(fn, traj: Trajectory, size: int) -> LegForces:
+    """
+    Apply ``fn`` (Trajectory -> LegForces) chunk by chunk and join the results.
+
+    Chunks of a few thousand samples keep the (N, 6, 3) temporaries in cache; on long
+    trajectories this is about twice as fast as one pass over everything.
+    """
+    if len(traj) <= size:
+        return fn(traj)
+    parts = [fn(c) for c in traj.chunks(size)]
+    return LegForces(*(np.concatenate([getattr(p, f) for p in parts])
+                       for f in ('forces', 'lengths', 'rates', 'accelerations')))
 
 
 @dataclass(frozen=True)

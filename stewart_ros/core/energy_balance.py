@@ -27,7 +27,7 @@ technological force is ``T = -F`` and ``T_m = -M_ext``. Leg masses are ignored.
 import numpy as np
 
 from stewart_ros.core.dynamics_base import (
-    cross, leg_kinematics, LegForces, solve_leg_forces, Trajectory)
+    CHUNK, cross, in_chunks, leg_kinematics, LegForces, solve_leg_forces, Trajectory)
 from stewart_ros.core.dynamics_fast import FastForces
 from stewart_ros.core.geometry import StewartGeometry
 from stewart_ros.core.mass_properties import MassProperties
@@ -79,12 +79,16 @@ class EnergyBalanceDynamics:
         rhs_w = _phi_transpose(r_m, inertial) + torque + _phi_transpose(r_n, tech) + tech_m
         return rods, np.concatenate((rhs_v, rhs_w), axis=1)
 
-    def trajectory_forces(self, traj: Trajectory) -> LegForces:
+    def trajectory_forces(self, traj: Trajectory, *, chunk: int = CHUNK) -> LegForces:
         """
         Rod forces of every sample in one vectorised call; arrays of shape (N, 6).
 
+        :param chunk: samples per vectorised pass (memory and cache use).
         :raises DynamicsError: when the rod directions are singular at a sample.
         """
+        return in_chunks(self._forces, traj, chunk)
+
+    def _forces(self, traj: Trajectory) -> LegForces:
         kin = leg_kinematics(self._b, self._a, traj)
         rods, rhs = self._coefficients(traj, kin)
         return LegForces(solve_leg_forces(rods, rhs), kin.lengths, kin.rates,
