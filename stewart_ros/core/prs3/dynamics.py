@@ -95,6 +95,26 @@ def _limb_terms(geometry, m):
     return e_d, e_phi
 
 
+def _solve_where(A, b, valid, *, rcond: float = 1e-12):
+    """
+    Solve ``A x = b`` batch-wise where ``valid``; NaN elsewhere and where A is singular.
+
+    When the batched solve meets an exactly singular matrix, the samples whose smallest
+    singular value is below ``rcond`` times the largest are left NaN and the rest solved.
+    """
+    x = np.full(b.shape, np.nan)
+    idx = np.flatnonzero(valid)
+    if idx.size == 0:
+        return x
+    try:
+        x[idx] = np.linalg.solve(A[idx], b[idx][:, :, None])[:, :, 0]
+    except np.linalg.LinAlgError:
+        s = np.linalg.svd(A[idx], compute_uv=False)
+        ok = s[:, -1] > rcond * s[:, 0]
+        x[idx[ok]] = np.linalg.solve(A[idx[ok]], b[idx[ok]][:, :, None])[:, :, 0]
+    return x
+
+
 def _full_multipliers(geometry, m):
     """Actuator forces and joint forces of the full model by its Lagrange multipliers."""
     n = m.x.shape[0]
@@ -115,16 +135,9 @@ def _full_multipliers(geometry, m):
     rhs[:, :3] = e_phi
     rhs[:, 3:] = -wrench
     valid = np.all(np.isfinite(A), axis=(1, 2)) & np.all(np.isfinite(rhs), axis=1)
-    F = np.full((n, 9), np.nan)
-    if np.any(valid):
-        cond = np.linalg.cond(A[valid])
-        ok = cond < 1e12
-        idx = np.flatnonzero(valid)[ok]
-        valid[np.flatnonzero(valid)[~ok]] = False
-        F[idx] = np.linalg.solve(A[idx], rhs[idx][:, :, None])[:, :, 0]
-    F = F.reshape(n, 3, 3)
+    F = _solve_where(A, rhs, valid).reshape(n, 3, 3)
     forces = e_d - np.einsum('nij,ij->ni', F, geometry.rail_directions)
-    return forces, F, valid
+    return forces, F, valid & np.all(np.isfinite(forces), axis=1)
 
 
 def _virtual_work(geometry, m, e_d, e_phi, wrench):
@@ -134,15 +147,8 @@ def _virtual_work(geometry, m, e_d, e_phi, wrench):
     if e_phi is not None:
         gen = gen + np.einsum('nki,nk->ni', J_phi, e_phi)
     valid = np.all(np.isfinite(J_d), axis=(1, 2)) & np.all(np.isfinite(gen), axis=1)
-    forces = np.full(e_d.shape, np.nan)
-    if np.any(valid):
-        cond = np.linalg.cond(J_d[valid])
-        ok = cond < 1e12
-        valid[np.flatnonzero(valid)[~ok]] = False
-        idx = np.flatnonzero(valid)
-        JT = np.transpose(J_d[idx], (0, 2, 1))
-        forces[idx] = e_d[idx] + np.linalg.solve(JT, gen[idx][:, :, None])[:, :, 0]
-    return forces, valid
+    forces = e_d + _solve_where(np.transpose(J_d, (0, 2, 1)), gen, valid)
+    return forces, valid & np.all(np.isfinite(forces), axis=1)
 
 
 def lumped_platform_inertia(geometry) -> tuple:
