@@ -25,9 +25,9 @@ import enum
 import math
 
 import numpy as np
-from scipy.linalg import lapack
 
-from stewart_ros.core.fk_polynomial import circle_frame, eliminant, side_coefficients
+from stewart_ros.core.fk_polynomial import (circle_frame, eliminant, root_angles,
+                                            side_coefficients)
 from stewart_ros.core.geometry import StewartGeometry
 from stewart_ros.core.shapes import FloatArray, LegLengths
 
@@ -154,34 +154,6 @@ def matrices_to_quaternions(R: FloatArray) -> FloatArray:
     return np.where(q[:, 3:4] < 0.0, -q, q)
 
 
-_POWERS = np.arange(17)
-_DERIVATIVE = np.arange(1, 17, dtype=float)
-
-
-def _newton_on_polynomial(u: FloatArray, poly: FloatArray, steps: int = 2) -> FloatArray:
-    """
-    Refine real roots ``u`` (|u| <= 1e3) of the eliminant by small Newton steps.
-
-    Eigenvalues of the companion matrix lose accuracy for roots in a cluster (two modes
-    close to merging, near a singular pose), while the polynomial itself is accurate; a
-    step is taken only when it is a small correction, so that each estimate stays with its
-    own root.
-    """
-    u = u.copy()
-    near = np.abs(u) <= 1e3
-    if not near.any():
-        return u
-    x = u[near]
-    dpoly = poly[1:] * _DERIVATIVE
-    for _ in range(steps):
-        powers = x[:, None] ** _POWERS
-        p, dp = powers @ poly, powers[:, :16] @ dpoly
-        step = p / np.where(dp != 0.0, dp, np.inf)
-        x = np.where(np.abs(step) <= 1e-3 * (1.0 + np.abs(x)), x - step, x)
-    u[near] = x
-    return u
-
-
 class ClosedFormFK:
     """
     All-modes forward kinematics of one 6-3 geometry (per-geometry data precomputed).
@@ -263,7 +235,7 @@ class ClosedFormFK:
         C = side_coefficients(delta, m[self._c], m[self._dd], projections, self._frame_dots,
                               self._sides)
         poly = eliminant(C[0], C[1], C[2])
-        thetas = self._root_angles(poly, imag_tolerance)
+        thetas = root_angles(poly, imag_tolerance=imag_tolerance)
         if thetas.size == 0:
             return _empty(FKStatus.NO_REAL_SOLUTION, 'the eliminant has no real root: no '
                           'real assembly mode for these lengths', poly)
@@ -281,28 +253,6 @@ class ClosedFormFK:
             return _empty(FKStatus.NO_REAL_SOLUTION, 'no real root of the eliminant closes '
                           'the platform triangle: no real assembly mode', poly)
         return self._poses(points, L, poly, length_tolerance, duplicate_tolerance)
-
-    def _root_angles(self, poly: FloatArray, imag_tolerance: float) -> FloatArray:
-        """Angles theta_r = 2 atan(u_r) of the (nearly) real roots of the eliminant."""
-        coeffs = poly[::-1]                              # highest power first
-        big = np.abs(coeffs).max()
-        if big == 0.0:
-            return np.empty(0)
-        lead = 0
-        while abs(coeffs[lead]) <= 1e-13 * big:          # roots at infinity: theta = pi
-            lead += 1
-        thetas = [math.pi] if lead else []
-        coeffs = coeffs[lead:]
-        n = coeffs.size - 1
-        if n > 0:
-            companion = np.zeros((n, n))
-            companion[0, :] = -coeffs[1:] / coeffs[0]
-            companion.reshape(-1)[n::n + 1] = 1.0
-            # LAPACK dgeev directly: numpy.roots adds about 40 % overhead around it.
-            wr, wi = lapack.dgeev(companion, compute_vl=0, compute_vr=0)[:2]
-            u = wr[np.abs(wi) <= imag_tolerance * (1.0 + np.hypot(wr, wi))]
-            thetas.extend((2.0 * np.arctan(_newton_on_polynomial(u, poly))).tolist())
-        return np.array(thetas)
 
     def _back_substitute(self, theta_r, centers, mu, mv, branch_tolerance) -> FloatArray:
         """Candidate angles (n, 3) of R, S, T: RS and RT close exactly, ST nearly."""
@@ -323,7 +273,8 @@ class ClosedFormFK:
             half = np.arccos(np.clip(kappa, -1.0, 1.0))
             th = np.empty((n, 2))
             th[:, 0], th[:, 1] = phi + half, phi - half
-            points.append(centers[k] + np.cos(th)[..., None] * mu[k] + np.sin(th)[..., None] * mv[k])
+            points.append(centers[k] + np.cos(th)[..., None] * mu[k]
+                          + np.sin(th)[..., None] * mv[k])
             if k == 1:
                 out[..., 1] = th[:, :, None]
             else:

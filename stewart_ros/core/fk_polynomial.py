@@ -34,7 +34,10 @@ products at once, which is what makes the solve fast in numpy.
 
 from dataclasses import dataclass
 
+import math
+
 import numpy as np
+from scipy.linalg import lapack
 
 from stewart_ros.core.shapes import FloatArray, Vector3
 
@@ -186,3 +189,64 @@ def eliminant(c_rs: FloatArray, c_st: FloatArray, c_rt: FloatArray) -> FloatArra
     weights = table[_MIN] * table[_MAX] * table[_DIFF_ROW]
     values = ((r[:, None, :] * r[None, :, :]) * weights).sum(axis=(0, 1))
     return (_INVERSE_DFT @ values).real
+
+
+_POWERS = np.arange(17)
+_DERIVATIVE = np.arange(1, 17, dtype=float)
+
+
+def _newton_on_polynomial(u: FloatArray, poly: FloatArray, steps: int = 2) -> FloatArray:
+    """
+    Refine real roots ``u`` (|u| <= 1e3) of the eliminant by small Newton steps.
+
+    Eigenvalues of the companion matrix lose accuracy for roots in a cluster (two modes
+    close to merging, near a singular pose), while the polynomial itself is accurate; a
+    step is taken only when it is a small correction, so that each estimate stays with its
+    own root.
+    """
+    u = u.copy()
+    near = np.abs(u) <= 1e3
+    if not near.any():
+        return u
+    x = u[near]
+    dpoly = poly[1:] * _DERIVATIVE
+    for _ in range(steps):
+        powers = x[:, None] ** _POWERS
+        p, dp = powers @ poly, powers[:, :16] @ dpoly
+        step = p / np.where(dp != 0.0, dp, np.inf)
+        x = np.where(np.abs(step) <= 1e-3 * (1.0 + np.abs(x)), x - step, x)
+    u[near] = x
+    return u
+
+
+def root_angles(poly: FloatArray, *, imag_tolerance: float = 1e-2) -> FloatArray:
+    """
+    Angles ``theta_r = 2 atan(u_r)`` (rad) of the real and nearly real roots of the eliminant.
+
+    Roots are companion-matrix eigenvalues (LAPACK dgeev, which balances the matrix); a
+    root is kept when ``|Im u| <= imag_tolerance (1 + |u|)``, since nearly double real roots
+    split into complex pairs (the caller verifies every candidate). A vanishing leading
+    coefficient is a root at infinity: ``theta_r = pi``.
+
+    :param poly: 17 coefficients, constant first.
+    :param imag_tolerance: relative size of the imaginary part still taken as real.
+    """
+    coeffs = poly[::-1]                              # highest power first
+    big = np.abs(coeffs).max()
+    if big == 0.0:
+        return np.empty(0)
+    lead = 0
+    while abs(coeffs[lead]) <= 1e-13 * big:          # roots at infinity: theta = pi
+        lead += 1
+    thetas = [math.pi] if lead else []
+    coeffs = coeffs[lead:]
+    n = coeffs.size - 1
+    if n > 0:
+        companion = np.zeros((n, n))
+        companion[0, :] = -coeffs[1:] / coeffs[0]
+        companion.reshape(-1)[n::n + 1] = 1.0
+        # LAPACK dgeev directly: numpy.roots adds about 40 % overhead around it.
+        wr, wi = lapack.dgeev(companion, compute_vl=0, compute_vr=0)[:2]
+        u = wr[np.abs(wi) <= imag_tolerance * (1.0 + np.hypot(wr, wi))]
+        thetas.extend((2.0 * np.arctan(_newton_on_polynomial(u, poly))).tolist())
+    return np.array(thetas)
