@@ -17,6 +17,7 @@ import pytest
 from scipy.integrate import simpson
 from scipy.spatial.transform import Rotation
 
+from stewart_ros.core import ik
 from stewart_ros.core.dynamics import LagrangeDynamics, make_dynamics_model, MODEL_NAMES
 from stewart_ros.core.dynamics_base import DynamicsError, make_trajectory, solve_leg_forces
 from stewart_ros.core.dynamics_reference import LagrangianReference
@@ -305,3 +306,13 @@ def test_chunked_passes_equal_one_pass(case, rng, model_name):
     parts = model.trajectory_forces(traj, chunk=8)
     for field in ('forces', 'lengths', 'rates', 'accelerations'):
         assert_allclose(getattr(parts, field), getattr(whole, field), rtol=0, atol=0)
+
+
+def test_jacobian_is_the_inverse_kinematics_jacobian(case, rng):
+    """The J of the canonical form is ik.jacobian (rows n_i, (R a_i) x n_i)."""
+    traj = _random_states(case, rng, 2)
+    model = LagrangeDynamics(case.geometry, case.mass)
+    for k in range(2):
+        p, R = traj.positions[k], traj.rotations[k]
+        assert_allclose(model.terms(p, R).jacobian, ik.jacobian(case.geometry, p, R),
+                        rtol=1e-14, atol=1e-15)
