@@ -27,6 +27,14 @@ about its base joint; its potential energy is ``V = -(mbar d + m (l - eta / 2)) 
 Each leg adds ``A^T m_L A`` to M, with ``A = [I, -[r]]`` mapping xi to qdot, and the
 Christoffel-consistent ``C_L = mu'/2 ldot P + (m - mu)/l n qperp^T + mu'/2 (qperp n^T -
 n qperp^T)`` (P = I - n n^T, qperp = P qdot) so that ``Mdot - 2 C`` is skew-symmetric.
+The platform adds ``[[M I, -M [r_c]], [M [r_c], I_c - M [r_c]^2]]`` (r_c = R c) to M and,
+through Euler's equation, ``1/2 ([w] I_c - I_c [w] - [I_c w])`` to the rotational block of C.
+
+Inverse dynamics does not form M: ``tau`` is the platform's Newton-Euler wrench about the
+origin plus, per leg, ``A^T (m_L qddot + C_L qdot + dV/dq)``, minus Q_ext; then
+``f = J^{-T} tau``. The tests check both routes against a numerically differentiated
+Lagrangian (:mod:`stewart_ros.core.dynamics_reference`) and against the energy balance of
+every body computed from material points.
 """
 
 from dataclasses import dataclass
