@@ -15,11 +15,13 @@ from pathlib import Path
 import numpy as np
 from numpy.testing import assert_allclose
 import pytest
+from scipy.spatial.transform import Rotation
 
 from stewart_ros.core.config import load_params_file
 from stewart_ros.core.prs3 import (coordinates_from_motion, platform_motion,
                                    prs3_geometry_from_parameters)
 from stewart_ros.core.prs3.dynamics import (FULL, FULL_VIRTUAL_WORK, inverse_dynamics,
+                                            inverse_dynamics_from_motion,
                                             inverse_dynamics_trajectory, Prs3DynamicsError,
                                             SIMPLIFIED)
 from stewart_ros.core.prs3.energy import mechanism_energy
@@ -236,12 +238,15 @@ def test_single_sample_from_a_full_pose_twist_and_acceleration():
     x, xd, xdd = np.array([0.45, 0.1, -0.2]), np.array([0.02, 0.3, -0.4]), np.array(
         [0.5, -2.0, 1.0])
     m = platform_motion(g, x, xd, xdd)
-    from scipy.spatial.transform import Rotation
     q = Rotation.from_matrix(m.R[0]).as_quat()
     back = coordinates_from_motion(m.position[0], q, np.r_[m.velocity[0], m.omega[0]],
                                    np.r_[m.acceleration[0], m.omega_dot[0]])
     assert_allclose(inverse_dynamics(g, FULL, *back), inverse_dynamics(g, FULL, x, xd, xdd),
                     rtol=1e-12)
+    assert_allclose(inverse_dynamics_from_motion(g, SIMPLIFIED, m.position[0], q,
+                                                 np.r_[m.velocity[0], m.omega[0]],
+                                                 np.r_[m.acceleration[0], m.omega_dot[0]]),
+                    inverse_dynamics(g, SIMPLIFIED, x, xd, xdd), rtol=1e-12)
 
 
 def test_invalid_requests_raise():

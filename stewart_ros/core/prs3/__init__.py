@@ -18,6 +18,7 @@ translation ``p_x``, ``p_y`` are parasitic (:mod:`.orientation`). Module map:
 from stewart_ros.core.prs3.config import (prs3_geometry_from_file,
                                           prs3_geometry_from_parameters, PRS3_PARAMETERS)
 from stewart_ros.core.prs3.dynamics import (FULL, FULL_VIRTUAL_WORK, inverse_dynamics,
+                                            inverse_dynamics_from_motion,
                                             inverse_dynamics_trajectory, Prs3DynamicsError,
                                             Prs3DynamicsResult, SIMPLIFIED)
 from stewart_ros.core.prs3.fk_all import forward_kinematics_all
@@ -33,7 +34,8 @@ from stewart_ros.core.prs3.poses import (constrained_pose, constrained_poses,
 
 __all__ = [
     'FULL', 'FULL_VIRTUAL_WORK', 'SIMPLIFIED', 'inverse_dynamics',
-    'inverse_dynamics_trajectory', 'Prs3DynamicsError', 'Prs3DynamicsResult',
+    'inverse_dynamics_from_motion', 'inverse_dynamics_trajectory', 'Prs3DynamicsError',
+    'Prs3DynamicsResult',
     'PRS3_PARAMETERS', 'Prs3FKMode', 'Prs3FKResult', 'Prs3FKTracker', 'Prs3Geometry',
     'Prs3IKSolution', 'ROOT_LOWER', 'ROOT_UPPER', 'batch_solve', 'condition_number',
     'constrained_pose', 'constrained_poses', 'constraint_residuals',

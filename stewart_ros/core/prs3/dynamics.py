@@ -34,6 +34,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from stewart_ros.core.prs3.motion import DEFAULT_ROOTS, limb_jacobians, platform_motion
+from stewart_ros.core.prs3.poses import coordinates_from_motion
 from stewart_ros.core.shapes import FloatArray
 
 FULL = 'full'
@@ -211,3 +212,19 @@ def inverse_dynamics(geometry, model: str, x, x_dot, x_ddot, *,
             else 'the mechanism is singular'
         raise Prs3DynamicsError(f'x = {np.round(np.asarray(x, float), 6).tolist()}: {reason}')
     return result.forces[0]
+
+
+def inverse_dynamics_from_motion(geometry, model: str, position, quaternion, twist,
+                                 acceleration, *, roots=DEFAULT_ROOTS) -> FloatArray:
+    """
+    Actuator forces (N, shape (3,)) for a full pose, twist and acceleration of the platform.
+
+    The input is a MultiDOFJointTrajectory point: position (m) and quaternion x, y, z, w of
+    P in B, twist ``(v, w)`` and acceleration ``(a, w_dot)`` of the platform origin in B.
+    Only the height, the tilts and their derivatives are used; the parasitic components
+    follow from the constraints (:func:`~stewart_ros.core.prs3.poses.coordinates_from_motion`).
+
+    :raises Prs3DynamicsError: as :func:`inverse_dynamics`.
+    """
+    x, x_dot, x_ddot = coordinates_from_motion(position, quaternion, twist, acceleration)
+    return inverse_dynamics(geometry, model, x, x_dot, x_ddot, roots=roots)
