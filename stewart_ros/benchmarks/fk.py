@@ -1,0 +1,120 @@
+# Copyright 2026 stewart_ros contributors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Forward-kinematics benchmarks, each next to a scipy.optimize.fsolve baseline.
+
+* All-modes closed form (6-3, the paper's example) against fsolve started from several
+  seeds spread over the workspace (the obvious way to look for several modes).
+* Tracked Newton update (6-6 hexapod, previous pose one control cycle away) against fsolve
+  from the previous pose.
+* One cycle of the tracker with each method, and a reference figure of the machine (six
+  leg lengths in pure Python), so figures from different machines can be compared.
+"""
+
+import numpy as np
+from scipy.optimize import fsolve
+from scipy.spatial.transform import Rotation
+
+from stewart_ros.benchmarks.timing import Row, time_per_call
+from stewart_ros.core import ik
+from stewart_ros.core.fk_closed_form import ClosedFormFK
+from stewart_ros.core.fk_newton import NewtonFK
+from stewart_ros.core.fk_tracker import FKTracker
+from stewart_ros.core.geometry import make_stewart_geometry
+from stewart_ros.core.pose import quaternion_to_matrix
+
+
+def _config(name):
+    from stewart_ros.bench import config_path
+    from stewart_ros.core.config import geometry_from_file
+    return geometry_from_file(config_path(name))
+
+
+def fsolve_fk(geometry, lengths, position, rotvec):
+    """Baseline: fsolve on the six length equations in (p, rotation vector), scipy rotations."""
+    def residual(x):
+        R = Rotation.from_rotvec(x[3:]).as_matrix()
+        return np.linalg.norm(x[:3] + geometry.platform_joints @ R.T - geometry.base_joints,
+                              axis=1) - lengths
+    return fsolve(residual, np.r_[position, rotvec], xtol=1e-12, full_output=True)
+
+
+def _seeds(geometry, count, rng):
+    """Seeds spread over heights, tilts and yaws (positions m, rotation vectors rad)."""
+    p = geometry.home_position + rng.uniform(-0.15, 0.15, (count, 3)) * [1.0, 1.0, 2.0]
+    w = rng.uniform(-1.0, 1.0, (count, 3)) * [0.8, 0.8, 1.5]
+    return p, w
+
+
+def run(quick: bool = False) -> list:
+    """Run the FK benchmarks; returns rows (µs per call, lower is better)."""
+    repeat = 3 if quick else 7
+    min_time = 0.02 if quick else 0.1
+    rows = []
+    rng = np.random.default_rng(7)
+
+    geng = _config('geng1992_example.yaml')
+    cf = ClosedFormFK(geng)
+    L63 = ik.leg_lengths(geng, geng.home_position, np.eye(3))
+    t_cf = time_per_call(lambda: cf.solve(L63), repeat=repeat, min_time=min_time)
+    seeds = _seeds(geng, 16, rng)
+    t_fs = time_per_call(lambda: [fsolve_fk(geng, L63, p, w) for p, w in zip(*seeds)],
+                         repeat=repeat, min_time=min_time)
+    found = cf.solve(L63).num_modes
+    rows.append(Row(f'FK closed form, all {found} modes (6-3)', t_cf * 1e6, 'us', 150.0,
+                    'fsolve x16 seeds', t_fs * 1e6))
+
+    hexapod = _config('hexapod.yaml')
+    newton = NewtonFK(hexapod)
+    p = hexapod.home_position + [0.01, -0.005, 0.02]
+    q = Rotation.from_rotvec([0.02, -0.01, 0.05]).as_quat()
+    L66 = ik.leg_lengths(hexapod, p, quaternion_to_matrix(q)).tolist()
+    # Previous pose: one 1 kHz cycle earlier at 0.1 m/s and 0.2 rad/s.
+    p_prev = p - [1e-4, 0.0, 0.0]
+    q_prev = (Rotation.from_rotvec([0.0, 0.0, -2e-4]) * Rotation.from_quat(q)).as_quat()
+    p_prev_l, q_prev_l = p_prev.tolist(), q_prev.tolist()
+    t_nt = time_per_call(lambda: newton.solve(L66, p_prev_l, q_prev_l), repeat=repeat,
+                         min_time=min_time)
+    w_prev = Rotation.from_quat(q_prev).as_rotvec()
+    L66a = np.array(L66)
+    t_fp = time_per_call(lambda: fsolve_fk(hexapod, L66a, p_prev, w_prev), repeat=repeat,
+                         min_time=min_time)
+    its = newton.solve(L66, p_prev_l, q_prev_l).iterations
+    rows.append(Row(f'FK Newton tracked update ({its} iterations, 6-6)', t_nt * 1e6, 'us',
+                    30.0, 'fsolve from previous', t_fp * 1e6))
+
+    for geometry, lengths, label in ((geng, L63, 'closed form'),
+                                     (hexapod, L66, 'Newton')):
+        tracker = FKTracker(geometry, delta_floor=1.0)
+        tracker.update(lengths, 1e-3)
+
+        def cycle(tracker=tracker, lengths=lengths):
+            tracker.update(lengths, 1e-3)
+        rows.append(Row(f'FK tracker cycle ({label})', time_per_call(
+            cycle, repeat=repeat, min_time=min_time) * 1e6, 'us'))
+
+    fast = ik.FastIK(hexapod)
+    x, y, z = p.tolist()
+    qx, qy, qz, qw = q.tolist()
+    rows.append(Row('machine reference: six leg lengths, pure Python', time_per_call(
+        lambda: fast.lengths(x, y, z, qx, qy, qz, qw), repeat=repeat,
+        min_time=min_time) * 1e6, 'us'))
+    rows.append(_random_geometry_row(rng, repeat, min_time))
+    return rows
+
+
+def _random_geometry_row(rng, repeat, min_time) -> Row:
+    """Closed form on a random non-symmetric, non-coplanar 6-3 design (typical mode count)."""
+    angles = np.sort(rng.uniform(0.0, 2 * np.pi, 6))
+    b = np.c_[0.5 * np.cos(angles), 0.5 * np.sin(angles), rng.uniform(-0.05, 0.05, 6)]
+    pa = np.sort(rng.uniform(0.0, 2 * np.pi, 3))
+    a = np.repeat(np.c_[0.3 * np.cos(pa), 0.3 * np.sin(pa), np.zeros(3)], 2, axis=0)
+    home = np.array([0.0, 0.0, 0.6, 0.0, 0.0, 0.0, 1.0])
+    lengths = np.linalg.norm(home[:3] + a - b, axis=1)
+    geometry = make_stewart_geometry(base_joints=b.ravel(), platform_joints=a.ravel(),
+                                     leg_min_length=lengths - 0.3,
+                                     leg_max_length=lengths + 0.3, home_pose=home)
+    cf = ClosedFormFK(geometry)
+    n = cf.solve(lengths).num_modes
+    return Row(f'FK closed form, random 6-3 design ({n} modes)', time_per_call(
+        lambda: cf.solve(lengths), repeat=repeat, min_time=min_time) * 1e6, 'us', 150.0)
