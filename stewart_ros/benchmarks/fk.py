@@ -104,7 +104,7 @@ def run(quick: bool = False) -> list:
 
 
 def _random_geometry_row(rng, repeat, min_time) -> Row:
-    """Closed form on a random non-symmetric, non-coplanar 6-3 design (typical mode count)."""
+    """Time the closed form on a random non-symmetric, non-coplanar 6-3 design."""
     angles = np.sort(rng.uniform(0.0, 2 * np.pi, 6))
     b = np.c_[0.5 * np.cos(angles), 0.5 * np.sin(angles), rng.uniform(-0.05, 0.05, 6)]
     pa = np.sort(rng.uniform(0.0, 2 * np.pi, 3))
