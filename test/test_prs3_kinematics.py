@@ -352,3 +352,42 @@ def test_newton_reports_failures_with_a_status():
     assert not r.ok and r.status == 'max_iterations' and 'no convergence' in r.reason
     r = forward_kinematics_newton(g, d, (1.5, 0.0, 0.0))
     assert r.status == 'unreachable'
+
+
+def test_pair_equations_are_the_joint_distances_and_the_printed_e7_is_not():
+    from stewart_ros.core.prs3.fk_all import pair_coefficients
+    from stewart_ros.core.prs3.fk_result import joints_from_leg_angles
+    g = GEOMETRIES['wide_alpha45']
+    rng = np.random.default_rng(8)
+    a, b, c = g.base_radius, g.platform_radius, math.cos(g.rail_angle)
+    for _ in range(20):
+        d, phi = rng.uniform(-0.3, 0.3, 3), rng.uniform(0.2, 2.5, 3)
+        B = joints_from_leg_angles(g, d, phi)
+        E = pair_coefficients(g, d)
+        for (i, j), e in zip(((0, 1), (1, 2), (2, 0)), E):
+            ci, si, cj, sj = np.cos(phi[i]), np.sin(phi[i]), np.cos(phi[j]), np.sin(phi[j])
+            value = (e[0] * ci * cj + e[1] * si * sj + e[2] * ci + e[3] * si + e[4] * cj
+                     + e[5] * sj + e[6])
+            truth = np.sum((B[i] - B[j]) ** 2) - 3.0 * b * b
+            assert_allclose(value, truth, atol=1e-14)
+            # e7 as printed has -3a(d_i + 2 d_{i+1}) cos(alpha) for -3a(d_i + d_{i+1}) cos(alpha).
+            printed = value + 3.0 * a * c * (d[i] + d[j]) - 3.0 * a * c * (d[i] + 2.0 * d[j])
+            assert abs(printed - truth) > 1e-3 * abs(d[j])
+
+
+def test_papers_zyz_helix_solution_traces_a_different_phase():
+    # Eqs. 65-67 with theta_1 = -eta t / 2 + pi / 2, theta_2 = acos(1 - 2 r / b),
+    # theta_3 = -theta_1 (Z-Y-Z): the platform centre runs through (r cos, r sin) instead
+    # of the printed path (r sin, r cos) of eq. 71.
+    g = GEOMETRIES['table1_alpha30']
+    r, eta = 0.005, math.pi / 5.0
+    t = np.linspace(0.0, 10.0, 21)
+    th1 = -0.5 * eta * t + 0.5 * math.pi
+    R = Rotation.from_euler('ZYZ', np.column_stack(
+        (th1, np.full_like(t, math.acos(1.0 - 2.0 * r / g.platform_radius)), -th1)))
+    for k in range(t.size):
+        q = R[k].as_quat()
+        assert abs(q[2]) < 1e-15          # it is a constrained orientation
+        s = solve_ik(g, 0.46, *coordinates_from_pose((0.0, 0.0, 0.46), q)[1:])
+        assert_allclose(s.position[:2], [r * math.cos(eta * t[k]), r * math.sin(eta * t[k])],
+                        atol=1e-15)
