@@ -152,7 +152,10 @@ def forward_kinematics_all(geometry, sliders, *, imag_tolerance: float = 1e-5,
                            merge_tolerance: float = 1e-7,
                            screen_tolerance: float = 1e-4) -> Prs3FKResult:
     """
-    Every real assembly mode for slider positions ``d`` (shape (3,), m).
+    Find every real assembly mode for slider positions ``d`` (shape (3,), m).
+
+    A mode with ``phi_2 = pi`` exactly (``t_2`` infinite: leg 2 horizontal, pointing
+    outward) is not found; it is a set of measure zero far outside any workspace.
 
     :param imag_tolerance: relative imaginary part below which a root of the degree-16
         polynomial is treated as real (it is then polished and verified).
