@@ -34,6 +34,7 @@ setup(
     entry_points={
         'console_scripts': [
             'dynamics_node = stewart_ros.nodes.dynamics_node:main',
+            'fk_node = stewart_ros.nodes.fk_node:main',
             'ik_node = stewart_ros.nodes.ik_node:main',
             'sim_node = stewart_ros.nodes.sim_node:main',
             'marker_node = stewart_ros.nodes.marker_node:main',

@@ -1,0 +1,249 @@
+# Copyright 2026 stewart_ros contributors
+# SPDX-License-Identifier: Apache-2.0
+"""
+``fk_node``: measured leg lengths -> estimated platform pose, one assembly mode tracked.
+
+Subscribes ``joint_states`` (sensor_msgs/JointState, sensor-data QoS): the legs are picked
+by the configured leg names in any order, other joints are ignored; a message missing a leg
+or carrying a non-finite length is rejected with a diagnostic. Each measurement goes
+through :class:`stewart_ros.core.fk_tracker.FKTracker` (closed form with every real mode
+for a 6-3 platform, Newton from the previous pose otherwise), which accepts only a solution
+inside the delta-neighbourhood of the previous pose.
+
+Publishes ``estimated_pose`` (geometry_msgs/PoseStamped, stamp of the measurement, base
+frame) when a pose is accepted, ``fk_solutions`` (geometry_msgs/PoseArray, every real mode)
+when the closed form runs, ``estimated_twist`` (geometry_msgs/TwistStamped) when the
+measurement carries leg velocities (``J^-1 ldot`` at the estimated pose), and
+``/diagnostics`` (method, status, number of modes, chosen index, distance to the next
+mode, residual, Jacobian condition number, solve time). Service ``reacquire``
+(std_srvs/Trigger) forgets the tracked pose; the next measurement re-acquires it by the
+start-up rule.
+"""
+
+import math
+import time
+
+from geometry_msgs.msg import PoseArray, PoseStamped, TwistStamped
+import numpy as np
+from rclpy.node import Node
+from rclpy.qos import qos_profile_sensor_data
+from sensor_msgs.msg import JointState
+from std_srvs.srv import Trigger
+
+from stewart_ros.core import ik
+from stewart_ros.core.fk_tracker import FKTracker, TrackStatus
+from stewart_ros.core.mechanism import STEWART
+from stewart_ros.core.pose import PoseError, quaternion_to_matrix
+from stewart_ros.nodes import fk_params
+from stewart_ros.nodes.common import (command_qos, declare_mechanism, declare_parameters,
+                                      DiagnosticsReporter, ERROR, exit_with, OK, overridable,
+                                      run, StartupError, WARN)
+from stewart_ros.nodes.conversions import pose_message, pose_stamped
+
+_LEVELS = {TrackStatus.OK: OK, TrackStatus.AMBIGUOUS: WARN,
+           TrackStatus.NO_SOLUTION_IN_DELTA: WARN, TrackStatus.NOT_ACQUIRED: WARN,
+           TrackStatus.INVALID_INPUT: WARN, TrackStatus.NO_REAL_SOLUTION: ERROR}
+
+
+class FKNode(Node):
+    """Forward-kinematics node of a Gough-Stewart platform."""
+
+    def __init__(self, **kwargs):
+        super().__init__('fk_node', **kwargs)
+        self.mechanism = declare_mechanism(self)
+        if self.mechanism.name != STEWART:
+            raise StartupError(f'mechanism: fk_node supports "{STEWART}" only, got '
+                               f'"{self.mechanism.name}"')
+        self.geometry = g = self.mechanism.geometry
+        p = declare_parameters(self, fk_params.PARAMETERS)
+        self.tracker = self._make_tracker(p)
+        self._default_period = p['fk_default_period']
+        self._throttle = p['warn_throttle_period']
+        self._names = list(g.leg_names)
+        self._index = {name: i for i, name in enumerate(self._names)}
+        self._base_frame = g.base_frame
+        self._pose_pub = self.create_publisher(PoseStamped, 'estimated_pose', command_qos(10),
+                                               qos_overriding_options=overridable())
+        self._solutions_pub = self.create_publisher(PoseArray, 'fk_solutions',
+                                                    command_qos(10),
+                                                    qos_overriding_options=overridable())
+        self._twist_pub = self.create_publisher(TwistStamped, 'estimated_twist',
+                                                command_qos(10),
+                                                qos_overriding_options=overridable())
+        self.create_subscription(JointState, 'joint_states', self._on_joint_states,
+                                 qos_profile_sensor_data,
+                                 qos_overriding_options=overridable())
+        self.create_service(Trigger, 'reacquire', self._on_reacquire)
+        self._diagnostics = DiagnosticsReporter(self, f'{self.get_name()}: forward kinematics',
+                                                g.platform_frame)
+        self._last_stamp_ns = None
+        self._last_receive_ns = None
+        self._twist = None
+        self._last = None               # last TrackResult
+        self._last_rejection = None
+        self._solve_us = math.nan
+        self._received = self._accepted = self._rejected = 0
+        self._reported_rejected = 0
+        self._last_immediate_ns = None
+        self.create_timer(p['diagnostics_period'], self._publish_diagnostics)
+
+    def _make_tracker(self, p) -> FKTracker:
+        if p['fk_method'] not in fk_params.FK_METHODS:
+            raise StartupError(f'fk_method: {p["fk_method"]!r} is not one of '
+                               f'{", ".join(fk_params.FK_METHODS)}')
+        initial = p['fk_initial_pose']
+        if initial and len(initial) != 7:
+            raise StartupError(f'fk_initial_pose: expected 7 values (x, y, z, qx, qy, qz, qw) '
+                               f'or none, got {len(initial)}')
+        try:
+            return FKTracker(self.geometry, method=p['fk_method'],
+                             delta_floor=p['fk_delta_floor'],
+                             delta_margin=p['fk_delta_margin'],
+                             max_linear_speed=p['fk_max_linear_speed'],
+                             max_angular_speed=p['fk_max_angular_speed'],
+                             acquisition_margin=p['fk_acquisition_margin'],
+                             initial_pose=(initial[:3], initial[3:]) if initial else None,
+                             newton_tolerance=p['fk_newton_tolerance'],
+                             newton_max_iterations=p['fk_newton_max_iterations'])
+        except (ValueError, PoseError) as err:
+            raise StartupError(str(err)) from err
+
+    # -- measurements -----------------------------------------------------------------
+
+    def _lengths(self, msg: JointState):
+        """Leg lengths and rates (or None) in leg order, or raise ValueError naming why."""
+        found = {}
+        for k, name in enumerate(msg.name):
+            i = self._index.get(name)
+            if i is not None:
+                found[i] = k
+        missing = [self._names[i] for i in range(6) if i not in found]
+        if missing:
+            raise ValueError(f'joint_states: missing leg(s) {", ".join(missing)}')
+        if len(msg.position) != len(msg.name):
+            raise ValueError(f'joint_states: {len(msg.name)} names but '
+                             f'{len(msg.position)} positions')
+        lengths = [msg.position[found[i]] for i in range(6)]
+        bad = [self._names[i] for i in range(6) if not math.isfinite(lengths[i])]
+        if bad:
+            raise ValueError(f'joint_states: non-finite length of {", ".join(bad)}')
+        rates = None
+        if len(msg.velocity) == len(msg.name):
+            rates = [msg.velocity[found[i]] for i in range(6)]
+            if not all(math.isfinite(v) for v in rates):
+                rates = None
+        return lengths, rates
+
+    def _period(self, msg: JointState) -> float:
+        stamp_ns = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
+        now_ns = self.get_clock().now().nanoseconds
+        dt = math.nan
+        if self._last_stamp_ns is not None and stamp_ns > self._last_stamp_ns:
+            dt = (stamp_ns - self._last_stamp_ns) * 1e-9
+        elif self._last_receive_ns is not None and now_ns > self._last_receive_ns:
+            dt = (now_ns - self._last_receive_ns) * 1e-9
+        self._last_stamp_ns, self._last_receive_ns = stamp_ns, now_ns
+        return dt if math.isfinite(dt) else self._default_period
+
+    def _on_joint_states(self, msg: JointState) -> None:
+        self._received += 1
+        try:
+            lengths, rates = self._lengths(msg)
+        except ValueError as err:
+            self._reject('joint_states', str(err))
+            return
+        dt = self._period(msg)
+        t0 = time.perf_counter()        # compute time only; stamps come from the messages
+        result = self.tracker.update(lengths, dt, twist=self._twist)
+        self._solve_us = (time.perf_counter() - t0) * 1e6
+        self._last = result
+        stamp = msg.header.stamp
+        if result.method == 'closed_form' and result.num_modes:
+            out = PoseArray()
+            out.header.stamp, out.header.frame_id = stamp, self._base_frame
+            out.poses = [pose_message(p, q) for p, q in zip(result.candidate_positions,
+                                                            result.candidate_quaternions)]
+            self._solutions_pub.publish(out)
+        if not result.accepted:
+            self._twist = None
+            self._reject(result.status.value, result.reason)
+            return
+        self._accepted += 1
+        self._pose_pub.publish(pose_stamped(result.position, result.quaternion, stamp,
+                                            self._base_frame))
+        self._twist = None
+        if rates is not None:
+            self._publish_twist(result, rates, stamp)
+        if result.status is not TrackStatus.OK:
+            self._reject(result.status.value, result.reason)
+
+    def _publish_twist(self, result, rates, stamp) -> None:
+        J = ik.jacobian(self.geometry, result.position, quaternion_to_matrix(result.quaternion))
+        try:
+            twist = np.linalg.solve(J, np.asarray(rates, dtype=float))
+        except np.linalg.LinAlgError:
+            self._reject('estimated_twist', 'singular Jacobian: no twist from leg rates')
+            return
+        self._twist = twist
+        out = TwistStamped()
+        out.header.stamp, out.header.frame_id = stamp, self._base_frame
+        lin, ang = out.twist.linear, out.twist.angular
+        lin.x, lin.y, lin.z, ang.x, ang.y, ang.z = (float(v) for v in twist)
+        self._twist_pub.publish(out)
+
+    def _on_reacquire(self, request, response):
+        self.tracker.reset()
+        self._twist = None
+        response.success = True
+        response.message = 'tracked pose forgotten; the next measurement re-acquires'
+        self.get_logger().info(response.message)
+        return response
+
+    # -- diagnostics ------------------------------------------------------------------
+
+    def _reject(self, field: str, reason: str) -> None:
+        if field not in (TrackStatus.AMBIGUOUS.value,):
+            self._rejected += 1
+        self._last_rejection = (field, reason)
+        self.get_logger().warning(f'{field}: {reason}', throttle_duration_sec=self._throttle)
+        now = self.get_clock().now().nanoseconds
+        if self._last_immediate_ns is None or now - self._last_immediate_ns > 100_000_000:
+            self._last_immediate_ns = now
+            self._publish_diagnostics()
+
+    def _publish_diagnostics(self) -> None:
+        r = self._last
+        values = {'method': self.tracker.method, 'measurements_received': self._received,
+                  'poses_published': self._accepted, 'measurements_rejected': self._rejected,
+                  'solve_time_us': self._solve_us}
+        level, message = OK, 'waiting for joint_states'
+        if r is not None:
+            values.update(status=r.status.value, num_modes=r.num_modes, chosen_index=r.chosen,
+                          distance=r.distance, next_mode_distance=r.next_distance,
+                          delta=r.delta, residual=r.residual, iterations=r.iterations)
+            level, message = _LEVELS[r.status], r.status.value
+        pose = self.tracker.pose
+        if pose is not None:
+            cond = self.mechanism.condition_number(*pose)
+            values['jacobian_condition_number'] = cond
+            if cond > fk_params.CONDITION_WARNING and level == OK:
+                level, message = WARN, f'near a singular pose (condition number {cond:.3g})'
+        rejected_since = self._rejected - self._reported_rejected
+        self._reported_rejected = self._rejected
+        if self._last_rejection is not None:
+            values.update(last_rejection_field=self._last_rejection[0],
+                          last_rejection=self._last_rejection[1])
+            if rejected_since and level == OK:
+                level = WARN
+                message = (f'{rejected_since} measurement(s) rejected since the last report, '
+                           f'last: {self._last_rejection[0]}')
+        self._diagnostics.publish(level, message, values)
+
+
+def main(args=None) -> None:
+    """Console entry point ``fk_node``."""
+    exit_with(run(FKNode, args))
+
+
+if __name__ == '__main__':
+    main()

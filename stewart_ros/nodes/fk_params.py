@@ -1,0 +1,43 @@
+# Copyright 2026 stewart_ros contributors
+# SPDX-License-Identifier: Apache-2.0
+"""Parameters of ``fk_node`` beyond the shared geometry (pure data, no ROS import)."""
+
+from stewart_ros.core.config import DOUBLE, DOUBLE_ARRAY, INTEGER, ParamSpec, STRING
+
+PARAMETERS = (
+    ParamSpec('fk_method', STRING, 'Forward kinematics: "auto" (closed form for a 6-3 '
+              'platform, Newton otherwise), "closed_form" (6-3 only) or "newton".', 'auto',
+              read_only=True),
+    ParamSpec('fk_delta_floor', DOUBLE, 'Smallest radius of the neighbourhood of the '
+              'previous pose in which a solution is accepted, m (pose metric: translation + '
+              'rotation angle x characteristic length).', 1e-3, low=0.0, high=10.0,
+              read_only=True),
+    ParamSpec('fk_delta_margin', DOUBLE, 'Factor on the distance the platform can move in '
+              'one cycle at its current speed.', 2.0, low=0.0, high=1000.0, read_only=True),
+    ParamSpec('fk_max_linear_speed', DOUBLE, 'Cap on the estimated platform speed, m/s.', 0.5,
+              low=0.0, high=1000.0, read_only=True),
+    ParamSpec('fk_max_angular_speed', DOUBLE, 'Cap on the estimated platform angular speed, '
+              'rad/s.', 2.0, low=0.0, high=1000.0, read_only=True),
+    ParamSpec('fk_acquisition_margin', DOUBLE, 'At start-up, how much farther from home (m, '
+              'pose metric) the second admissible mode must be for the nearest to be '
+              'taken.', 0.01, low=0.0, high=100.0, read_only=True),
+    ParamSpec('fk_initial_pose', DOUBLE_ARRAY, 'Known start pose x, y, z (m), qx, qy, qz, '
+              'qw; empty: acquire by the start-up rule (limits, platform above the base, '
+              'nearest to home, unique).', [], read_only=True),
+    ParamSpec('fk_newton_tolerance', DOUBLE, 'Newton convergence tolerance on the leg '
+              'lengths, m.', 1e-10, low=1e-15, high=1e-2, read_only=True),
+    ParamSpec('fk_newton_max_iterations', INTEGER, 'Newton iteration limit per measurement.',
+              20, low=1, high=1000, read_only=True),
+    ParamSpec('fk_default_period', DOUBLE, 'Cycle time assumed when consecutive joint_states '
+              'carry no increasing stamps, s.', 0.01, low=1e-6, high=10.0, read_only=True),
+    ParamSpec('diagnostics_period', DOUBLE, 'Period of the /diagnostics status, s.', 1.0,
+              low=0.01, high=3600.0),
+    ParamSpec('warn_throttle_period', DOUBLE, 'Smallest interval between two warnings about '
+              'rejected measurements, s.', 1.0, low=0.0, high=3600.0),
+)
+
+#: Accepted values of ``fk_method``.
+FK_METHODS = ('auto', 'closed_form', 'newton')
+
+#: Condition numbers above this make the diagnostics warn (near a singular pose).
+CONDITION_WARNING = 1e4
