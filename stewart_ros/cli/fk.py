@@ -1,0 +1,96 @@
+# Copyright 2026 stewart_ros contributors
+# SPDX-License-Identifier: Apache-2.0
+"""
+``stewart fk``: forward kinematics of six leg lengths, every real mode or the one near a pose.
+
+For a 6-3 platform the closed form gives every real assembly mode; with ``--near`` the mode
+inside the delta-neighbourhood of that pose is selected, with the tracker's status (ok,
+ambiguous, no_solution_in_delta). For general geometry Newton runs from ``--near`` (or from
+the home pose) and gives one solution.
+"""
+
+from stewart_ros.cli.common import fail, load_mechanism, print_json
+from stewart_ros.core.fk_closed_form import check_lengths, ClosedFormFK, FKInputError
+from stewart_ros.core.fk_newton import NewtonFK
+from stewart_ros.core.fk_tracker import FKTracker
+from stewart_ros.core.mechanism import STEWART
+from stewart_ros.core.pose import PoseError, validate_pose
+
+
+def register(subparsers) -> None:
+    """Add the ``fk`` subcommand."""
+    p = subparsers.add_parser('fk', help='forward kinematics of six leg lengths (JSON)')
+    p.add_argument('--config', required=True, help='params file (YAML)')
+    p.add_argument('--lengths', required=True, nargs=6, type=float,
+                   metavar=('L1', 'L2', 'L3', 'L4', 'L5', 'L6'), help='leg lengths, m')
+    p.add_argument('--near', nargs=7, type=float, metavar=('X', 'Y', 'Z', 'QX', 'QY', 'QZ',
+                                                           'QW'),
+                   help='select the solution near this pose (m, quaternion x, y, z, w)')
+    p.add_argument('--delta', type=float, default=0.05,
+                   help='radius of the neighbourhood of --near, m (pose metric: translation '
+                   '+ angle x characteristic length; default 0.05)')
+    p.add_argument('--all', action='store_true',
+                   help='list every real mode also when --near is given')
+    p.set_defaults(func=run)
+
+
+def _mode(position, quaternion, residual) -> dict:
+    return {'position': [float(v) for v in position],
+            'quaternion': [float(v) for v in quaternion], 'residual': float(residual)}
+
+
+def run(args) -> int:
+    """Solve and print JSON; exit 0 on a solution, 1 on none, 2 on bad input."""
+    mechanism = load_mechanism(args.config)
+    if mechanism is None:
+        return 2
+    if mechanism.name != STEWART:
+        return fail(f'fk: mechanism "{mechanism.name}" is not supported (stewart only)')
+    geometry = mechanism.geometry
+    try:
+        lengths = check_lengths(args.lengths)
+    except FKInputError as err:
+        return fail(f'--lengths: {err}')
+    near = None
+    if args.near is not None:
+        try:
+            near = validate_pose(args.near[:3], args.near[3:])
+        except PoseError as err:
+            return fail(f'--near: {err}')
+    if not (args.delta > 0.0):
+        return fail(f'--delta: {args.delta} m is not positive')
+    data = {'leg_names': list(geometry.leg_names), 'lengths': lengths.tolist()}
+    ok = True
+    if geometry.is_6_3:
+        result = ClosedFormFK(geometry).solve(lengths)
+        data.update(method='closed_form', status=result.status.value,
+                    num_modes=result.num_modes)
+        if result.reason:
+            data['reason'] = result.reason
+        if args.all or near is None:
+            data['modes'] = [_mode(p, q, r) for p, q, r in zip(
+                result.positions, result.quaternions, result.residuals)]
+        ok = result.num_modes > 0
+    else:
+        seed = near if near is not None else (geometry.home_position,
+                                              geometry.home_quaternion)
+        result = NewtonFK(geometry).solve(lengths, *seed)
+        data.update(method='newton', status=result.status.value,
+                    iterations=result.iterations)
+        data['modes'] = [_mode(result.position, result.quaternion, result.residual)] \
+            if result.converged else []
+        ok = result.converged
+    if near is not None:
+        tracker = FKTracker(geometry, delta_floor=args.delta, delta_margin=0.0,
+                            initial_pose=near)
+        chosen = tracker.update(lengths, 1e-3)
+        selected = {'status': chosen.status.value, 'delta': chosen.delta,
+                    'distance': chosen.distance, 'next_distance': chosen.next_distance}
+        if chosen.accepted:
+            selected.update(_mode(chosen.position, chosen.quaternion, chosen.residual))
+        if chosen.reason:
+            selected['reason'] = chosen.reason
+        data['selected'] = selected
+        ok = chosen.accepted
+    print_json(data)
+    return 0 if ok else 1
