@@ -145,11 +145,10 @@ def matrices_to_quaternions(R: FloatArray) -> FloatArray:
     e = R[:, 0, 1] + R[:, 1, 0]
     f = R[:, 0, 2] + R[:, 2, 0]
     g = R[:, 1, 2] + R[:, 2, 1]
-    # Row k of each case: 4 * q_k * (x, y, z, w), with the largest of the four as q_k.
-    cases = np.stack((np.stack((d[:, 0], e, f, a), axis=1), np.stack((e, d[:, 1], g, b), axis=1),
-                      np.stack((f, g, d[:, 2], c), axis=1), np.stack((a, b, c, d[:, 3]),
-                                                                     axis=1)))
-    q = cases[k, np.arange(R.shape[0])]
+    # Case k is 4 q_k (x, y, z, w); the largest q_k avoids cancellation.
+    cases = np.stack((d[:, 0], e, f, a, e, d[:, 1], g, b, f, g, d[:, 2], c, a, b, c, d[:, 3]),
+                     axis=1).reshape(-1, 4, 4)
+    q = cases[np.arange(R.shape[0]), k]
     q /= np.sqrt((q * q).sum(axis=1))[:, None]
     return np.where(q[:, 3:4] < 0.0, -q, q)
 
