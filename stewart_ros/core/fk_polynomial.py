@@ -247,6 +247,7 @@ def root_angles(poly: FloatArray, *, imag_tolerance: float = 1e-2) -> FloatArray
         companion.reshape(-1)[n::n + 1] = 1.0
         # LAPACK dgeev directly: numpy.roots adds about 40 % overhead around it.
         wr, wi = lapack.dgeev(companion, compute_vl=0, compute_vr=0)[:2]
-        u = wr[np.abs(wi) <= imag_tolerance * (1.0 + np.hypot(wr, wi))]
+        # One root of each conjugate pair: both have the same real part.
+        u = wr[(wi >= 0.0) & (wi <= imag_tolerance * (1.0 + np.hypot(wr, wi)))]
         thetas.extend((2.0 * np.arctan(_newton_on_polynomial(u, poly))).tolist())
     return np.array(thetas)

@@ -35,7 +35,8 @@ from stewart_ros.core import ik
 from stewart_ros.core.fk_closed_form import check_lengths, ClosedFormFK, FKInputError, FKStatus
 from stewart_ros.core.fk_newton import NewtonFK
 from stewart_ros.core.geometry import StewartGeometry
-from stewart_ros.core.pose import quaternion_to_matrix, validate_pose
+from stewart_ros.core.pose import (quaternion_to_matrix, quaternion_to_matrix_tuple,
+                                   validate_pose)
 
 CLOSED_FORM = 'closed_form'
 NEWTON = 'newton'
@@ -109,9 +110,10 @@ def _second(d, best: int) -> float:
 
 def pose_distance(p_a, R_a, p_b, R_b, length_scale: float) -> float:
     """Pose metric (m): translation distance + rotation angle (rad) x ``length_scale`` (m)."""
-    c = (np.trace(R_a.T @ R_b) - 1.0) / 2.0
-    angle = math.acos(min(1.0, max(-1.0, float(c))))
-    return float(np.linalg.norm(np.asarray(p_a) - np.asarray(p_b))) + angle * length_scale
+    c = 0.5 * (float((R_a * R_b).sum()) - 1.0)           # trace(R_a^T R_b) = sum R_a * R_b
+    angle = math.acos(min(1.0, max(-1.0, c)))
+    dx, dy, dz = (float(a) - float(b) for a, b in zip(p_a, p_b))
+    return math.sqrt(dx * dx + dy * dy + dz * dz) + angle * length_scale
 
 
 class FKTracker:
@@ -237,7 +239,9 @@ class FKTracker:
                                   f'Newton from the previous pose: {nr.status.value} after '
                                   f'{nr.iterations} iterations (residual {nr.residual:.3g} m)')
             positions, quats = np.array([nr.position]), np.array([nr.quaternion])
-            rots, res, its = quaternion_to_matrix(quats), np.array([nr.residual]), nr.iterations
+            # Pure-Python conversion: scipy's costs more than the Newton update itself.
+            rots = np.array(quaternion_to_matrix_tuple(*nr.quaternion)).reshape(1, 3, 3)
+            res, its = np.array([nr.residual]), nr.iterations
         d = np.array([pose_distance(self._p, self._R, p, R, self._length)
                       for p, R in zip(positions, rots)])
         inside = np.flatnonzero(d <= delta)
