@@ -13,7 +13,8 @@ from scipy.spatial.transform import Rotation
 from stewart_ros.core import ik
 from stewart_ros.core.config import geometry_from_file
 from stewart_ros.core.fk_closed_form import (ClosedFormFK, FKInputError, FKStatus,
-                                             matrices_to_quaternions, solve_closed_form)
+                                             solve_closed_form)
+from stewart_ros.core.fk_modes import matrix_to_quaternion
 from stewart_ros.core.fk_polynomial import pair_circle
 from stewart_ros.core.geometry import make_stewart_geometry
 
@@ -277,6 +278,6 @@ def test_vectorised_quaternions_match_scipy():
     R[0] = np.diag([1.0, -1.0, -1.0])        # w = 0 cases: each diagonal branch
     R[1] = np.diag([-1.0, 1.0, -1.0])
     R[2] = np.diag([-1.0, -1.0, 1.0])
-    q = matrices_to_quaternions(R)
+    q = np.array([matrix_to_quaternion(tuple(map(tuple, r))) for r in R])
     assert_allclose(Rotation.from_quat(q).as_matrix(), R, atol=1e-14)
     assert np.all(q[:, 3] >= 0.0)

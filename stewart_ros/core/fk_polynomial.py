@@ -248,6 +248,15 @@ def root_angles(poly: FloatArray, *, imag_tolerance: float = 1e-2) -> FloatArray
         # LAPACK dgeev directly: numpy.roots adds about 40 % overhead around it.
         wr, wi = lapack.dgeev(companion, compute_vl=0, compute_vr=0)[:2]
         # One root of each conjugate pair: both have the same real part.
-        u = wr[(wi >= 0.0) & (wi <= imag_tolerance * (1.0 + np.hypot(wr, wi)))]
-        thetas.extend((2.0 * np.arctan(_newton_on_polynomial(u, poly))).tolist())
+        keep = (wi >= 0.0) & (wi <= imag_tolerance * (1.0 + np.hypot(wr, wi)))
+        u = wr[keep]
+        # Refine only roots in a cluster (another eigenvalue within 1e-2 relative): there
+        # the eigenvalues are inaccurate, elsewhere the angle-space polishing suffices.
+        w = wr + 1j * wi
+        gap = np.abs(w[keep, None] - w[None, :])
+        gap[gap == 0.0] = np.inf
+        clustered = gap.min(axis=1) <= 1e-2 * (1.0 + np.abs(u))
+        if clustered.any():
+            u[clustered] = _newton_on_polynomial(u[clustered], poly)
+        thetas.extend((2.0 * np.arctan(u)).tolist())
     return np.array(thetas)
