@@ -57,9 +57,9 @@ def test_paper_example_all_modes():
     lengths). The home pose (0.1, 0.1, 0.3) m with identity orientation is one of them, and
     the highest (index 0). The paper prints only four real roots (u_r = 2.0227, 1.9526,
     1.7207, 0.0482 in its own angle reference): four of our modes come in tight clusters of
-    u_r (three modes share u_r within 1e-5, two more within 2e-6 of each other), which a
+    u_r (three modes share u_r within 2e-5, two more within 2e-6 of each other), which a
     four-digit computation turns into complex pairs. The constraints decide, and they accept
-    all eight. Three modes lie below the base plane of legs 3-6.
+    all eight. Two modes have the platform origin below the base plane of legs 3-6.
     """
     result = ClosedFormFK(GENG).solve(PAPER_LENGTHS)
     assert result.status is FKStatus.OK
