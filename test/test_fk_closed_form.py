@@ -52,13 +52,13 @@ def test_paper_example_all_modes():
     """
     Geng et al. 1992, section 3.4, in metres.
 
-    What we find: the six printed leg lengths admit eight real assembly modes, each checked
-    here by inverse kinematics against all six lengths (to the 1e-6 m rounding of the printed
-    lengths). The home pose (0.1, 0.1, 0.3) m with identity orientation is one of them, and
-    the highest (index 0). The paper prints only four real roots (u_r = 2.0227, 1.9526,
-    1.7207, 0.0482 in its own angle reference): four of our modes come in tight clusters of
-    u_r (three modes share u_r within 2e-5, two more within 2e-6 of each other), which a
-    four-digit computation turns into complex pairs. The constraints decide, and they accept
+    What we find: the six printed leg lengths admit eight real assembly modes, each of which
+    reproduces all six lengths to 1e-12 m by inverse kinematics. The home pose
+    (0.1, 0.1, 0.3) m with identity orientation is one of them (to the 1e-6 m rounding of
+    the printed lengths), and the highest (index 0). The paper prints only four real roots
+    (u_r = 2.0227, 1.9526, 1.7207, 0.0482 in its own angle reference): five of our modes sit
+    in two tight clusters of u_r (three share u_r within 2e-5, two more within 2e-6), which
+    a four-digit computation turns into complex pairs. The constraints decide, and they accept
     all eight. Two modes have the platform origin below the base plane of legs 3-6.
     """
     result = ClosedFormFK(GENG).solve(PAPER_LENGTHS)
