@@ -8,12 +8,12 @@ import numpy as np
 from numpy.testing import assert_allclose
 import pytest
 from ros_harness import RosHarness
-from visualization_msgs.msg import MarkerArray
 
 from stewart_ros.core import ik
 from stewart_ros.core.mechanism import mechanism_from_file
 from stewart_ros.core.visual import scene, usage_colour
 from stewart_ros.nodes.marker_node import MarkerNode
+from visualization_msgs.msg import MarkerArray
 
 
 def test_colours():
@@ -51,8 +51,8 @@ def test_node_draws_estimated_pose_with_limit_colour():
         assert ros.wait_for_subscribers(pub)
         msg = PoseStamped()
         # Every leg exactly at l_max: the legs are drawn red.
-        z = np.sqrt(0.70 ** 2 - np.linalg.norm((mechanism.geometry.platform_joints
-                                                 - mechanism.geometry.base_joints)[0, :2]) ** 2)
+        g = mechanism.geometry
+        z = np.sqrt(0.70 ** 2 - np.linalg.norm((g.platform_joints - g.base_joints)[0, :2]) ** 2)
         msg.pose.position.z = float(z)
         msg.pose.orientation.w = 1.0
         pub.publish(msg)

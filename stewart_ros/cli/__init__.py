@@ -13,7 +13,7 @@ import importlib
 import sys
 
 #: Modules of this package that provide subcommands, in help order.
-SUBCOMMAND_MODULES = ('ik', 'fk', 'reach', 'workspace', 'check_config', 'params')
+SUBCOMMAND_MODULES = ('ik', 'fk', 'dynamics', 'reach', 'workspace', 'check_config', 'params')
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -91,8 +91,8 @@ def _plot_orientation(r, path) -> None:
     import matplotlib.pyplot as plt
     fig = plt.figure(figsize=(4.5, 4.5))
     ax = fig.add_subplot(projection='polar')
-    ax.plot(np.r_[r.directions, r.directions[:1]], np.degrees(np.r_[r.max_tilt,
-                                                                     r.max_tilt[:1]]))
+    tilt = np.degrees(np.r_[r.max_tilt, r.max_tilt[:1]])
+    ax.plot(np.r_[r.directions, r.directions[:1]], tilt)
     ax.set_title('largest tilt [deg] about each horizontal axis\n'
                  f'yaw range {np.degrees(r.yaw_range[0]):.1f} .. '
                  f'{np.degrees(r.yaw_range[1]):.1f} deg', fontsize=9)

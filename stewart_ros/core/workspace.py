@@ -49,7 +49,7 @@ class Slice:
 
     @property
     def area(self) -> float:
-        """Reachable area (cells times cell area)."""
+        """Return the reachable area: reachable cells times the cell area."""
         return float(self.reachable.sum()) * self.cell_area
 
 

@@ -15,11 +15,11 @@ import math
 from geometry_msgs.msg import Point, PoseStamped
 from rclpy.node import Node
 from std_msgs.msg import ColorRGBA
-from visualization_msgs.msg import Marker, MarkerArray
 
 from stewart_ros.core.visual import scene, usage_colour
 from stewart_ros.nodes import marker_params
 from stewart_ros.nodes.common import declare_mechanism, declare_parameters, exit_with, run
+from visualization_msgs.msg import Marker, MarkerArray
 
 
 def _points(array):

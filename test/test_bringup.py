@@ -1,0 +1,69 @@
+# Copyright 2026 stewart_ros contributors
+# SPDX-License-Identifier: Apache-2.0
+"""Bringup: every registered node builds from one params file; the launch file is sound."""
+
+import ast
+import importlib.util
+import re
+
+from conftest import CONFIG_DIR, ROOT
+import pytest
+import rclpy
+from rclpy.context import Context
+
+from stewart_ros.bringup import create_nodes, make_executor, NODES, node_class
+from stewart_ros.parameters import parameter_overrides
+from stewart_ros.core.config import load_params_file
+
+
+def console_scripts():
+    text = (ROOT / 'setup.py').read_text()
+    return dict(re.findall(r"'(\w+) = (stewart_ros[\w.]+):main'", text))
+
+
+def test_registry_matches_console_scripts():
+    scripts = console_scripts()
+    for name, target in NODES.items():
+        assert scripts[name] == target.split(':')[0]
+        assert node_class(name).__name__ == target.split(':')[1]
+
+
+@pytest.mark.parametrize('config', ['hexapod.yaml', 'geng1992_example.yaml',
+                                    'prs3_li_xu2005.yaml'])
+@pytest.mark.parametrize('executor', ['events', 'single'])
+def test_all_nodes_start_in_one_process(config, executor):
+    context = Context()
+    rclpy.init(context=context)
+    try:
+        params = parameter_overrides(load_params_file(CONFIG_DIR / config))
+        nodes = create_nodes(list(NODES), context=context, parameter_overrides=params)
+        ex = make_executor(executor, context)
+        for node in nodes:
+            ex.add_node(node)
+        ex.spin_once(timeout_sec=0.05)
+        assert sorted(n.get_name() for n in nodes) == sorted(NODES)
+        for node in nodes:
+            ex.remove_node(node)
+            node.destroy_node()
+        ex.shutdown()
+    finally:
+        rclpy.shutdown(context=context)
+
+
+def test_launch_file_names_only_suite_nodes():
+    path = ROOT / 'launch' / 'stewart.launch.py'
+    tree = ast.parse(path.read_text())
+    suite = next(n.value for n in ast.walk(tree) if isinstance(n, ast.Assign)
+                 and getattr(n.targets[0], 'id', '') == 'SUITE')
+    assert set(ast.literal_eval(suite)) == set(NODES)
+    assert set(NODES) <= set(console_scripts())
+
+
+def test_launch_description_builds_where_launch_is_installed():
+    if importlib.util.find_spec('launch_ros') is None:
+        pytest.skip('launch_ros is not installed (no ROS 2 installation): not testable here')
+    spec = importlib.util.spec_from_file_location('stewart_launch',
+                                                  ROOT / 'launch' / 'stewart.launch.py')
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    assert module.generate_launch_description().entities
