@@ -173,3 +173,35 @@ def test_reacquire_service_forgets_the_pose(ros):
 def test_closed_form_on_general_geometry_refused(ros):
     with pytest.raises(StartupError, match='closed_form'):
         ros.add(FKNode, HEXAPOD_FILE, fk_method='closed_form')
+
+
+def test_prs3_ik_node_to_fk_node_reproduces_the_reached_pose(ros):
+    from stewart_ros.core.mechanism import mechanism_from_file
+    config = CONFIG_DIR / 'prs3_li_xu2005.yaml'
+    geometry = mechanism_from_file(config).geometry
+    ros.add(IKNode, config)
+    fk = FKNode(context=ros.context, parameter_overrides=overrides(config),
+                cli_args=['--ros-args', '-r', 'joint_states:=leg_lengths'])
+    ros.executor.add_node(fk)
+    ros.nodes.append(fk)
+    target = ros.probe.create_publisher(PoseStamped, 'target_pose', 10)
+    reached = ros.collect(PoseStamped, 'reachable_pose')
+    poses = ros.collect(PoseStamped, 'estimated_pose')
+    assert ros.wait_for_subscribers(target)
+    assert ros.wait_for(lambda: fk.count_publishers('leg_lengths') >= 1)
+    for k in range(5):
+        q = Rotation.from_euler('xy', [0.01 * k, -0.008 * k]).as_quat()
+        msg = PoseStamped()
+        msg.header.stamp.sec, msg.header.stamp.nanosec = 50, 10_000_000 * k
+        msg.pose.position.z = 0.46 + 0.002 * k
+        o = msg.pose.orientation
+        o.x, o.y, o.z, o.w = q.tolist()
+        target.publish(msg)
+        assert ros.wait_for(lambda n=k + 1: len(poses) >= n and len(reached) >= n)
+    # The FK estimate is the full 6-DOF pose the IK says the mechanism reaches
+    # (parasitic x, y and yaw included).
+    for est, ref in zip(poses, reached):
+        p, q = pose_of(est)
+        p_ref, q_ref = pose_of(ref)
+        np.testing.assert_allclose(p, p_ref, atol=1e-9)
+        assert abs(abs(np.dot(q, q_ref)) - 1.0) < 1e-12

@@ -1,16 +1,18 @@
 # Copyright 2026 stewart_ros contributors
 # SPDX-License-Identifier: Apache-2.0
 """
-``stewart fk``: forward kinematics of six leg lengths, every real mode or the one near a pose.
+``stewart fk``: forward kinematics of the actuator positions, every mode or the one near a pose.
 
 For a 6-3 platform the closed form gives every real assembly mode; with ``--near`` the mode
 inside the delta-neighbourhood of that pose is selected, with the tracker's status (ok,
 ambiguous, no_solution_in_delta). For general geometry Newton runs from ``--near`` (or from
-the home pose) and gives one solution.
+the home pose) and gives one solution. For a 3-PRS (three slider positions) every real mode
+comes from the elimination of Li & Xu, and ``--near`` selects as for the hexapod.
 """
 
 from stewart_ros.cli.common import fail, load_mechanism, print_json
-from stewart_ros.core.fk_closed_form import check_lengths, ClosedFormFK, FKInputError
+from stewart_ros.core.fk_backends import make_backend, NoCandidates
+from stewart_ros.core.fk_closed_form import ClosedFormFK, FKInputError
 from stewart_ros.core.fk_newton import NewtonFK
 from stewart_ros.core.fk_tracker import FKTracker
 from stewart_ros.core.mechanism import STEWART
@@ -19,10 +21,11 @@ from stewart_ros.core.pose import PoseError, validate_pose
 
 def register(subparsers) -> None:
     """Add the ``fk`` subcommand."""
-    p = subparsers.add_parser('fk', help='forward kinematics of six leg lengths (JSON)')
+    p = subparsers.add_parser('fk', help='forward kinematics of measured actuator positions '
+                              '(JSON)')
     p.add_argument('--config', required=True, help='params file (YAML)')
-    p.add_argument('--lengths', required=True, nargs=6, type=float,
-                   metavar=('L1', 'L2', 'L3', 'L4', 'L5', 'L6'), help='leg lengths, m')
+    p.add_argument('--lengths', required=True, nargs='+', type=float, metavar='L',
+                   help='leg lengths (6, hexapod) or slider positions (3, 3-PRS), m')
     p.add_argument('--near', nargs=7, type=float, metavar=('X', 'Y', 'Z', 'QX', 'QY', 'QZ',
                                                            'QW'),
                    help='select the solution near this pose (m, quaternion x, y, z, w)')
@@ -44,11 +47,10 @@ def run(args) -> int:
     mechanism = load_mechanism(args.config)
     if mechanism is None:
         return 2
-    if mechanism.name != STEWART:
-        return fail(f'fk: mechanism "{mechanism.name}" is not supported (stewart only)')
     geometry = mechanism.geometry
+    backend = make_backend(geometry)
     try:
-        lengths = check_lengths(args.lengths)
+        lengths = backend.check(args.lengths)
     except FKInputError as err:
         return fail(f'--lengths: {err}')
     near = None
@@ -59,9 +61,22 @@ def run(args) -> int:
             return fail(f'--near: {err}')
     if not (args.delta > 0.0):
         return fail(f'--delta: {args.delta} m is not positive')
-    data = {'leg_names': list(geometry.leg_names), 'lengths': lengths.tolist()}
+    data = {'mechanism': mechanism.name, 'leg_names': list(geometry.leg_names),
+            'lengths': lengths.tolist()}
     ok = True
-    if geometry.is_6_3:
+    if mechanism.name != STEWART:
+        try:
+            modes, _ = backend.acquisition(lengths)
+        except NoCandidates as err:
+            data.update(method='all_modes', status='no_real_solution', num_modes=0,
+                        reason=err.reason, modes=[])
+            ok = False
+        else:
+            data.update(method='all_modes', status='ok', num_modes=len(modes.residuals))
+            if args.all or near is None:
+                data['modes'] = [_mode(p, q, r) for p, q, r in zip(
+                    modes.positions, modes.quaternions, modes.residuals)]
+    elif geometry.is_6_3:
         result = ClosedFormFK(geometry).solve(lengths)
         data.update(method='closed_form', status=result.status.value,
                     num_modes=result.num_modes)

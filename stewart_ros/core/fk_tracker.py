@@ -18,11 +18,15 @@ the last two accepted poses, capped at ``max_linear_speed + max_angular_speed * 
 the cap is the estimate right after a reset, when the velocity is unknown.
 
 Start-up without a previous pose (after construction without ``initial_pose``, or
-:meth:`FKTracker.reset` without a pose): the modes are filtered by the stroke and joint
-limits (:func:`stewart_ros.core.ik.solve`) and by "platform above the base" (every platform
-joint higher than the highest base joint); one survivor is accepted; among several, the
-one nearest to the home pose is accepted only if the next is at least
-``acquisition_margin`` farther; otherwise the tracker refuses to guess (NOT_ACQUIRED).
+:meth:`FKTracker.reset` without a pose): the backend's candidates (every mode where it has
+them) are filtered by its admissibility rule (hexapod: stroke and joint limits and every
+platform joint higher than the highest base joint; 3-PRS: physical branch, assembled leg
+roots, platform above the base); one survivor is accepted; among several, the one nearest
+to the home pose is accepted only if the next is at least ``acquisition_margin`` farther;
+otherwise the tracker refuses to guess (NOT_ACQUIRED).
+
+The candidates come from a backend (:mod:`stewart_ros.core.fk_backends`), so the same
+rule serves the hexapod (closed form or Newton) and the 3-PRS (Newton, all modes at start-up).
 """
 
 from dataclasses import dataclass, field
@@ -31,16 +35,13 @@ import math
 
 import numpy as np
 
-from stewart_ros.core import ik
-from stewart_ros.core.fk_closed_form import check_lengths, ClosedFormFK, FKInputError, FKStatus
-from stewart_ros.core.fk_newton import NewtonFK
-from stewart_ros.core.geometry import StewartGeometry
-from stewart_ros.core.pose import (quaternion_to_matrix, quaternion_to_matrix_tuple,
-                                   validate_pose)
+from stewart_ros.core.fk_backends import (AUTO, CLOSED_FORM, make_backend, NEWTON,
+                                          NoCandidates)
+from stewart_ros.core.fk_closed_form import FKInputError
+from stewart_ros.core.pose import quaternion_to_matrix, validate_pose
 
-CLOSED_FORM = 'closed_form'
-NEWTON = 'newton'
-AUTO = 'auto'
+__all__ = ['AUTO', 'CLOSED_FORM', 'FKTracker', 'NEWTON', 'TrackResult', 'TrackStatus',
+           'pose_distance']
 
 
 class TrackStatus(enum.Enum):
@@ -120,7 +121,7 @@ class FKTracker:
     """
     Forward kinematics that follows one assembly mode from cycle to cycle.
 
-    :param geometry: the mechanism.
+    :param geometry: the mechanism (a hexapod or a 3-PRS geometry).
     :param method: ``'auto'`` (closed form for 6-3, Newton otherwise), ``'closed_form'``
         (6-3 only) or ``'newton'``.
     :param delta_floor: smallest neighbourhood radius, m (covers noise and estimate lag).
@@ -135,17 +136,11 @@ class FKTracker:
     :param newton_max_iterations: Newton iteration limit.
     """
 
-    def __init__(self, geometry: StewartGeometry, *, method: str = AUTO,
+    def __init__(self, geometry, *, method: str = AUTO,
                  delta_floor: float = 1e-3, delta_margin: float = 2.0,
                  max_linear_speed: float = 0.5, max_angular_speed: float = 2.0,
                  acquisition_margin: float = 0.01, initial_pose=None,
                  newton_tolerance: float = 1e-10, newton_max_iterations: int = 20):
-        if method not in (AUTO, CLOSED_FORM, NEWTON):
-            raise ValueError(f'fk_method: unknown method {method!r} (auto, closed_form, '
-                             'newton)')
-        if method == CLOSED_FORM and not geometry.is_6_3:
-            raise ValueError('fk_method: closed_form needs a 6-3 geometry (platform joints '
-                             'meeting pairwise); use newton or auto')
         for name, value in (('delta_floor', delta_floor), ('delta_margin', delta_margin),
                             ('max_linear_speed', max_linear_speed),
                             ('max_angular_speed', max_angular_speed),
@@ -153,24 +148,25 @@ class FKTracker:
             if not (math.isfinite(value) and value >= 0.0):
                 raise ValueError(f'{name}: {value!r} is not a finite value >= 0')
         self.geometry = geometry
-        self.method = CLOSED_FORM if (method == AUTO and geometry.is_6_3) else (
-            NEWTON if method == AUTO else method)
-        self._closed = ClosedFormFK(geometry) if self.method == CLOSED_FORM else None
-        self._newton = NewtonFK(geometry)
+        self.backend = make_backend(geometry, method=method,
+                                    newton_tolerance=newton_tolerance,
+                                    newton_max_iterations=newton_max_iterations)
+        self.method = self.backend.method
+        self._points = self.backend.platform_points
         self.delta_floor, self.delta_margin = float(delta_floor), float(delta_margin)
         self.acquisition_margin = float(acquisition_margin)
         self._length = geometry.characteristic_length
         self._speed_cap = max_linear_speed + max_angular_speed * self._length
-        self._newton_options = {'tolerance': newton_tolerance,
-                                'max_iterations': newton_max_iterations}
         self._home_R = quaternion_to_matrix(geometry.home_quaternion)
         self.reset(*(initial_pose if initial_pose is not None else (None, None)))
 
     # -- state ------------------------------------------------------------------------
 
-    def reset(self, position=None, quaternion=None) -> None:
+    def reset(self, position=None, quaternion=None, branch=None) -> None:
         """
         Forget the tracked pose; with a pose, continue from it, otherwise re-acquire.
+
+        ``branch`` is the backend's assembly-mode data of that pose (None: the default).
 
         :raises stewart_ros.core.pose.PoseError: for an invalid pose.
         """
@@ -179,8 +175,9 @@ class FKTracker:
         else:
             self._p, self._q = validate_pose(position, quaternion)
             self._R = quaternion_to_matrix(self._q)
-            self._joints = self._p + self.geometry.platform_joints @ self._R.T
-        self._joint_rate = np.zeros((6, 3))
+            self._joints = self._p + self._points @ self._R.T
+        self._branch = branch
+        self._joint_rate = np.zeros_like(self._points)
         self._speed = self._speed_cap
         self._since = 0.0
         self.consecutive_failures = 0
@@ -216,7 +213,7 @@ class FKTracker:
         """
         method = self.method
         try:
-            L = check_lengths(lengths)
+            L = self.backend.check(lengths)
             if not (math.isfinite(dt) and dt > 0.0):
                 raise FKInputError(f'dt = {dt!r} s is not a positive time step')
             if twist is not None and not np.all(np.isfinite(np.asarray(twist, float))):
@@ -226,22 +223,14 @@ class FKTracker:
         if self._p is None:
             return self._acquire(L)
         delta = self.delta(dt, twist)
-        if self._closed is not None:
-            cf = self._closed.solve(L)
-            if cf.status is not FKStatus.OK:
-                return self._fail(TrackStatus.NO_REAL_SOLUTION, delta, dt, cf.reason)
-            positions, quats, rots, res, its = (cf.positions, cf.quaternions, cf.rotations,
-                                                cf.residuals, 0)
-        else:
-            nr = self._newton.solve(L, self._p, self._q, **self._newton_options)
-            if not nr.converged:
-                return self._fail(TrackStatus.NO_SOLUTION_IN_DELTA, delta, dt,
-                                  f'Newton from the previous pose: {nr.status.value} after '
-                                  f'{nr.iterations} iterations (residual {nr.residual:.3g} m)')
-            positions, quats = np.array([nr.position]), np.array([nr.quaternion])
-            # Pure-Python conversion: scipy's costs more than the Newton update itself.
-            rots = np.array(quaternion_to_matrix_tuple(*nr.quaternion)).reshape(1, 3, 3)
-            res, its = np.array([nr.residual]), nr.iterations
+        try:
+            c = self.backend.cycle(L, self._p, self._q, self._branch)
+        except NoCandidates as err:
+            status = TrackStatus.NO_SOLUTION_IN_DELTA if err.real else \
+                TrackStatus.NO_REAL_SOLUTION
+            return self._fail(status, delta, dt, err.reason)
+        positions, quats, rots, res, its = (c.positions, c.quaternions, c.rotations,
+                                            c.residuals, c.iterations)
         d = np.array([pose_distance(self._p, self._R, p, R, self._length)
                       for p, R in zip(positions, rots)])
         inside = np.flatnonzero(d <= delta)
@@ -259,25 +248,27 @@ class FKTracker:
             # motion, judged on the platform joints extrapolated at constant velocity.
             predicted = self._joints + self._joint_rate * (self._since + dt)
             joints = positions[inside, None, :] + np.einsum('kij,nj->kni', rots[inside],
-                                                            self.geometry.platform_joints)
+                                                            self._points)
             miss = np.abs(joints - predicted).max(axis=(1, 2))
             best = int(inside[np.argmin(miss)])
             status = TrackStatus.AMBIGUOUS
             reason = (f'{inside.size} solutions inside delta = {delta:.4g} m; chosen at '
                       f'{d[best]:.4g} m (nearest to the extrapolated motion), next at '
                       f'{_second(d, best):.4g} m')
-        self._accept(positions[best], quats[best], rots[best], dt, float(d[best]))
+        self._accept(positions[best], quats[best], rots[best], dt, float(d[best]),
+                     c.branches[best])
         return TrackResult(status, positions[best].copy(), quats[best].copy(), self.method,
                            delta=delta, distance=float(d[best]),
                            next_distance=_second(d, best), chosen=best,
                            candidate_positions=positions, candidate_quaternions=quats,
                            residual=float(res[best]), iterations=its, reason=reason)
 
-    def _accept(self, p, q, R, dt, distance) -> None:
+    def _accept(self, p, q, R, dt, distance, branch) -> None:
         elapsed = self._since + dt
         self._speed = distance / elapsed
         self._p, self._q, self._R = np.array(p), np.array(q), np.array(R)
-        joints = self._p + self.geometry.platform_joints @ self._R.T
+        self._branch = branch
+        joints = self._p + self._points @ self._R.T
         self._joint_rate = (joints - self._joints) / elapsed
         self._joints = joints
         self._since = 0.0
@@ -289,42 +280,25 @@ class FKTracker:
         return TrackResult(status, None, None, self.method, delta=delta, reason=reason,
                            **extra)
 
-    def _admissible(self, p, R) -> bool:
-        g = self.geometry
-        if not ik.solve(g, p, R).within_limits:
-            return False
-        joints_z = p[2] + g.platform_joints @ R[2]
-        return bool(joints_z.min() > g.base_joints[:, 2].max())
-
     def _acquire(self, L) -> TrackResult:
-        """Start-up rule: limits, platform above the base, nearest to home, unique."""
+        """Start-up rule: admissible modes, nearest to home, by a margin."""
         g = self.geometry
-        if self._closed is not None:
-            cf = self._closed.solve(L)
-            if cf.status is not FKStatus.OK:
-                return TrackResult(TrackStatus.NO_REAL_SOLUTION, None, None, self.method,
-                                   reason=cf.reason)
-            positions, quats, rots, res = (cf.positions, cf.quaternions, cf.rotations,
-                                           cf.residuals)
-            source = f'{cf.num_modes} modes'
-        else:
-            nr = self._newton.solve(L, g.home_position, g.home_quaternion,
-                                    **self._newton_options)
-            if not nr.converged:
-                return TrackResult(TrackStatus.NOT_ACQUIRED, None, None, self.method,
-                                   reason=f'Newton from home: {nr.status.value}; not '
-                                   'guessing a pose')
-            positions, quats = np.array([nr.position]), np.array([nr.quaternion])
-            rots, res = quaternion_to_matrix(quats), np.array([nr.residual])
-            source = 'Newton from home'
+        try:
+            c, source = self.backend.acquisition(L)
+        except NoCandidates as err:
+            status = TrackStatus.NOT_ACQUIRED if err.real else TrackStatus.NO_REAL_SOLUTION
+            reason = err.reason + ('; not guessing a pose' if err.real else '')
+            return TrackResult(status, None, None, self.method, reason=reason)
+        positions, quats, rots, res = c.positions, c.quaternions, c.rotations, c.residuals
         d = np.array([pose_distance(g.home_position, self._home_R, p, R, self._length)
                       for p, R in zip(positions, rots)])
-        ok = np.array([self._admissible(p, R) for p, R in zip(positions, rots)])
+        ok = np.array([self.backend.admissible(p, R, b)
+                       for p, R, b in zip(positions, rots, c.branches)])
         common = {'candidate_positions': positions, 'candidate_quaternions': quats}
         if not ok.any():
             return TrackResult(TrackStatus.NOT_ACQUIRED, None, None, self.method,
-                               reason=f'{source}: none within the limits with the platform '
-                               'above the base; not guessing a pose', **common)
+                               reason=f'{source}: none {self.backend.admissibility}; not '
+                               'guessing a pose', **common)
         idx = np.flatnonzero(ok)[np.argsort(d[ok], kind='stable')]
         best = int(idx[0])
         nxt = float(d[idx[1]]) if idx.size > 1 else math.inf
@@ -335,7 +309,7 @@ class FKTracker:
                                f'{d[best]:.4g} m and {nxt:.4g} m from home, closer than the '
                                f'acquisition margin {self.acquisition_margin:.4g} m; not '
                                'guessing a pose', **common)
-        self.reset(positions[best], quats[best])
+        self.reset(positions[best], quats[best], c.branches[best])
         return TrackResult(TrackStatus.OK, positions[best].copy(), quats[best].copy(),
                            self.method, chosen=best, residual=float(res[best]),
                            acquired=True, reason=f'acquired by the start-up rule from '

@@ -73,6 +73,16 @@ class StewartMechanism:
         J = ik.jacobian(g, np.asarray(position), quaternion_to_matrix(np.asarray(quaternion)))
         return ik.condition_number(J, g.characteristic_length)
 
+    def twist_from_rates(self, position, quaternion, rates) -> np.ndarray:
+        """
+        Twist (v, w) of the platform origin from leg rates: ``J^-1 ldot``.
+
+        :raises numpy.linalg.LinAlgError: at a singular pose.
+        """
+        g = self.geometry
+        J = ik.jacobian(g, np.asarray(position), quaternion_to_matrix(np.asarray(quaternion)))
+        return np.linalg.solve(J, np.asarray(rates, dtype=float))
+
 
 class Prs3Mechanism:
     """Adapter of a 3-PRS mechanism (:class:`~stewart_ros.core.prs3.geometry.Prs3Geometry`)."""
@@ -109,6 +119,24 @@ class Prs3Mechanism:
         from stewart_ros.core import prs3
         coords = prs3.coordinates_from_pose(position, quaternion)
         return prs3.condition_number(self.geometry, prs3.jacobian(self.geometry, *coords))
+
+    def twist_from_rates(self, position, quaternion, rates) -> np.ndarray:
+        """
+        Full twist (v, w), parasitic motion included, from slider rates.
+
+        ``(z_dot, psi_dot, theta_dot) = J^-1 d_dot`` with the constrained Jacobian, then the
+        platform motion of those rates.
+
+        :raises numpy.linalg.LinAlgError: at a singular pose.
+        """
+        from stewart_ros.core import prs3
+        coords = prs3.coordinates_from_pose(position, quaternion)
+        J = prs3.jacobian(self.geometry, *coords)
+        if not np.all(np.isfinite(J)):
+            raise np.linalg.LinAlgError('a leg cannot reach at this pose')
+        x_dot = np.linalg.solve(J, np.asarray(rates, dtype=float))
+        m = prs3.platform_motion(self.geometry, coords, x_dot)
+        return np.r_[m.velocity[0], m.omega[0]]
 
 
 def parameter_specs(mechanism: str) -> tuple:

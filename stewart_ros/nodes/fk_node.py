@@ -1,18 +1,20 @@
 # Copyright 2026 stewart_ros contributors
 # SPDX-License-Identifier: Apache-2.0
 """
-``fk_node``: measured leg lengths -> estimated platform pose, one assembly mode tracked.
+``fk_node``: measured actuator positions -> estimated platform pose, one mode tracked.
 
 Subscribes ``joint_states`` (sensor_msgs/JointState, sensor-data QoS): the legs are picked
 by the configured leg names in any order, other joints are ignored; a message missing a leg
 or carrying a non-finite length is rejected with a diagnostic. Each measurement goes
 through :class:`stewart_ros.core.fk_tracker.FKTracker` (closed form with every real mode
-for a 6-3 platform, Newton from the previous pose otherwise), which accepts only a solution
-inside the delta-neighbourhood of the previous pose.
+for a 6-3 platform, Newton from the previous pose otherwise; for a 3-PRS, Newton in its
+three coordinates with every mode at start-up), which accepts only a solution inside the
+delta-neighbourhood of the previous pose. For a 3-PRS the positions are slider positions and
+the estimated pose is the full 6-DOF pose, parasitic motion included.
 
 Publishes ``estimated_pose`` (geometry_msgs/PoseStamped, stamp of the measurement, base
 frame) when a pose is accepted, ``fk_solutions`` (geometry_msgs/PoseArray, every real mode)
-when the closed form runs, ``estimated_twist`` (geometry_msgs/TwistStamped) when the
+when every mode was computed, ``estimated_twist`` (geometry_msgs/TwistStamped) when the
 measurement carries leg velocities (``J^-1 ldot`` at the estimated pose), and
 ``/diagnostics`` (method, status, number of modes, chosen index, distance to the next
 mode, residual, Jacobian condition number, solve time). Service ``reacquire``
@@ -30,10 +32,8 @@ from rclpy.qos import qos_profile_sensor_data
 from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
 
-from stewart_ros.core import ik
 from stewart_ros.core.fk_tracker import FKTracker, TrackStatus
-from stewart_ros.core.mechanism import STEWART
-from stewart_ros.core.pose import PoseError, quaternion_to_matrix
+from stewart_ros.core.pose import PoseError
 from stewart_ros.nodes import fk_params
 from stewart_ros.nodes.common import (command_qos, declare_mechanism, declare_parameters,
                                       DiagnosticsReporter, ERROR, exit_with, OK, overridable,
@@ -46,20 +46,17 @@ _LEVELS = {TrackStatus.OK: OK, TrackStatus.AMBIGUOUS: WARN,
 
 
 class FKNode(Node):
-    """Forward-kinematics node of a Gough-Stewart platform."""
+    """Forward-kinematics node of a parallel manipulator (hexapod or 3-PRS)."""
 
     def __init__(self, **kwargs):
         super().__init__('fk_node', **kwargs)
         self.mechanism = declare_mechanism(self)
-        if self.mechanism.name != STEWART:
-            raise StartupError(f'mechanism: fk_node supports "{STEWART}" only, got '
-                               f'"{self.mechanism.name}"')
         self.geometry = g = self.mechanism.geometry
         p = declare_parameters(self, fk_params.PARAMETERS)
         self.tracker = self._make_tracker(p)
         self._default_period = p['fk_default_period']
         self._throttle = p['warn_throttle_period']
-        self._names = list(g.leg_names)
+        self._names = list(self.mechanism.actuator_names)
         self._index = {name: i for i, name in enumerate(self._names)}
         self._base_frame = g.base_frame
         self._pose_pub = self.create_publisher(PoseStamped, 'estimated_pose', command_qos(10),
@@ -111,25 +108,26 @@ class FKNode(Node):
     # -- measurements -----------------------------------------------------------------
 
     def _lengths(self, msg: JointState):
-        """Leg lengths and rates (or None) in leg order, or raise ValueError naming why."""
+        """Actuator positions and rates (or None) in leg order, or raise ValueError naming why."""
+        n = len(self._names)
         found = {}
         for k, name in enumerate(msg.name):
             i = self._index.get(name)
             if i is not None:
                 found[i] = k
-        missing = [self._names[i] for i in range(6) if i not in found]
+        missing = [self._names[i] for i in range(n) if i not in found]
         if missing:
             raise ValueError(f'joint_states: missing leg(s) {", ".join(missing)}')
         if len(msg.position) != len(msg.name):
             raise ValueError(f'joint_states: {len(msg.name)} names but '
                              f'{len(msg.position)} positions')
-        lengths = [msg.position[found[i]] for i in range(6)]
-        bad = [self._names[i] for i in range(6) if not math.isfinite(lengths[i])]
+        lengths = [msg.position[found[i]] for i in range(n)]
+        bad = [self._names[i] for i in range(n) if not math.isfinite(lengths[i])]
         if bad:
             raise ValueError(f'joint_states: non-finite length of {", ".join(bad)}')
         rates = None
         if len(msg.velocity) == len(msg.name):
-            rates = [msg.velocity[found[i]] for i in range(6)]
+            rates = [msg.velocity[found[i]] for i in range(n)]
             if not all(math.isfinite(v) for v in rates):
                 rates = None
         return lengths, rates
@@ -158,7 +156,7 @@ class FKNode(Node):
         self._solve_us = (time.perf_counter() - t0) * 1e6
         self._last = result
         stamp = msg.header.stamp
-        if result.method == 'closed_form' and result.num_modes:
+        if result.num_modes and (result.method == 'closed_form' or result.acquired):
             out = PoseArray()
             out.header.stamp, out.header.frame_id = stamp, self._base_frame
             out.poses = [pose_message(p, q) for p, q in zip(result.candidate_positions,
@@ -178,9 +176,8 @@ class FKNode(Node):
             self._reject(result.status.value, result.reason)
 
     def _publish_twist(self, result, rates, stamp) -> None:
-        J = ik.jacobian(self.geometry, result.position, quaternion_to_matrix(result.quaternion))
         try:
-            twist = np.linalg.solve(J, np.asarray(rates, dtype=float))
+            twist = self.mechanism.twist_from_rates(result.position, result.quaternion, rates)
         except np.linalg.LinAlgError:
             self._reject('estimated_twist', 'singular Jacobian: no twist from leg rates')
             return
