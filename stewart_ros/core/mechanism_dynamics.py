@@ -9,7 +9,7 @@ and a mechanism adapter (:mod:`stewart_ros.core.mechanism`); its
 accelerations of the platform origin in the base frame) and returns the actuator positions,
 rates, accelerations and forces, with the reachability of every sample.
 
-``dynamics_model`` chooses the model; empty (the default) or ``auto`` takes the mechanism's
+``dynamics_model`` chooses the model; ``auto`` (the default) or empty takes the mechanism's
 default:
 
 * hexapod (``mechanism: stewart``): ``lagrange`` (massive legs, the default) or
@@ -50,12 +50,12 @@ MODELS = {STEWART: ('lagrange', 'energy_balance'),
 MODEL_NAMES = tuple(name for names in MODELS.values() for name in names)
 
 DYNAMICS_MODEL_PARAMETER = ParamSpec(
-    'dynamics_model', STRING, 'Dynamics model; empty or "auto" takes the mechanism\'s '
+    'dynamics_model', STRING, 'Dynamics model; "auto" (or empty) takes the mechanism\'s '
     'default. Hexapod: "lagrange" (default; massive legs, after Geng et al. 1992) or '
     '"energy_balance" (rigid platform on massless rods, after Alyushin & Elenev 2010; leg '
     'masses ignored). 3-PRS: "full" (default; Lagrange multipliers, Li & Xu 2005), '
     '"full_virtual_work" (the same model by virtual work) or "simplified" (leg masses '
-    'lumped at the ends, leg rotational inertia neglected).', '')
+    'lumped at the ends, leg rotational inertia neglected).', 'auto')
 
 PRS3_DYNAMICS_PARAMETERS = (
     ParamSpec('actuator_force_limit', DOUBLE_ARRAY, 'Largest admissible absolute slider '
@@ -127,7 +127,7 @@ def resolve_model(mechanism_name: str, name) -> str:
     if name not in models:
         raise DynamicsError(f'dynamics_model: unknown model {name!r} for mechanism '
                             f'{mechanism_name!r}; expected one of {", ".join(models)} (or '
-                            'empty/auto for the default)')
+                            'auto for the default)')
     return name
 
 
@@ -156,14 +156,14 @@ class MechanismDynamics:
     Inverse dynamics of one mechanism with one model; build with :func:`dynamics_from_parameters`.
 
     :param mechanism: a :mod:`stewart_ros.core.mechanism` adapter.
-    :param model: a model name of the mechanism (see :data:`MODELS`) or empty/auto.
+    :param model: a model name of the mechanism (see :data:`MODELS`) or auto/empty.
     :param mass: hexapod mass properties (ignored for the 3-PRS).
     :param force_limit: per-actuator force limits, N (default: hexapod ``mass``'s
         ``leg_force_limit``; 3-PRS none).
     :raises DynamicsError: for a model the mechanism does not have.
     """
 
-    def __init__(self, mechanism, model: str = '', *, mass=None, force_limit=None):
+    def __init__(self, mechanism, model: str = 'auto', *, mass=None, force_limit=None):
         self.mechanism = mechanism
         self.geometry = mechanism.geometry
         self.model = resolve_model(mechanism.name, model)

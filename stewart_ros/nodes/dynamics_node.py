@@ -1,26 +1,35 @@
 # Copyright 2026 stewart_ros contributors
 # SPDX-License-Identifier: Apache-2.0
 """
-``dynamics_node``: desired platform trajectory -> leg forces (inverse dynamics).
+``dynamics_node``: desired platform trajectory -> actuator forces (inverse dynamics).
+
+One node for both mechanisms; ``mechanism`` chooses the parameter set and
+``dynamics_model`` the model (empty: the mechanism's default; see
+:mod:`stewart_ros.core.mechanism_dynamics`).
 
 Subscribes ``desired_trajectory`` (trajectory_msgs/MultiDOFJointTrajectory, header frame
 empty or the base frame). In each point ``transforms[0]`` is the platform pose in the base
 frame, ``velocities[0]`` the twist of the platform origin in the base frame and
 ``accelerations[0]`` its time derivative; a missing velocity or acceleration is taken as
-zero. ``external_wrench`` (geometry_msgs/WrenchStamped, optional) is a force and moment
-acting on the platform at the tool point, in the base frame (empty frame id) or in the
-platform frame; it is applied to every point while younger than ``wrench_timeout``.
+zero. For a 3-PRS only the height, the tilts and their rates are used: a point's x, y and
+yaw (and their rates) are parasitic and follow from the constraints. Hexapod only:
+``external_wrench`` (geometry_msgs/WrenchStamped, optional) is a force and moment acting on
+the platform at the tool point, in the base frame (empty frame id) or in the platform
+frame; it is applied to every point while younger than ``wrench_timeout`` (the 3-PRS
+models take no external wrench, and the topic is not subscribed).
 
-Publishes, for the first point, ``leg_forces`` (sensor_msgs/JointState: leg names, lengths
-in m, leg rates in m/s, forces in N as effort; positive extends the leg) and
-``leg_force_commands`` (std_msgs/Float64MultiArray, N, leg order); when the input has several
-points also ``leg_trajectory`` (trajectory_msgs/JointTrajectory with lengths, rates,
-accelerations and forces of every point). A trajectory with an invalid or unreachable point
-(stroke or joint-angle limits) publishes nothing; forces above ``leg_force_limit`` are
-published and reported on ``/diagnostics`` with the leg and the time of the point.
+Publishes, for the first point, ``leg_forces`` (sensor_msgs/JointState: actuator names;
+position = leg lengths or slider positions in m, velocity = their rates in m/s, effort =
+forces in N, positive extending the leg or pushing the slider up its rising-inward rail)
+and ``leg_force_commands`` (std_msgs/Float64MultiArray, N, actuator order); when the input
+has several points also ``leg_trajectory`` (trajectory_msgs/JointTrajectory with positions,
+rates, accelerations and forces of every point). A trajectory with an invalid or
+unreachable point (stroke or joint-angle limits, a 3-PRS leg that cannot reach) publishes
+nothing; forces above the limit (``leg_force_limit`` of the hexapod,
+``actuator_force_limit`` of the 3-PRS, none by default) are published and reported on
+``/diagnostics`` with the actuator and the time of the point.
 """
 
-import dataclasses
 import math
 
 from geometry_msgs.msg import WrenchStamped
@@ -30,11 +39,9 @@ from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 
-from stewart_ros.core import ik
-from stewart_ros.core.dynamics import make_dynamics_model
-from stewart_ros.core.dynamics_base import DynamicsError, LegForces, make_trajectory
-from stewart_ros.core.mass_properties import MASS_PARAMETERS, mass_properties_from_parameters
-from stewart_ros.core.mechanism import STEWART
+from stewart_ros.core.dynamics_base import DynamicsError
+from stewart_ros.core.mechanism_dynamics import dynamics_from_parameters
+from stewart_ros.core.pose import quaternion_to_matrix
 from stewart_ros.nodes import dynamics_params
 from stewart_ros.nodes.common import (command_qos, declare_mechanism, declare_parameters,
                                       DiagnosticsReporter, exit_with, OK, overridable, run,
@@ -42,30 +49,29 @@ from stewart_ros.nodes.common import (command_qos, declare_mechanism, declare_pa
 from stewart_ros.nodes.conversions import MessageError, trajectory_arrays
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint, MultiDOFJointTrajectory
 
-_MODEL_PARAMETERS = {'dynamics_model'} | {s.name for s in MASS_PARAMETERS}
+_COMMON = {s.name for s in dynamics_params.COMMON_PARAMETERS}
 
 
 class DynamicsNode(Node):
-    """Inverse-dynamics node of a Gough-Stewart hexapod (massive-leg or massless-rod)."""
+    """Inverse-dynamics node of a hexapod or a 3-PRS, chosen by ``mechanism``."""
 
     def __init__(self, **kwargs):
         super().__init__('dynamics_node', **kwargs)
         self.mechanism = declare_mechanism(self)
-        if self.mechanism.name != STEWART:
-            raise StartupError(f'mechanism: dynamics_node supports "{STEWART}" only, got '
-                               f'"{self.mechanism.name}"')
         self.geometry = self.mechanism.geometry
-        p = declare_parameters(self, dynamics_params.PARAMETERS)
-        self._model_values = {k: v for k, v in p.items() if k in _MODEL_PARAMETERS}
+        specs = dynamics_params.node_parameters(self.mechanism.name)
+        p = declare_parameters(self, specs)
+        self._model_parameters = {s.name for s in specs} - _COMMON
+        self._model_values = {k: v for k, v in p.items() if k in self._model_parameters}
         try:
-            self.mass, self.model = self._build(self._model_values)
+            self.dynamics = dynamics_from_parameters(self._model_values, self.mechanism)
         except ValueError as err:
             raise StartupError(f'invalid parameter {err}') from err
         self._quaternion_tolerance = p['quaternion_tolerance']
         self._wrench_timeout_ns = int(p['wrench_timeout'] * 1e9)
         self._throttle = p['warn_throttle_period']
         self.add_on_set_parameters_callback(self._on_set_parameters)
-        self._names = list(self.geometry.leg_names)
+        self._names = list(self.dynamics.actuator_names)
         self._base_frame = self.geometry.base_frame
         self._platform_frame = self.geometry.platform_frame
         depth = p['qos_depth']
@@ -78,8 +84,9 @@ class DynamicsNode(Node):
                                                      qos_overriding_options=overridable())
         self.create_subscription(MultiDOFJointTrajectory, 'desired_trajectory',
                                  self._on_trajectory, qos, qos_overriding_options=overridable())
-        self.create_subscription(WrenchStamped, 'external_wrench', self._on_wrench, qos,
-                                 qos_overriding_options=overridable())
+        if self.dynamics.accepts_wrench:
+            self.create_subscription(WrenchStamped, 'external_wrench', self._on_wrench, qos,
+                                     qos_overriding_options=overridable())
         self._diagnostics = DiagnosticsReporter(self, f'{self.get_name()}: inverse dynamics',
                                                 self.geometry.platform_frame)
         self._wrench = None
@@ -92,26 +99,19 @@ class DynamicsNode(Node):
         self._diag_timer = self.create_timer(p['diagnostics_period'],
                                              self._publish_diagnostics)
 
-    def _build(self, values):
-        mass = mass_properties_from_parameters(values, self.geometry)
-        try:
-            model = make_dynamics_model(values['dynamics_model'], self.geometry, mass)
-        except DynamicsError as err:
-            raise ValueError(str(err)) from err
-        return mass, model
-
     def _on_set_parameters(self, params):
         values = dict(self._model_values)
         for param in params:
-            if param.name in _MODEL_PARAMETERS:
+            if param.name in self._model_parameters:
                 value = param.value
                 values[param.name] = list(value) if not isinstance(value, str) and hasattr(
                     value, '__len__') else value
         if values != self._model_values:
             try:
-                self.mass, self.model = self._build(values)
+                dynamics = dynamics_from_parameters(values, self.mechanism)
             except ValueError as err:
                 return SetParametersResult(successful=False, reason=str(err))
+            self.dynamics = dynamics
             self._model_values = values
         for param in params:
             if param.name == 'quaternion_tolerance':
@@ -139,7 +139,7 @@ class DynamicsNode(Node):
         self._wrench = (np.array(values), frame == self._platform_frame,
                         self.get_clock().now().nanoseconds)
 
-    def _wrenches(self, rotations):
+    def _wrenches(self, quaternions):
         if self._wrench is None:
             return None
         values, in_platform, stamp = self._wrench
@@ -147,7 +147,8 @@ class DynamicsNode(Node):
         if self._wrench_timeout_ns and age > self._wrench_timeout_ns:
             return None
         if not in_platform:
-            return np.tile(values, (len(rotations), 1))
+            return np.tile(values, (len(quaternions), 1))
+        rotations = quaternion_to_matrix(quaternions)
         return np.concatenate((rotations @ values[:3], rotations @ values[3:]), axis=1)
 
     def _on_trajectory(self, msg: MultiDOFJointTrajectory) -> None:
@@ -177,38 +178,25 @@ class DynamicsNode(Node):
                          f'quaternion not within {self._quaternion_tolerance:g} of unit norm')
             return
         Q /= norms[:, None]
-        _, within = ik.batch_solve(self.geometry, P, Q)
-        if not np.all(within):
-            k = int(np.flatnonzero(~within)[0])
-            traj = make_trajectory(P[k], Q[k])
-            violations = ik.solve(self.geometry, P[k], traj.rotations[0]).violations
-            self._reject('limits', f'point {k} (t = {times[k]:.6g} s) unreachable: '
-                         + '; '.join(map(str, violations)))
-            return
-        traj = make_trajectory(P, Q, XI, XID)
-        wrenches = self._wrenches(traj.rotations)
-        if wrenches is not None:
-            traj = dataclasses.replace(traj, wrenches=wrenches)
         try:
-            if len(traj) == 1:      # the pure-Python per-sample path
-                one = self.model.forces(P[0], traj.rotations[0], XI[0], XID[0],
-                                        traj.wrenches[0])
-                out = LegForces(*(a[None, :] for a in (one.forces, one.lengths, one.rates,
-                                                       one.accelerations)))
-            else:
-                out = self.model.trajectory_forces(traj)
+            out = self.dynamics.compute(P, Q, XI, XID, self._wrenches(Q))
         except DynamicsError as err:
             self._reject('dynamics', str(err))
             return
+        k = out.first_unreachable
+        if k is not None:
+            self._reject('limits', f'point {k} (t = {times[k]:.6g} s) unreachable: '
+                         + '; '.join(map(str, out.violations[k])))
+            return
         self._publish(msg, out)
-        self._check_limits(out.forces, times)
+        self._check_limits(out, times)
         self._accepted += 1
 
     def _publish(self, msg, out) -> None:
         state = JointState()
         state.header.stamp = msg.header.stamp
         state.name = self._names
-        state.position = out.lengths[0].tolist()
+        state.position = out.positions[0].tolist()
         state.velocity = out.rates[0].tolist()
         state.effort = out.forces[0].tolist()
         self._forces_pub.publish(state)
@@ -219,7 +207,7 @@ class DynamicsNode(Node):
             traj.header.frame_id = self._base_frame
             traj.joint_names = self._names
             traj.points = [
-                JointTrajectoryPoint(positions=out.lengths[k].tolist(),
+                JointTrajectoryPoint(positions=out.positions[k].tolist(),
                                      velocities=out.rates[k].tolist(),
                                      accelerations=out.accelerations[k].tolist(),
                                      effort=out.forces[k].tolist(),
@@ -230,18 +218,19 @@ class DynamicsNode(Node):
         leg = int(np.argmax(peak))
         self._peak = (self._names[leg], float(peak[leg]))
 
-    def _check_limits(self, forces, times) -> None:
-        excess = np.abs(forces) > self.mass.leg_force_limit
+    def _check_limits(self, out, times) -> None:
+        excess = out.over_limit
         if not excess.any():
             return
+        forces, limit = out.forces, out.force_limit
         self._over_limit += 1
         self._last_excess = {}
         for i in np.flatnonzero(excess.any(axis=0)):
             k = int(np.argmax(np.abs(forces[:, i]) * excess[:, i]))
             self._last_excess[f'force_limit.{self._names[i]}'] = (
                 f'{forces[k, i]:.6g} N at t = {times[k]:.6g} s (point {k}), limit '
-                f'{self.mass.leg_force_limit[i]:.6g} N')
-        self.get_logger().warning('leg force limit exceeded: ' + '; '.join(
+                f'{limit[i]:.6g} N')
+        self.get_logger().warning('actuator force limit exceeded: ' + '; '.join(
             f'{k.split(".", 1)[1]}: {v}' for k, v in self._last_excess.items()),
             throttle_duration_sec=self._throttle)
         self._immediate_diagnostics()
@@ -260,7 +249,7 @@ class DynamicsNode(Node):
             self._publish_diagnostics()
 
     def _publish_diagnostics(self) -> None:
-        values = {'dynamics_model': self.model.name, 'trajectories_received': self._received,
+        values = {'dynamics_model': self.dynamics.model, 'trajectories_received': self._received,
                   'trajectories_accepted': self._accepted,
                   'trajectories_rejected': self._rejected,
                   'trajectories_over_force_limit': self._over_limit}
@@ -276,11 +265,11 @@ class DynamicsNode(Node):
         if rejected or over:
             level = WARN
             parts = [f'{rejected} trajectory(ies) rejected'] if rejected else []
-            parts += [f'{over} over the leg force limit'] if over else []
+            parts += [f'{over} over the force limit'] if over else []
             message = ', '.join(parts) + ' since the last report'
         else:
             level = OK
-            message = 'computing leg forces' if self._accepted else \
+            message = 'computing actuator forces' if self._accepted else \
                 'waiting for desired_trajectory'
         self._diagnostics.publish(level, message, values)
 
