@@ -11,6 +11,7 @@ kinematics without finite differences.
 """
 
 from dataclasses import dataclass
+import math
 
 import numpy as np
 from scipy.spatial.transform import Rotation
@@ -76,6 +77,8 @@ def demo_motion(home_position, *, scale: float = 1.0) -> SineMotion:
     """
     Build a gentle 6-DOF motion about a home position (a few cm and degrees).
 
+    Every phase is 0 or pi, so the motion starts at the home pose.
+
     :param home_position: centre of the motion, m.
     :param scale: multiplies every amplitude (1.0: +-2 cm, +-3 degrees or so).
     """
@@ -84,4 +87,4 @@ def demo_motion(home_position, *, scale: float = 1.0) -> SineMotion:
                       amplitude=tuple(scale * v for v in (0.02, 0.02, 0.015, 0.05, 0.05,
                                                           0.06)),
                       frequency=(0.5, 0.35, 0.8, 0.6, 0.45, 0.3),
-                      phase=(0.0, 1.0, 0.5, 2.0, 0.3, 1.5))
+                      phase=(0.0, math.pi, 0.0, math.pi, 0.0, math.pi))

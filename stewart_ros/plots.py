@@ -1,0 +1,82 @@
+# Copyright 2026 stewart_ros contributors
+# SPDX-License-Identifier: Apache-2.0
+"""PNG plots of a closed-loop run (matplotlib, no display needed)."""
+
+from pathlib import Path
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+
+def _pyplot():
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+    return plt
+
+
+def _rpy(rows):
+    return Rotation.from_quat(np.asarray(rows)[:, 4:8]).as_euler('xyz', degrees=True)
+
+
+def plot_report(report, folder) -> list:
+    """Write pose tracking, actuator positions and forces plots; return their paths."""
+    plt = _pyplot()
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    paths = []
+    ref = np.asarray(report.series['reference'])
+    est = np.asarray(report.series['estimated'])
+    if len(ref) and len(est):
+        t0 = ref[0, 0]
+        fig, axes = plt.subplots(2, 3, figsize=(12, 6), sharex=True)
+        names = ('x [mm]', 'y [mm]', 'z [mm]', 'roll [deg]', 'pitch [deg]', 'yaw [deg]')
+        ref_v = np.c_[ref[:, 1:4] * 1e3, _rpy(ref)]
+        est_v = np.c_[est[:, 1:4] * 1e3, _rpy(est)]
+        for k, ax in enumerate(axes.ravel()):
+            ax.plot(ref[:, 0] - t0, ref_v[:, k], label='reference', lw=2, alpha=0.6)
+            ax.plot(est[:, 0] - t0, est_v[:, k], '--', label='estimated (fk_node)', lw=1)
+            ax.set_ylabel(names[k])
+            ax.grid(alpha=0.3)
+        for ax in axes[1]:
+            ax.set_xlabel('t [s]')
+        axes[0, 0].legend(fontsize=8)
+        fig.suptitle(f'{report.mechanism}: reference vs estimated pose (position error RMS '
+                     f'{report.position_error_rms * 1e3:.3f} mm)')
+        fig.tight_layout()
+        paths.append(folder / 'pose_tracking.png')
+        fig.savefig(paths[-1], dpi=100)
+        plt.close(fig)
+    js = np.asarray(report.series['joint_states'])
+    n = len(report.actuator_names)
+    if len(js):
+        fig, ax = plt.subplots(figsize=(8, 4.5))
+        for i, name in enumerate(report.actuator_names):
+            line, = ax.plot(js[:, 0] - js[0, 0], js[:, 1 + i] * 1e3, label=name)
+            lo, hi = report.actuator_limits[i]
+            for bound in (lo, hi):
+                ax.axhline(bound * 1e3, color=line.get_color(), ls=':', lw=0.8)
+        ax.set_xlabel('t [s]')
+        ax.set_ylabel('actuator position [mm]')
+        ax.set_title('measured actuator positions and their strokes (dotted)')
+        ax.legend(fontsize=8, ncol=n)
+        ax.grid(alpha=0.3)
+        fig.tight_layout()
+        paths.append(folder / 'actuators.png')
+        fig.savefig(paths[-1], dpi=100)
+        plt.close(fig)
+    forces = np.asarray(report.series['forces'])
+    if len(forces):
+        fig, ax = plt.subplots(figsize=(8, 4.5))
+        for i, name in enumerate(report.actuator_names):
+            ax.plot(forces[:, 0] - forces[0, 0], forces[:, 1 + i], label=name)
+        ax.set_xlabel('t [s]')
+        ax.set_ylabel('feed-forward force [N] (> 0 extends)')
+        ax.set_title('dynamics_node: actuator forces along the desired trajectory')
+        ax.legend(fontsize=8, ncol=n)
+        ax.grid(alpha=0.3)
+        fig.tight_layout()
+        paths.append(folder / 'forces.png')
+        fig.savefig(paths[-1], dpi=100)
+        plt.close(fig)
+    return [str(p) for p in paths]
