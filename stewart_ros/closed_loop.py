@@ -21,14 +21,14 @@ import rclpy
 from rclpy.context import Context
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
-from trajectory_msgs.msg import MultiDOFJointTrajectory, MultiDOFJointTrajectoryPoint
 
 from stewart_ros.bringup import create_nodes, make_executor
 from stewart_ros.core.config import load_params_file
 from stewart_ros.core.mechanism import mechanism_from_file
 from stewart_ros.core.motion import demo_motion
-from stewart_ros.core.pose import rotation_angle, quaternion_to_matrix
+from stewart_ros.core.pose import quaternion_to_matrix, rotation_angle
 from stewart_ros.parameters import parameter_overrides
+from trajectory_msgs.msg import MultiDOFJointTrajectory, MultiDOFJointTrajectoryPoint
 
 #: Nodes of the closed loop, in creation order.
 LOOP_NODES = ('sim_node', 'ik_node', 'fk_node', 'dynamics_node', 'marker_node')

@@ -11,9 +11,9 @@ import pytest
 import rclpy
 from rclpy.context import Context
 
-from stewart_ros.bringup import create_nodes, make_executor, NODES, node_class
-from stewart_ros.parameters import parameter_overrides
+from stewart_ros.bringup import create_nodes, make_executor, node_class, NODES
 from stewart_ros.core.config import load_params_file
+from stewart_ros.parameters import parameter_overrides
 
 
 def console_scripts():

@@ -176,9 +176,7 @@ def test_closed_form_on_general_geometry_refused(ros):
 
 
 def test_prs3_ik_node_to_fk_node_reproduces_the_reached_pose(ros):
-    from stewart_ros.core.mechanism import mechanism_from_file
     config = CONFIG_DIR / 'prs3_li_xu2005.yaml'
-    geometry = mechanism_from_file(config).geometry
     ros.add(IKNode, config)
     fk = FKNode(context=ros.context, parameter_overrides=overrides(config),
                 cli_args=['--ros-args', '-r', 'joint_states:=leg_lengths'])

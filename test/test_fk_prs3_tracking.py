@@ -14,7 +14,7 @@ GEOMETRY = mechanism_from_file(CONFIG_DIR / 'prs3_li_xu2005.yaml').geometry
 
 
 def path(t):
-    """A tilting, heaving motion (z, psi, theta) within the strokes."""
+    """Return a tilting, heaving motion (z, psi, theta) within the strokes at time t."""
     return (0.46 + 0.02 * np.sin(2.0 * t), 0.15 * np.sin(1.3 * t), 0.12 * np.cos(0.9 * t))
 
 
