@@ -15,7 +15,7 @@ from stewart_ros.core.dynamics_base import DynamicsError, make_trajectory
 from stewart_ros.core.mass_properties import mass_properties_from_parameters
 from stewart_ros.core.mechanism import mechanism_from_parameters
 from stewart_ros.core.mechanism_dynamics import (dynamics_from_parameters, force_limits,
-                                                 MODELS, resolve_model)
+                                                 MODELS, prs3_coordinates, resolve_model)
 from stewart_ros.core.prs3.energy import mechanism_energy
 
 HEXAPOD = load_params_file(CONFIG_DIR / 'hexapod.yaml')
@@ -74,6 +74,19 @@ def test_prs3_equals_the_core_per_sample(model):
         ik = mechanism.ik(*P[k], *Q[k], twist=XI[k])
         assert_allclose(out.positions[k], ik.commands, atol=1e-12)
         assert_allclose(out.rates[k], ik.rates, atol=1e-12)
+
+
+def test_batched_coordinates_equal_the_per_sample_conversion():
+    rng = np.random.default_rng(8)
+    n = 50
+    P = rng.normal(0.0, 0.3, (n, 3))
+    Q = Rotation.from_rotvec(rng.normal(0.0, 0.6, (n, 3))).as_quat()
+    XI, XID = rng.normal(0.0, 1.0, (n, 6)), rng.normal(0.0, 5.0, (n, 6))
+    x, xd, xdd = prs3_coordinates(P, Rotation.from_quat(Q).as_matrix(), XI, XID)
+    for k in range(n):
+        expected = prs3.coordinates_from_motion(P[k], Q[k], XI[k], XID[k])
+        for got, want in zip((x[k], xd[k], xdd[k]), expected):
+            assert_allclose(got, want, rtol=1e-12, atol=1e-12)
 
 
 def test_prs3_parasitic_components_of_the_input_are_ignored():

@@ -21,8 +21,9 @@ default:
   the mechanism's own parameters; forces along each rail (positive pushes the slider up
   its rising-inward rail); limit ``actuator_force_limit``; no external wrench. Only the
   height, the tilts and their derivatives are taken from each sample
-  (:func:`stewart_ros.core.prs3.coordinates_from_motion`): its x, y and yaw, and their
-  rates, are parasitic and follow from the constraints, whatever the sample says.
+  (:func:`stewart_ros.core.prs3.coordinates_from_motion`, batched in
+  :func:`prs3_coordinates`): its x, y and yaw, and their rates, are parasitic and follow
+  from the constraints, whatever the sample says.
 """
 
 from dataclasses import dataclass
@@ -253,11 +254,8 @@ class MechanismDynamics:
     def _prs3(self, traj: Trajectory, q) -> ActuatorDynamics:
         from stewart_ros.core import prs3
         g = self.geometry
-        n = len(traj)
-        x, x_dot, x_ddot = (np.empty((n, 3)) for _ in range(3))
-        for i in range(n):
-            x[i], x_dot[i], x_ddot[i] = prs3.coordinates_from_motion(
-                traj.positions[i], q[i], traj.twists[i], traj.accelerations[i])
+        x, x_dot, x_ddot = prs3_coordinates(traj.positions, traj.rotations, traj.twists,
+                                            traj.accelerations)
         result = prs3.inverse_dynamics_trajectory(g, self.model, x, x_dot, x_ddot)
         m = result.motion
         with np.errstate(invalid='ignore'):
@@ -274,6 +272,32 @@ class MechanismDynamics:
             m.slider_rates, m.slider_accelerations, result.forces))
         return self._result(np.array(m.sliders), rates, accel, forces, reachable,
                             self._violations(traj.positions, q, reachable))
+
+
+def prs3_coordinates(positions, rotations, twists, accelerations) -> tuple:
+    """
+    Batch form of :func:`stewart_ros.core.prs3.coordinates_from_motion` for N samples.
+
+    Takes the height, the tilts ``psi``, ``theta`` and their first and second derivatives
+    from full platform motion; x, y, the yaw and their rates are dropped (parasitic).
+
+    :param positions: (N, 3), m.
+    :param rotations: R_BP, (N, 3, 3).
+    :param twists: ``(v, w)`` of the platform origin in B, (N, 6).
+    :param accelerations: ``(a, w_dot)``, (N, 6).
+    :returns: ``(x, x_dot, x_ddot)``, each (N, 3): ``(z, psi, theta)`` and derivatives.
+    """
+    from stewart_ros.core.prs3.orientation import (angular_acceleration, euler_rates_matrix,
+                                                   matrix_to_euler)
+    phi, psi, theta = matrix_to_euler(rotations)
+    E = euler_rates_matrix(psi, theta)
+    rates = np.linalg.solve(E, twists[:, 3:, None])[:, :, 0]          # psi, theta, phi
+    zero = np.zeros_like(psi)
+    bias = angular_acceleration(psi, theta, phi, rates.T, (zero, zero, zero))
+    second = np.linalg.solve(E, (accelerations[:, 3:] - bias)[:, :, None])[:, :, 0]
+    return (np.stack((positions[:, 2], psi, theta), axis=-1),
+            np.stack((twists[:, 2], rates[:, 0], rates[:, 1]), axis=-1),
+            np.stack((accelerations[:, 2], second[:, 0], second[:, 1]), axis=-1))
 
 
 @dataclass(frozen=True)
