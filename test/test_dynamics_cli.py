@@ -1,6 +1,6 @@
 # Copyright 2026 stewart_ros contributors
 # SPDX-License-Identifier: Apache-2.0
-"""``stewart dynamics``: CSV in, lengths and forces out, peak summary on stderr."""
+"""``stewart dynamics`` (hexapod and 3-PRS): CSV in, positions and forces out, peaks on stderr."""
 
 import argparse
 import csv
@@ -12,10 +12,12 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 from stewart_ros.cli import dynamics
+from stewart_ros.core import prs3
 from stewart_ros.core.config import geometry_from_file, load_params_file
 from stewart_ros.core.dynamics import make_dynamics_model
 from stewart_ros.core.dynamics_base import make_trajectory
 from stewart_ros.core.mass_properties import mass_properties_from_parameters
+from stewart_ros.core.prs3.energy import mechanism_energy
 
 CONFIG = CONFIG_DIR / 'hexapod.yaml'
 GEOMETRY = geometry_from_file(CONFIG)
@@ -113,3 +115,118 @@ def test_bad_input_exit_code_2(tmp_path, capsys):
     _write(src, COLUMNS[:8], np.c_[t, P, Q])
     assert stewart(['dynamics', '--config', str(bad), '--trajectory', str(src)]) == 2
     assert 'platform_mass' in capsys.readouterr().err
+
+
+PRS3_CONFIG = CONFIG_DIR / 'prs3_li_xu2005.yaml'
+PRS3 = prs3.prs3_geometry_from_file(PRS3_CONFIG)
+
+
+def _prs3_config(tmp_path, old, new):
+    path = tmp_path / 'prs3.yaml'
+    text = PRS3_CONFIG.read_text(encoding='utf-8')
+    assert old in text
+    path.write_text(text.replace(old, new), encoding='utf-8')
+    return path
+
+
+def _smooth_prs3_path(geometry, n=1201, duration=1.0):
+    """Height and tilts on a rest-to-rest cosine blend, as full motion of the platform."""
+    t = np.linspace(0.0, duration, n)
+    w = np.pi / duration
+    s, sd, sdd = 0.5 - 0.5 * np.cos(w * t), 0.5 * w * np.sin(w * t), 0.5 * w * w * np.cos(w * t)
+    amp = np.array([0.04, 0.12, -0.08])
+    m = prs3.platform_motion(geometry, np.array(geometry.home) + np.outer(s, amp),
+                             np.outer(sd, amp), np.outer(sdd, amp))
+    Q = Rotation.from_matrix(m.R).as_quat()
+    return t, m, np.c_[t, m.position, Q, m.velocity, m.omega, m.acceleration, m.omega_dot]
+
+
+@pytest.mark.parametrize('model', ['full', 'full_virtual_work', 'simplified'])
+def test_prs3_forces_written_and_summarised(tmp_path, capsys, model):
+    rng = np.random.default_rng(5)
+    x = np.array(PRS3.home) + rng.normal(0.0, [0.01, 0.05, 0.05], (8, 3))
+    P, Q = prs3.constrained_poses(PRS3, x)
+    XI, XID = rng.normal(0.0, 0.1, (8, 6)), rng.normal(0.0, 1.0, (8, 6))
+    t = np.arange(8) * 0.01
+    src, out = tmp_path / 'traj.csv', tmp_path / 'forces.csv'
+    _write(src, COLUMNS, np.c_[t, P, Q, XI, XID])
+    argv = ['dynamics', '--config', str(PRS3_CONFIG), '--trajectory', str(src), '--out',
+            str(out)] + ([] if model == 'full' else ['--model', model])
+    assert stewart(argv) == 0
+    with open(out, encoding='utf-8') as f:
+        rows = list(csv.reader(f))
+    assert rows[0] == ['t', 'l1', 'l2', 'l3', 'f1', 'f2', 'f3']
+    data = np.array(rows[1:], dtype=float)
+    for k in range(8):
+        expected = prs3.inverse_dynamics_from_motion(PRS3, model, P[k], Q[k], XI[k], XID[k])
+        assert_allclose(data[k, 4:], expected, rtol=1e-12)
+        assert_allclose(data[k, 1:4], prs3.solve_ik(PRS3, *prs3.coordinates_from_pose(
+            P[k], Q[k])).sliders, atol=1e-12)
+    err = capsys.readouterr().err
+    assert f'{model}: 8 samples' in err
+    assert all(f'leg_{i}: peak' in err for i in range(1, 4))
+    assert 'no force limit for leg_1, leg_2, leg_3' in err
+
+
+def test_prs3_csv_output_balances_energy(tmp_path, capsys):
+    # Actuator work from the written columns alone (trapezoidal forces times slider
+    # increments) equals the change of the bodies' kinetic plus potential energy.
+    t, m, rows = _smooth_prs3_path(PRS3)
+    src, out = tmp_path / 'path.csv', tmp_path / 'forces.csv'
+    _write(src, COLUMNS, rows)
+    assert stewart(['dynamics', '--config', str(PRS3_CONFIG), '--trajectory', str(src),
+                    '--out', str(out)]) == 0
+    with open(out, encoding='utf-8') as f:
+        data = np.array(list(csv.reader(f))[1:], dtype=float)
+    d, forces = data[:, 1:4], data[:, 4:]
+    work = np.sum(0.5 * (forces[1:] + forces[:-1]) * np.diff(d, axis=0))
+    kinetic, potential = mechanism_energy(PRS3, m, 'full')
+    change = kinetic[-1] + potential[-1] - kinetic[0] - potential[0]
+    assert abs(change) > 0.1
+    assert work == pytest.approx(change, rel=1e-5)
+    capsys.readouterr()
+
+
+def test_prs3_vertical_rails_statics_and_force_limit(tmp_path, capsys):
+    config = _prs3_config(tmp_path, 'rail_angle: 0.5235987755982988',
+                          'rail_angle: 1.5707963267948966')
+    g = prs3.prs3_geometry_from_file(config)
+    z = np.linspace(0.42, 0.50, 6)
+    P, Q = prs3.constrained_poses(g, np.c_[z, np.zeros((6, 2))])
+    XI = np.tile([0.0, 0.0, -0.03, 0.0, 0.0, 0.0], (6, 1))
+    src = tmp_path / 'line.csv'
+    _write(src, COLUMNS, np.c_[np.arange(6) * 0.1, P, Q, XI, np.zeros((6, 6))])
+    assert stewart(['dynamics', '--config', str(config), '--trajectory', str(src),
+                    '--model', 'simplified']) == 0
+    lines = capsys.readouterr().out.strip().splitlines()
+    forces = np.array([line.split(',') for line in lines[1:]], dtype=float)[:, 4:]
+    assert_allclose(forces, (g.platform_mass / 3.0 + g.slider_mass + g.leg_mass) * 9.8,
+                    rtol=1e-12)
+    limited = _prs3_config(tmp_path, 'slider_mass: 0.2', 'slider_mass: 0.2\n'
+                           '    actuator_force_limit: [3.0, 0.0, 3.0]')
+    assert stewart(['dynamics', '--config', str(limited), '--trajectory', str(src)]) == 1
+    err = capsys.readouterr().err
+    assert err.count('EXCEEDS actuator_force_limit 3 N') == 2
+    assert 'no force limit for leg_2' in err
+
+
+def test_prs3_bad_input(tmp_path, capsys):
+    rng = np.random.default_rng(1)
+    x = np.array(PRS3.home) + rng.normal(0.0, [0.01, 0.05, 0.05], (3, 3))
+    P, Q = prs3.constrained_poses(PRS3, x)
+    src = tmp_path / 'x.csv'
+    _write(src, COLUMNS[:8], np.c_[np.arange(3) * 0.1, P, Q])
+    assert stewart(['dynamics', '--config', str(PRS3_CONFIG), '--trajectory', str(src),
+                    '--model', 'lagrange']) == 2
+    assert 'dynamics_model' in capsys.readouterr().err
+    _write(src, COLUMNS[:8] + WRENCH, np.c_[np.arange(3) * 0.1, P, Q, np.ones((3, 6))])
+    assert stewart(['dynamics', '--config', str(PRS3_CONFIG), '--trajectory', str(src)]) == 2
+    assert 'no external wrench' in capsys.readouterr().err
+    P[2, 2] = 0.7
+    _write(src, COLUMNS[:8], np.c_[np.arange(3) * 0.1, P, Q])
+    out = tmp_path / 'never.csv'
+    assert stewart(['dynamics', '--config', str(PRS3_CONFIG), '--trajectory', str(src),
+                    '--out', str(out)]) == 1
+    err = capsys.readouterr().err
+    assert 'sample 2 (t = 0.2 s) is unreachable' in err and 'slider_max' in err
+    assert not out.exists()

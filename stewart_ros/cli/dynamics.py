@@ -1,58 +1,60 @@
 # Copyright 2026 stewart_ros contributors
 # SPDX-License-Identifier: Apache-2.0
 """
-``stewart dynamics``: leg forces along a trajectory file (inverse dynamics).
+``stewart dynamics``: actuator forces along a trajectory file (inverse dynamics).
 
 Reads a trajectory CSV (``t,px,py,pz,qx,qy,qz,qw,vx,vy,vz,wx,wy,wz,ax,ay,az,dwx,dwy,dwz``,
 optionally ``fx,fy,fz,mx,my,mz``: the external wrench on the platform at the tool point, in
-the base frame; missing velocity or acceleration columns mean zero), writes
-``t,l1..l6,f1..f6`` (leg lengths in m, leg forces in N, positive extending) as CSV to
-``--out`` or stdout, and prints the peak force of each leg to stderr.
+the base frame, hexapod only; missing velocity or acceleration columns mean zero), writes
+``t,l1..lk,f1..fk`` (k = 6 leg lengths or 3 slider positions in m, then the forces in N,
+positive extending the leg or pushing the slider up its rail) as CSV to ``--out`` or
+stdout, and prints the peak force of each actuator to stderr. For a 3-PRS
+(``mechanism: 3prs``) only the height, the tilts and their rates are read from each row;
+its x, y and yaw are parasitic and follow from the constraints.
 Exit codes: 0 all well, 1 a sample is unreachable (nothing written) or a force exceeds
-``leg_force_limit`` (everything written), 2 bad input.
+the force limit (``leg_force_limit``, or ``actuator_force_limit`` of a 3-PRS; everything
+written), 2 bad input.
 """
 
 import csv
+import math
 import sys
 
 import numpy as np
 
 from stewart_ros.cli.common import fail, load_mechanism
 from stewart_ros.core.config import ConfigError, load_params_file
-from stewart_ros.core.dynamics import make_dynamics_model, MODEL_NAMES
-from stewart_ros.core.dynamics_base import DynamicsError, make_trajectory
-from stewart_ros.core.mass_properties import mass_properties_from_parameters
-from stewart_ros.core.mechanism import STEWART
-from stewart_ros.core.reachability import check_poses
+from stewart_ros.core.dynamics_base import DynamicsError
+from stewart_ros.core.mechanism_dynamics import dynamics_from_parameters, MODEL_NAMES
 from stewart_ros.core.trajectory_csv import read_trajectory, TrajectoryFileError, write_csv
 
 
 def register(subparsers) -> None:
     """Add the ``dynamics`` subcommand."""
-    p = subparsers.add_parser('dynamics', help='leg forces along a trajectory (CSV)')
+    p = subparsers.add_parser('dynamics', help='actuator forces along a trajectory (CSV)')
     p.add_argument('--config', required=True, help='params file (YAML) with mass properties')
     p.add_argument('--trajectory', required=True, help='trajectory CSV file (SI, base frame)')
     p.add_argument('--model', choices=MODEL_NAMES, default=None,
                    help='dynamics model (default: dynamics_model of the config, else '
-                        'lagrange)')
+                        'lagrange for a hexapod, full for a 3-PRS)')
     p.add_argument('--out', help='output CSV file (default: stdout)')
     p.set_defaults(func=run)
 
 
 def header(leg_count: int = 6) -> list:
-    """Column names of the output: ``t, l1..l6, f1..f6``."""
+    """Column names of the output: ``t, l1..lk, f1..fk``."""
     return (['t'] + [f'l{i + 1}' for i in range(leg_count)]
             + [f'f{i + 1}' for i in range(leg_count)])
 
 
-def _summary(names, t, forces, limits) -> tuple:
+def _summary(names, t, forces, limits, limit_name) -> tuple:
     lines, over = [], False
     for i, name in enumerate(names):
         k = int(np.argmax(np.abs(forces[:, i])))
         flag = ''
         if abs(forces[k, i]) > limits[i]:
             over = True
-            flag = f'  EXCEEDS leg_force_limit {limits[i]:.6g} N'
+            flag = f'  EXCEEDS {limit_name} {limits[i]:.6g} N'
         lines.append(f'{name}: peak {forces[k, i]:+.6g} N at t = {t[k]:.6g} s{flag}')
     return lines, over
 
@@ -62,41 +64,46 @@ def run(args) -> int:
     mechanism = load_mechanism(args.config)
     if mechanism is None:
         return 2
-    if mechanism.name != STEWART:
-        return fail(f'{args.config}: mechanism: dynamics supports "{STEWART}" only')
-    geometry = mechanism.geometry
     try:
         params = load_params_file(args.config)
-        mass = mass_properties_from_parameters(params, geometry)
-        name = args.model or params.get('dynamics_model', 'lagrange')
-        model = make_dynamics_model(name, geometry, mass)
+        if args.model:
+            params = dict(params, dynamics_model=args.model)
+        dynamics = dynamics_from_parameters(params, mechanism)
     except (ConfigError, ValueError) as err:
         return fail(f'{args.config}: {err}')
     try:
         table = read_trajectory(args.trajectory)
     except TrajectoryFileError as err:
         return fail(str(err))
-    reach = check_poses(mechanism, table.positions, table.quaternions, table.t)
-    if not reach.reachable:
-        print(f'stewart: {args.trajectory}: sample {reach.first_failure} (t = '
-              f'{reach.first_failure_time:.6g} s) is unreachable: '
-              + '; '.join(map(str, reach.violations)), file=sys.stderr)
-        return 1
+    if table.wrenches is not None and not dynamics.accepts_wrench and np.any(table.wrenches):
+        return fail(f'{args.trajectory}: fx..mz: the {mechanism.name} models take no external '
+                    'wrench')
     try:
-        out = model.trajectory_forces(make_trajectory(
-            table.positions, table.quaternions, table.twists, table.accelerations,
-            table.wrenches))
+        out = dynamics.compute(table.positions, table.quaternions, table.twists,
+                               table.accelerations,
+                               table.wrenches if dynamics.accepts_wrench else None)
     except DynamicsError as err:
         return fail(f'{args.trajectory}: {err}')
-    rows = np.c_[table.t, out.lengths, out.forces]
+    k = out.first_unreachable
+    if k is not None:
+        print(f'stewart: {args.trajectory}: sample {k} (t = {table.t[k]:.6g} s) is '
+              'unreachable: ' + '; '.join(map(str, out.violations[k])), file=sys.stderr)
+        return 1
+    count = len(out.names)
+    rows = np.c_[table.t, out.positions, out.forces]
     if args.out:
-        write_csv(args.out, header(), rows)
+        write_csv(args.out, header(count), rows)
     else:
         writer = csv.writer(sys.stdout)
-        writer.writerow(header())
+        writer.writerow(header(count))
         writer.writerows([repr(float(v)) for v in row] for row in rows)
-    lines, over = _summary(geometry.leg_names, table.t, out.forces, mass.leg_force_limit)
-    print(f'{model.name}: {len(table)} samples; peak leg forces:', file=sys.stderr)
+    limit_name = 'leg_force_limit' if dynamics.accepts_wrench else 'actuator_force_limit'
+    lines, over = _summary(out.names, table.t, out.forces, out.force_limit, limit_name)
+    print(f'{dynamics.model}: {len(table)} samples; peak actuator forces:', file=sys.stderr)
     for line in lines:
         print('  ' + line, file=sys.stderr)
+    if not all(math.isfinite(v) for v in out.force_limit):
+        print('  (no force limit for ' + ', '.join(
+            n for n, v in zip(out.names, out.force_limit) if not math.isfinite(v)) + ')',
+            file=sys.stderr)
     return 1 if over else 0
