@@ -11,9 +11,11 @@ solves ``J (dp, dtheta) = -f`` and takes the step, halving it while the residual
 decrease (damping), so a seed from the previous control cycle converges in one or two
 iterations and a poor seed does not run away.
 
-The hot path is pure Python (six legs, a 6x6 elimination with partial pivoting): at this
-size numpy's per-call overhead would cost more than the arithmetic. The rows it forms are
-those of :func:`stewart_ros.core.ik.jacobian`, which the tests check.
+The leg vectors and Jacobian rows are formed in pure Python (six legs: numpy's per-call
+overhead would cost more than the arithmetic) and the 6x6 system goes to LAPACK in one call.
+The rows are formed only when another step is needed, so the evaluation that proves
+convergence costs one inverse kinematics and nothing more. The rows are those of
+:func:`stewart_ros.core.ik.jacobian`, which the tests check.
 """
 
 from dataclasses import dataclass
@@ -21,6 +23,7 @@ import enum
 import math
 
 import numpy as np
+from scipy.linalg import lapack
 
 from stewart_ros.core.geometry import StewartGeometry
 from stewart_ros.core.pose import quaternion_to_matrix_tuple
@@ -60,40 +63,22 @@ class NewtonResult:
         return self.status is NewtonStatus.CONVERGED
 
 
-def _solve6(A: list, b: list, tiny: float):
+def _solve6(flat: list, b: list, tiny: float):
     """
-    Solve the 6x6 system ``A x = b`` in place (Gaussian elimination, partial pivoting).
+    Solve the 6x6 system ``A x = b`` (LAPACK dgesv: LU with partial pivoting).
 
-    :returns: the solution list, or None when a pivot is below ``tiny``.
+    :param flat: the 36 entries of ``A``, row by row.
+    :param b: the right-hand side, 6 entries.
+    :param tiny: smallest accepted absolute pivot.
+    :returns: the solution list, or None when a pivot of the factorisation is below ``tiny``.
     """
-    for k in range(6):
-        p, big = k, abs(A[k][k])
-        for i in range(k + 1, 6):
-            v = abs(A[i][k])
-            if v > big:
-                p, big = i, v
-        if big <= tiny:
-            return None
-        if p != k:
-            A[k], A[p] = A[p], A[k]
-            b[k], b[p] = b[p], b[k]
-        rk = A[k]
-        inv = 1.0 / rk[k]
-        for i in range(k + 1, 6):
-            ri = A[i]
-            factor = ri[k] * inv
-            if factor != 0.0:
-                for j in range(k + 1, 6):
-                    ri[j] -= factor * rk[j]
-                b[i] -= factor * b[k]
-    x = [0.0] * 6
-    for k in range(5, -1, -1):
-        rk = A[k]
-        s = b[k]
-        for j in range(k + 1, 6):
-            s -= rk[j] * x[j]
-        x[k] = s / rk[k]
-    return x
+    lu, _, x, _ = lapack.dgesv(np.array(flat).reshape(6, 6), b)
+    # The pivots are the diagonal of U (entries 0, 7, ..., 35 of the 6x6 factor).
+    pivot = lu.item
+    if min(abs(pivot(0)), abs(pivot(7)), abs(pivot(14)), abs(pivot(21)), abs(pivot(28)),
+           abs(pivot(35))) <= tiny:
+        return None
+    return x.tolist()
 
 
 class NewtonFK:
@@ -116,10 +101,21 @@ class NewtonFK:
         The rows are ``[n_i, (R a_i) x n_i]`` with the rotation columns scaled by the
         characteristic length, which keeps the elimination well scaled.
         """
-        r0, r1, r2, r3, r4, r5, r6, r7, r8 = quaternion_to_matrix_tuple(qx, qy, qz, qw)
+        f, legs = self._evaluate(lengths, x, y, z,
+                                 quaternion_to_matrix_tuple(qx, qy, qz, qw))
+        flat = self._jacobian(legs)
+        return f, [flat[k:k + 6] for k in range(0, 36, 6)]
+
+    def _evaluate(self, lengths, x, y, z, r):
+        """
+        Leg errors (m) at the pose ``(x, y, z)``, ``r`` (row-major rotation entries).
+
+        :returns: the six errors and, per leg, ``(s, |s|, R a)`` flattened to 7 floats, from
+            which :meth:`_jacobian` forms the rows without a second inverse kinematics.
+        """
+        r0, r1, r2, r3, r4, r5, r6, r7, r8 = r
         f = []
-        rows = []
-        c = self._length_scale
+        legs = []
         for ((ax, ay, az), (bx, by, bz)), target in zip(self._legs, lengths):
             rax = r0 * ax + r1 * ay + r2 * az
             ray = r3 * ax + r4 * ay + r5 * az
@@ -127,10 +123,18 @@ class NewtonFK:
             sx, sy, sz = x + rax - bx, y + ray - by, z + raz - bz
             length = math.sqrt(sx * sx + sy * sy + sz * sz)
             f.append(length - target)
+            legs.append((sx, sy, sz, length, rax, ray, raz))
+        return f, legs
+
+    def _jacobian(self, legs) -> list:
+        """Return the 36 entries of the scaled Jacobian, row by row (see :meth:`residuals`)."""
+        c = self._length_scale
+        flat = []
+        for sx, sy, sz, length, rax, ray, raz in legs:
             nx, ny, nz = sx / length, sy / length, sz / length
-            rows.append([nx, ny, nz, (ray * nz - raz * ny) / c, (raz * nx - rax * nz) / c,
-                         (rax * ny - ray * nx) / c])
-        return f, rows
+            flat += (nx, ny, nz, (ray * nz - raz * ny) / c, (raz * nx - rax * nz) / c,
+                     (rax * ny - ray * nx) / c)
+        return flat
 
     def solve(self, lengths: LegLengths, position, quaternion, *, tolerance: float = 1e-12,
               max_iterations: int = 20, max_halvings: int = 8,
@@ -147,12 +151,13 @@ class NewtonFK:
         :param singular_tolerance: smallest accepted pivot of the scaled Jacobian (its
             entries are of order 1).
         """
-        lengths = [float(v) for v in lengths]
-        x, y, z = (float(v) for v in position)
-        qx, qy, qz, qw = (float(v) for v in quaternion)
+        lengths = list(map(float, lengths))
+        x, y, z = map(float, position)
+        qx, qy, qz, qw = map(float, quaternion)
         n = math.sqrt(qx * qx + qy * qy + qz * qz + qw * qw)
         qx, qy, qz, qw = qx / n, qy / n, qz / n, qw / n
-        f, rows = self.residuals(lengths, x, y, z, qx, qy, qz, qw)
+        f, legs = self._evaluate(lengths, x, y, z,
+                                 quaternion_to_matrix_tuple(qx, qy, qz, qw))
         err = _max_abs(f)
         c = self._length_scale
         status = NewtonStatus.MAX_ITERATIONS
@@ -166,24 +171,25 @@ class NewtonFK:
                 break
             if iterations >= max_iterations:
                 break
-            step = _solve6(rows, [-v for v in f], singular_tolerance)
+            step = _solve6(self._jacobian(legs), f, singular_tolerance)   # J step = f
             iterations += 1
             if step is None:
                 status = NewtonStatus.SINGULAR_JACOBIAN
                 break
-            dx, dy, dz = step[0], step[1], step[2]
-            wx, wy, wz = step[3] / c, step[4] / c, step[5] / c
+            dx, dy, dz = -step[0], -step[1], -step[2]
+            wx, wy, wz = -step[3] / c, -step[4] / c, -step[5] / c
             for _ in range(max_halvings + 1):
                 cand = (x + dx, y + dy, z + dz) + _rotate(wx, wy, wz, qx, qy, qz, qw)
-                f_new, rows_new = self.residuals(lengths, *cand)
+                f_new, legs_new = self._evaluate(lengths, cand[0], cand[1], cand[2],
+                                                 quaternion_to_matrix_tuple(*cand[3:]))
                 err_new = _max_abs(f_new)
                 if err_new < err:           # NaN compares False: keep halving
                     break
-                dx, dy, dz, wx, wy, wz = (0.5 * v for v in (dx, dy, dz, wx, wy, wz))
+                dx, dy, dz, wx, wy, wz = 0.5 * dx, 0.5 * dy, 0.5 * dz, 0.5 * wx, 0.5 * wy, 0.5 * wz
             else:
                 status = NewtonStatus.DIVERGED
                 break
-            (x, y, z, qx, qy, qz, qw), f, rows, err = cand, f_new, rows_new, err_new
+            (x, y, z, qx, qy, qz, qw), f, legs, err = cand, f_new, legs_new, err_new
         if qw < 0.0:
             qx, qy, qz, qw = -qx, -qy, -qz, -qw
         return NewtonResult(status, (x, y, z), (qx, qy, qz, qw), err, iterations)
@@ -191,7 +197,7 @@ class NewtonFK:
 
 def _max_abs(values) -> float:
     """Return the largest absolute value, inf when any value is not finite."""
-    big = max(abs(v) for v in values)
+    big = max(map(abs, values))
     return big if math.isfinite(sum(values)) else math.inf
 
 
