@@ -191,32 +191,31 @@ def eliminant(c_rs: FloatArray, c_st: FloatArray, c_rt: FloatArray) -> FloatArra
     return (_INVERSE_DFT @ values).real
 
 
-_POWERS = np.arange(17)
-_DERIVATIVE = np.arange(1, 17, dtype=float)
-
-
-def _newton_on_polynomial(u: FloatArray, poly: FloatArray, steps: int = 2) -> FloatArray:
+def _newton_on_polynomial(u: list, poly: list, steps: int = 2) -> list:
     """
     Refine real roots ``u`` (|u| <= 1e3) of the eliminant by small Newton steps.
 
     Eigenvalues of the companion matrix lose accuracy for roots in a cluster (two modes
     close to merging, near a singular pose), while the polynomial itself is accurate; a
     step is taken only when it is a small correction, so that each estimate stays with its
-    own root.
+    own root. The polynomial and its derivative are evaluated by Horner's rule.
+
+    :param u: root estimates.
+    :param poly: coefficients, constant first.
     """
-    u = u.copy()
-    near = np.abs(u) <= 1e3
-    if not near.any():
-        return u
-    x = u[near]
-    dpoly = poly[1:] * _DERIVATIVE
-    for _ in range(steps):
-        powers = x[:, None] ** _POWERS
-        p, dp = powers @ poly, powers[:, :16] @ dpoly
-        step = p / np.where(dp != 0.0, dp, np.inf)
-        x = np.where(np.abs(step) <= 1e-3 * (1.0 + np.abs(x)), x - step, x)
-    u[near] = x
-    return u
+    high_first = poly[::-1]
+    out = []
+    for x in u:
+        if abs(x) <= 1e3:
+            for _ in range(steps):
+                p, dp = 0.0, 0.0
+                for c in high_first:
+                    dp = dp * x + p
+                    p = p * x + c
+                if dp != 0.0 and abs(p / dp) <= 1e-3 * (1.0 + abs(x)):
+                    x -= p / dp
+        out.append(x)
+    return out
 
 
 def root_angles(poly: FloatArray, *, imag_tolerance: float = 1e-2) -> FloatArray:
@@ -228,35 +227,61 @@ def root_angles(poly: FloatArray, *, imag_tolerance: float = 1e-2) -> FloatArray
     split into complex pairs (the caller verifies every candidate). A vanishing leading
     coefficient is a root at infinity: ``theta_r = pi``.
 
+    The bookkeeping around the one LAPACK call is done on Python floats: there are 16
+    eigenvalues, where each numpy call would cost more than its arithmetic.
+
     :param poly: 17 coefficients, constant first.
     :param imag_tolerance: relative size of the imaginary part still taken as real.
     """
-    coeffs = poly[::-1]                              # highest power first
-    big = np.abs(coeffs).max()
+    coeffs = poly.tolist()[::-1]                     # highest power first
+    big = max(map(abs, coeffs))
     if big == 0.0:
         return np.empty(0)
     lead = 0
     while abs(coeffs[lead]) <= 1e-13 * big:          # roots at infinity: theta = pi
         lead += 1
     thetas = [math.pi] if lead else []
-    coeffs = coeffs[lead:]
-    n = coeffs.size - 1
+    n = len(coeffs) - 1 - lead
     if n > 0:
-        companion = np.zeros((n, n))
-        companion[0, :] = -coeffs[1:] / coeffs[0]
-        companion.reshape(-1)[n::n + 1] = 1.0
+        companion = _companion(n)
+        c0 = coeffs[lead]
+        companion[0] = [-c / c0 for c in coeffs[lead + 1:]]
         # LAPACK dgeev directly: numpy.roots adds about 40 % overhead around it.
-        wr, wi = lapack.dgeev(companion, compute_vl=0, compute_vr=0)[:2]
+        wr, wi = lapack.dgeev(companion, compute_vl=0, compute_vr=0, overwrite_a=1)[:2]
+        wr, wi = wr.tolist(), wi.tolist()
         # One root of each conjugate pair: both have the same real part.
-        keep = (wi >= 0.0) & (wi <= imag_tolerance * (1.0 + np.hypot(wr, wi)))
-        u = wr[keep]
+        kept = [(x, y) for x, y in zip(wr, wi)
+                if 0.0 <= y <= imag_tolerance * (1.0 + math.hypot(x, y))]
+        u = [x for x, _ in kept]
         # Refine only roots in a cluster (another eigenvalue within 1e-2 relative): there
         # the eigenvalues are inaccurate, elsewhere the angle-space polishing suffices.
-        w = wr + 1j * wi
-        gap = np.abs(w[keep, None] - w[None, :])
-        gap[gap == 0.0] = np.inf
-        clustered = gap.min(axis=1) <= 1e-2 * (1.0 + np.abs(u))
-        if clustered.any():
-            u[clustered] = _newton_on_polynomial(u[clustered], poly)
+        clustered = [k for k, (x, y) in enumerate(kept)
+                     if _has_neighbour(x, y, wr, wi, 1e-2 * (1.0 + abs(x)))]
+        if clustered:
+            refined = _newton_on_polynomial([u[k] for k in clustered], poly.tolist())
+            for k, value in zip(clustered, refined):
+                u[k] = value
         thetas.extend((2.0 * np.arctan(u)).tolist())
     return np.array(thetas)
+
+
+def _has_neighbour(x: float, y: float, wr: list, wi: list, radius: float) -> bool:
+    """Tell whether another eigenvalue lies within ``radius`` of ``x + i y`` (none equal)."""
+    for xj, yj in zip(wr, wi):
+        dx = x - xj
+        if -radius <= dx <= radius and 0.0 < math.hypot(dx, y - yj) <= radius:
+            return True
+    return False
+
+
+_COMPANIONS = {}
+
+
+def _companion(n: int) -> FloatArray:
+    """Return a fresh n x n companion matrix with the ones below the diagonal, first row 0."""
+    template = _COMPANIONS.get(n)
+    if template is None:
+        template = np.zeros((n, n))
+        template.reshape(-1)[n::n + 1] = 1.0
+        _COMPANIONS[n] = template
+    return template.copy()
