@@ -195,10 +195,9 @@ class ClosedFormFK:
             return _empty(FKStatus.NO_REAL_SOLUTION, 'no real root of the eliminant closes '
                           'the platform triangle with all six lengths: no real assembly mode',
                           poly)
-        return ClosedFormResult(FKStatus.OK, np.array([m[0] for m in modes]),
-                                np.array([m[2] for m in modes]),
-                                np.array([m[1] for m in modes]),
-                                np.array([m[3] for m in modes]), poly)
+        table = np.array(modes)                 # one row per mode: p, q, R, residual
+        return ClosedFormResult(FKStatus.OK, table[:, 0:3], table[:, 3:7],
+                                table[:, 7:16].reshape(-1, 3, 3), table[:, 16], poly)
 
 
 def solve_closed_form(geometry: StewartGeometry, lengths, **tolerances) -> ClosedFormResult:

@@ -105,30 +105,34 @@ class ModeRecovery:
         """
         Verify, merge and sort the modes of the root angles ``thetas`` (rad).
 
-        :returns: list of ``(position, rotation rows, quaternion, residual, points)``,
-            highest platform origin first, then by x and y.
+        A polished candidate whose three points all lie within ``duplicate_tolerance`` of an
+        accepted mode's (roots in a cluster lead to the same modes) is merged before its pose
+        is formed.
+
+        :returns: list of 17-tuples ``position (3), quaternion (4), rotation rows (9),
+            residual``, highest platform origin first, then by x and y.
         """
         ctr = tuple(tuple(float(x) for x in c) for c in centers)
         mu = tuple(tuple(float(m) * x for x in u) for m, u in zip(radii, self._u))
         mv = tuple(tuple(float(m) * x for x in v) for m, v in zip(radii, self._v))
         found = []
-        for theta in thetas:
-            for angles in self._branches(float(theta), ctr, mu, mv, branch_tolerance):
-                points, err = self._polish(angles, ctr, mu, mv, polish_steps)
-                if err <= side_tolerance:
-                    mode = self._pose(points, lengths)
-                    if mode[3] <= length_tolerance:
+        seen = []
+        for theta in dict.fromkeys(map(float, thetas)):    # equal roots: once
+            for angles in self._branches(theta, ctr, mu, mv, branch_tolerance):
+                (R, S, T), err = self._polish(angles, ctr, mu, mv, polish_steps)
+                if err > side_tolerance:
+                    continue
+                flat = R + S + T
+                for other in seen:
+                    if max(map(abs, map(float.__sub__, flat, other))) <= duplicate_tolerance:
+                        break
+                else:
+                    mode = self._pose(R, S, T, lengths)
+                    if mode[16] <= length_tolerance:
                         found.append(mode)
-        found.sort(key=lambda m: (-m[0][2], m[0][0], m[0][1]))
-        kept = []
-        for mode in found:
-            flat = mode[4]
-            for other in kept:
-                if max(abs(x - y) for x, y in zip(flat, other[4])) <= duplicate_tolerance:
-                    break
-            else:
-                kept.append(mode)
-        return kept
+                        seen.append(flat)
+        found.sort(key=lambda m: (-m[2], m[0], m[1]))
+        return found
 
     def _branches(self, theta, ctr, mu, mv, tolerance):
         """Angle triples of R, S, T with RS and RT closed and ST within the tolerance."""
@@ -160,25 +164,39 @@ class ModeRecovery:
     def _polish(self, angles, ctr, mu, mv, steps):
         """Damped Newton on the three sides; returns the points and the relative error."""
         g_rs, g_st, g_rt = self._g2
-        (o0, o1, o2), (mu0, mu1, mu2), (mv0, mv1, mv2) = ctr, mu, mv
+        (o0x, o0y, o0z), (o1x, o1y, o1z), (o2x, o2y, o2z) = ctr
+        (u0x, u0y, u0z), (u1x, u1y, u1z), (u2x, u2y, u2z) = mu
+        (v0x, v0y, v0z), (v1x, v1y, v1z), (v2x, v2y, v2z) = mv
+        cos, sin = math.cos, math.sin
         t0, t1, t2 = angles
         for step in range(steps + 1):
-            c0, s0, c1, s1, c2, s2 = (math.cos(t0), math.sin(t0), math.cos(t1), math.sin(t1),
-                                      math.cos(t2), math.sin(t2))
-            X = (_circle_cs(o0, mu0, mv0, c0, s0), _circle_cs(o1, mu1, mv1, c1, s1),
-                 _circle_cs(o2, mu2, mv2, c2, s2))
-            rs, st, rt = _sub(X[0], X[1]), _sub(X[1], X[2]), _sub(X[0], X[2])
-            f0, f1, f2 = _dot(rs, rs) - g_rs, _dot(st, st) - g_st, _dot(rt, rt) - g_rt
+            c0, s0, c1, s1, c2, s2 = cos(t0), sin(t0), cos(t1), sin(t1), cos(t2), sin(t2)
+            X0 = (o0x + c0 * u0x + s0 * v0x, o0y + c0 * u0y + s0 * v0y,
+                  o0z + c0 * u0z + s0 * v0z)
+            X1 = (o1x + c1 * u1x + s1 * v1x, o1y + c1 * u1y + s1 * v1y,
+                  o1z + c1 * u1z + s1 * v1z)
+            X2 = (o2x + c2 * u2x + s2 * v2x, o2y + c2 * u2y + s2 * v2y,
+                  o2z + c2 * u2z + s2 * v2z)
+            ax, ay, az = X0[0] - X1[0], X0[1] - X1[1], X0[2] - X1[2]      # RS
+            bx, by, bz = X1[0] - X2[0], X1[1] - X2[1], X1[2] - X2[2]      # ST
+            cx, cy, cz = X0[0] - X2[0], X0[1] - X2[1], X0[2] - X2[2]      # RT
+            f0 = ax * ax + ay * ay + az * az - g_rs
+            f1 = bx * bx + by * by + bz * bz - g_st
+            f2 = cx * cx + cy * cy + cz * cz - g_rt
             err = max(abs(f0) / g_rs, abs(f1) / g_st, abs(f2) / g_rt)
             if err <= POLISH_THRESHOLD or step == steps:
                 break
-            d0 = _tangent(mu0, mv0, c0, s0)
-            d1 = _tangent(mu1, mv1, c1, s1)
-            d2 = _tangent(mu2, mv2, c2, s2)
+            # Tangents dX/dt of the three circle points.
+            d0x, d0y, d0z = c0 * v0x - s0 * u0x, c0 * v0y - s0 * u0y, c0 * v0z - s0 * u0z
+            d1x, d1y, d1z = c1 * v1x - s1 * u1x, c1 * v1y - s1 * u1y, c1 * v1z - s1 * u1z
+            d2x, d2y, d2z = c2 * v2x - s2 * u2x, c2 * v2y - s2 * u2y, c2 * v2z - s2 * u2z
             # J = [[a, b, 0], [0, c, d], [e, 0, g]]: sides RS, ST, RT against the angles
-            a, b = 2.0 * _dot(rs, d0), -2.0 * _dot(rs, d1)
-            c, d = 2.0 * _dot(st, d1), -2.0 * _dot(st, d2)
-            e, g = 2.0 * _dot(rt, d0), -2.0 * _dot(rt, d2)
+            a = 2.0 * (ax * d0x + ay * d0y + az * d0z)
+            b = -2.0 * (ax * d1x + ay * d1y + az * d1z)
+            c = 2.0 * (bx * d1x + by * d1y + bz * d1z)
+            d = -2.0 * (bx * d2x + by * d2y + bz * d2z)
+            e = 2.0 * (cx * d0x + cy * d0y + cz * d0z)
+            g = -2.0 * (cx * d2x + cy * d2y + cz * d2z)
             det = a * c * g + b * d * e
             if det == 0.0:
                 break
@@ -188,28 +206,46 @@ class ModeRecovery:
             # Damping: at most 0.2 rad per angle and step near a fold (modes merging).
             scale = min(1.0, 0.2 / max(abs(x0), abs(x1), abs(x2), 1e-300))
             t0, t1, t2 = t0 - scale * x0, t1 - scale * x1, t2 - scale * x2
-        return X, err
+        return (X0, X1, X2), err
 
-    def _pose(self, points, lengths):
-        """Pose whose platform points are R, S, T, and its largest leg length error."""
-        R, S, T = points
-        (f00, f01, f02), (f10, f11, f12), (f20, f21, f22) = triangle_frame(R, S, T)
+    def _pose(self, R, S, T, lengths):
+        """
+        Pose whose platform points are R, S, T, and its largest leg length error.
+
+        :returns: ``position (3), quaternion (4), rotation rows (9), residual`` as one tuple.
+        """
+        # Frame of the triangle in B (columns e1 = RS, e2, e3 = RS x RT), inlined.
+        x1, y1, z1 = S[0] - R[0], S[1] - R[1], S[2] - R[2]
+        n = math.sqrt(x1 * x1 + y1 * y1 + z1 * z1)
+        x1, y1, z1 = x1 / n, y1 / n, z1 / n
+        tx, ty, tz = T[0] - R[0], T[1] - R[1], T[2] - R[2]
+        x3, y3, z3 = y1 * tz - z1 * ty, z1 * tx - x1 * tz, x1 * ty - y1 * tx
+        n = math.sqrt(x3 * x3 + y3 * y3 + z3 * z3)
+        x3, y3, z3 = x3 / n, y3 / n, z3 / n
+        x2, y2, z2 = y3 * z1 - z3 * y1, z3 * x1 - x3 * z1, x3 * y1 - y3 * x1
         (p00, p01, p02), (p10, p11, p12), (p20, p21, p22) = self._frame_P
         # rot = F_B F_P^T
-        rot = ((f00 * p00 + f01 * p01 + f02 * p02, f00 * p10 + f01 * p11 + f02 * p12,
-                f00 * p20 + f01 * p21 + f02 * p22),
-               (f10 * p00 + f11 * p01 + f12 * p02, f10 * p10 + f11 * p11 + f12 * p12,
-                f10 * p20 + f11 * p21 + f12 * p22),
-               (f20 * p00 + f21 * p01 + f22 * p02, f20 * p10 + f21 * p11 + f22 * p12,
-                f20 * p20 + f21 * p21 + f22 * p22))
+        m00 = x1 * p00 + x2 * p01 + x3 * p02
+        m01 = x1 * p10 + x2 * p11 + x3 * p12
+        m02 = x1 * p20 + x2 * p21 + x3 * p22
+        m10 = y1 * p00 + y2 * p01 + y3 * p02
+        m11 = y1 * p10 + y2 * p11 + y3 * p12
+        m12 = y1 * p20 + y2 * p21 + y3 * p22
+        m20 = z1 * p00 + z2 * p01 + z3 * p02
+        m21 = z1 * p10 + z2 * p11 + z3 * p12
+        m22 = z1 * p20 + z2 * p21 + z3 * p22
         ax, ay, az = self._a_R
-        pos = (R[0] - (rot[0][0] * ax + rot[0][1] * ay + rot[0][2] * az),
-               R[1] - (rot[1][0] * ax + rot[1][1] * ay + rot[1][2] * az),
-               R[2] - (rot[2][0] * ax + rot[2][1] * ay + rot[2][2] * az))
+        px = R[0] - (m00 * ax + m01 * ay + m02 * az)
+        py = R[1] - (m10 * ax + m11 * ay + m12 * az)
+        pz = R[2] - (m20 * ax + m21 * ay + m22 * az)
         residual = 0.0
         for ((ax, ay, az), (bx, by, bz)), target in zip(self._legs, lengths):
-            sx = pos[0] + rot[0][0] * ax + rot[0][1] * ay + rot[0][2] * az - bx
-            sy = pos[1] + rot[1][0] * ax + rot[1][1] * ay + rot[1][2] * az - by
-            sz = pos[2] + rot[2][0] * ax + rot[2][1] * ay + rot[2][2] * az - bz
-            residual = max(residual, abs(math.sqrt(sx * sx + sy * sy + sz * sz) - target))
-        return pos, rot, matrix_to_quaternion(rot), residual, R + S + T
+            sx = px + m00 * ax + m01 * ay + m02 * az - bx
+            sy = py + m10 * ax + m11 * ay + m12 * az - by
+            sz = pz + m20 * ax + m21 * ay + m22 * az - bz
+            error = abs(math.sqrt(sx * sx + sy * sy + sz * sz) - target)
+            if error > residual:
+                residual = error
+        rot = ((m00, m01, m02), (m10, m11, m12), (m20, m21, m22))
+        return ((px, py, pz) + matrix_to_quaternion(rot)
+                + (m00, m01, m02, m10, m11, m12, m20, m21, m22, residual))
