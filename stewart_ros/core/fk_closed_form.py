@@ -125,12 +125,8 @@ class ClosedFormFK:
         self._u = np.array([f[0] for f in frames])
         self._v = np.array([f[1] for f in frames])
         pts = geometry.platform_joints[self._pairs[:, 0]]         # R, S, T in P
-        # Sides RS, ST, RT join circles c and d: O_c - O_d = self._side_of @ centers.
+        # Sides RS, ST, RT join circles c and d.
         c, d = np.array([0, 1, 0]), np.array([1, 2, 2])
-        self._side_of = np.zeros((3, 3))
-        self._side_of[np.arange(3), c] = 1.0
-        self._side_of[np.arange(3), d] = -1.0
-        self._c, self._dd = c, d
         self._side_frames = np.stack((self._u[c], self._v[c], self._u[d], self._v[d]), axis=1)
         self._frame_dots = np.einsum('sij,skj->sik', self._side_frames[:, 0:2],
                                      self._side_frames[:, 2:4])
@@ -138,6 +134,13 @@ class ClosedFormFK:
         self._recovery = ModeRecovery(self._u, self._v, pts, self._sides,
                                       geometry.platform_joints, geometry.base_joints)
         self._scale = max(float(np.abs(b).max()), geometry.characteristic_length)
+        # The same data as Python floats for the per-solve arithmetic.
+        self._pair_data = tuple(
+            (tuple(int(x) for x in pair), tuple(self._b_i[k].tolist()), float(self._d[k]),
+             tuple(self._e[k].tolist())) for k, pair in enumerate(self._pairs))
+        self._side_data = tuple(
+            (int(c[k]), int(d[k]), tuple(tuple(f) for f in self._side_frames[k].tolist()),
+             self._frame_dots[k].tolist(), float(self._sides[k])) for k in range(3))
 
     def solve(self, lengths, *, imag_tolerance: float = 1e-2, polish_steps: int = 6,
               side_tolerance: float = 1e-9, length_tolerance: float = 1e-7,
@@ -161,34 +164,40 @@ class ClosedFormFK:
         :raises FKInputError: for lengths that are not six finite positive numbers.
         """
         L = check_lengths(lengths)
-        li, lj = L[self._pairs[:, 0]], L[self._pairs[:, 1]]
-        r = (li * li - lj * lj + self._d * self._d) / (2.0 * self._d)
-        m2 = li * li - r * r
-        for k in range(3):
-            if m2[k] < 0.0:
-                i, j = self._pairs[k]
+        lengths_list = L.tolist()
+        # Per-pair circles and per-side coefficients in pure Python: three circles and three
+        # sides, where numpy's per-call overhead would cost more than the arithmetic.
+        centers, radii = [], []
+        for k, ((i, j), (bx, by, bz), d, (ex, ey, ez)) in enumerate(self._pair_data):
+            li, lj = lengths_list[i], lengths_list[j]
+            r = (li * li - lj * lj + d * d) / (2.0 * d)
+            m2 = li * li - r * r
+            if m2 < 0.0:
                 return _empty(FKStatus.NO_REAL_SOLUTION,
-                              f'legs {i + 1} and {j + 1} cannot meet: lengths {li[k]:.6g} m and '
-                              f'{lj[k]:.6g} m do not close a triangle over their base '
-                              f'joints {self._d[k]:.6g} m apart')
-        m = np.sqrt(m2)
-        if m.min() <= 1e-9 * self._scale:
-            k = int(np.argmin(m))
-            i, j = self._pairs[k]
+                              f'legs {i + 1} and {j + 1} cannot meet: lengths {li:.6g} m and '
+                              f'{lj:.6g} m do not close a triangle over their base '
+                              f'joints {d:.6g} m apart')
+            centers.append((bx + r * ex, by + r * ey, bz + r * ez))
+            radii.append(math.sqrt(m2))
+        m_min = min(radii)
+        if m_min <= 1e-9 * self._scale:
+            i, j = self._pairs[radii.index(m_min)]
             return _empty(FKStatus.DEGENERATE, f'legs {i + 1} and {j + 1} are collinear '
                           '(singular configuration): their common point has no circle')
-        centers = self._b_i + r[:, None] * self._e
-        delta = self._side_of @ centers
-        projections = (self._side_frames @ delta[:, :, None])[:, :, 0]
-        C = side_coefficients(delta, m[self._c], m[self._dd], projections, self._frame_dots,
-                              self._sides)
+        C = []
+        for c, d, frames, dots, side in self._side_data:
+            (cx, cy, cz), (dx, dy, dz) = centers[c], centers[d]
+            delta = (cx - dx, cy - dy, cz - dz)
+            projections = [delta[0] * fx + delta[1] * fy + delta[2] * fz
+                           for fx, fy, fz in frames]
+            C.append(side_coefficients(delta, radii[c], radii[d], projections, dots, side))
         poly = eliminant(C[0], C[1], C[2])
         thetas = root_angles(poly, imag_tolerance=imag_tolerance)
         if thetas.size == 0:
             return _empty(FKStatus.NO_REAL_SOLUTION, 'the eliminant has no real root: no '
                           'real assembly mode for these lengths', poly)
         modes = self._recovery.modes(
-            thetas, centers, m, L.tolist(), branch_tolerance=branch_tolerance,
+            thetas, centers, radii, lengths_list, branch_tolerance=branch_tolerance,
             polish_steps=polish_steps, side_tolerance=side_tolerance,
             length_tolerance=length_tolerance, duplicate_tolerance=duplicate_tolerance)
         if not modes:

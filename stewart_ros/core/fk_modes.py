@@ -28,16 +28,6 @@ def _circle(center, mu, mv, theta):
             center[2] + c * mu[2] + s * mv[2])
 
 
-def _circle_cs(center, mu, mv, c, s):
-    return (center[0] + c * mu[0] + s * mv[0], center[1] + c * mu[1] + s * mv[1],
-            center[2] + c * mu[2] + s * mv[2])
-
-
-def _tangent(mu, mv, c, s):
-    """Return the derivative of a circle point with respect to its angle."""
-    return c * mv[0] - s * mu[0], c * mv[1] - s * mu[1], c * mv[2] - s * mu[2]
-
-
 def _sub(a, b):
     return a[0] - b[0], a[1] - b[1], a[2] - b[2]
 
@@ -124,7 +114,10 @@ class ModeRecovery:
                     continue
                 flat = R + S + T
                 for other in seen:
-                    if max(map(abs, map(float.__sub__, flat, other))) <= duplicate_tolerance:
+                    # The first coordinate rejects almost every distinct mode at once.
+                    if (abs(flat[0] - other[0]) <= duplicate_tolerance
+                            and max(map(abs, map(float.__sub__, flat, other)))
+                            <= duplicate_tolerance):
                         break
                 else:
                     mode = self._pose(R, S, T, lengths)
@@ -136,28 +129,31 @@ class ModeRecovery:
 
     def _branches(self, theta, ctr, mu, mv, tolerance):
         """Angle triples of R, S, T with RS and RT closed and ST within the tolerance."""
-        R = _circle(ctr[0], mu[0], mv[0], theta)
+        rx, ry, rz = _circle(ctr[0], mu[0], mv[0], theta)
         options = []
         for k, g2 in ((1, self._g2[0]), (2, self._g2[2])):
             # |R - X_k(t)|^2 = G^2  <=>  A cos(t) + B sin(t) = C
-            w = _sub(R, ctr[k])
-            A, B = 2.0 * _dot(w, mu[k]), 2.0 * _dot(w, mv[k])
+            (ox, oy, oz), (ux, uy, uz), (vx, vy, vz) = ctr[k], mu[k], mv[k]
+            wx, wy, wz = rx - ox, ry - oy, rz - oz
+            A = 2.0 * (wx * ux + wy * uy + wz * uz)
+            B = 2.0 * (wx * vx + wy * vy + wz * vz)
             rho = math.hypot(A, B)
             if rho == 0.0:
                 return []
-            kappa = (_dot(w, w) + _dot(mu[k], mu[k]) - g2) / rho
+            kappa = (wx * wx + wy * wy + wz * wz + (ux * ux + uy * uy + uz * uz) - g2) / rho
             if abs(kappa) > 1.0 + tolerance:
                 return []
             half = math.acos(max(-1.0, min(1.0, kappa)))
             phi = math.atan2(B, A)
             options.append((phi + half, phi - half))
-        out = []
         g2 = self._g2[1]
+        points_T = [(tt, _circle(ctr[2], mu[2], mv[2], tt)) for tt in options[1]]
+        out = []
         for ts in options[0]:
-            S = _circle(ctr[1], mu[1], mv[1], ts)
-            for tt in options[1]:
-                d = _sub(S, _circle(ctr[2], mu[2], mv[2], tt))
-                if abs(_dot(d, d) / g2 - 1.0) <= tolerance:
+            sx, sy, sz = _circle(ctr[1], mu[1], mv[1], ts)
+            for tt, (tx, ty, tz) in points_T:
+                dx, dy, dz = sx - tx, sy - ty, sz - tz
+                if abs((dx * dx + dy * dy + dz * dz) / g2 - 1.0) <= tolerance:
                     out.append((theta, ts, tt))
         return out
 

@@ -47,8 +47,6 @@ _K = DEGREE + 1
 _Z = np.exp(2j * np.pi * np.arange(_K) / _K)
 _ZPOW = np.vstack((np.ones(_K), _Z, _Z * _Z))           # (3, K): 1, z, z^2
 _INVERSE_DFT = np.exp(-2j * np.pi * np.outer(np.arange(_K), np.arange(_K)) / _K) / _K
-# (1, cos, sin) * (1 + u^2) = H @ (1, u, u^2)
-_H = np.array([[1.0, 0.0, 1.0], [1.0, 0.0, -1.0], [0.0, 2.0, 0.0]])
 # Products of two quadratics: coefficient m of the product sums the outer product's
 # anti-diagonal i + j = m.
 _ANTIDIAGONAL = np.zeros((5, 9))
@@ -122,73 +120,98 @@ def pair_circle(b_i: Vector3, b_j: Vector3, l_i: float, l_j: float) -> Circle | 
     return Circle(b_i + r * e, float(np.sqrt(m2)), u, v)
 
 
-def side_coefficients(delta: FloatArray, m_c: FloatArray, m_d: FloatArray,
-                      projections: FloatArray, frame_dots: FloatArray,
-                      sides: FloatArray) -> FloatArray:
+def side_coefficients(delta, m_c: float, m_d: float, projections, frame_dots,
+                      side: float) -> list:
     """
-    Biquadratic coefficients ``C[a, b]`` of ``|X_c - X_d|^2 - G^2`` for several sides.
+    Biquadratic coefficients ``C[a][b]`` of ``|X_c - X_d|^2 - G^2`` for one side.
 
-    :param delta: ``O_c - O_d`` for each side, shape (n, 3), m.
-    :param m_c: radii of the first circles, shape (n,), m.
-    :param m_d: radii of the second circles, shape (n,), m.
-    :param projections: ``delta . (u_c, v_c, u_d, v_d)`` for each side, shape (n, 4), m.
-    :param frame_dots: ``[[u_c . u_d, u_c . v_d], [v_c . u_d, v_c . v_d]]``, shape (n, 2, 2).
-    :param sides: side lengths G, shape (n,), m.
-    :returns: shape (n, 3, 3); entry ``[k, a, b]`` multiplies ``u_c^a u_d^b`` in side k.
+    Pure Python: the 3x3 bilinear form in ``(1, cos, sin)`` and its transformation
+    ``C = H^T K H`` to powers of the half-angle tangents are a few dozen products.
+
+    :param delta: ``O_c - O_d``, m.
+    :param m_c: radius of the first circle, m.
+    :param m_d: radius of the second circle, m.
+    :param projections: ``delta . (u_c, v_c, u_d, v_d)``, m.
+    :param frame_dots: ``[[u_c . u_d, u_c . v_d], [v_c . u_d, v_c . v_d]]``.
+    :param side: side length G, m.
+    :returns: 3x3 nested lists; entry ``[a][b]`` multiplies ``u_c^a u_d^b``.
     """
-    n = delta.shape[0]
-    K = np.empty((n, 3, 3))
-    K[:, 0, 0] = (delta * delta).sum(axis=1) + m_c * m_c + m_d * m_d - sides * sides
-    K[:, 1:, 0] = 2.0 * m_c[:, None] * projections[:, 0:2]
-    K[:, 0, 1:] = -2.0 * m_d[:, None] * projections[:, 2:4]
-    K[:, 1:, 1:] = (-2.0 * m_c * m_d)[:, None, None] * frame_dots
-    return _H.T @ K @ _H
+    dx, dy, dz = delta
+    pu_c, pv_c, pu_d, pv_d = projections
+    (uu, uv), (vu, vv) = frame_dots
+    k00 = dx * dx + dy * dy + dz * dz + m_c * m_c + m_d * m_d - side * side
+    mc2, md2, mcd = 2.0 * m_c, -2.0 * m_d, -2.0 * m_c * m_d
+    K = ((k00, md2 * pu_d, md2 * pv_d),
+         (mc2 * pu_c, mcd * uu, mcd * uv),
+         (mc2 * pv_c, mcd * vu, mcd * vv))
+    # H^T K: rows K0 + K1, 2 K2, K0 - K1; then (.) H: columns c0 + c1, 2 c2, c0 - c1.
+    rows = ([x + y for x, y in zip(K[0], K[1])], [2.0 * x for x in K[2]],
+            [x - y for x, y in zip(K[0], K[1])])
+    return [[r[0] + r[1], 2.0 * r[2], r[0] - r[1]] for r in rows]
 
 
-def eliminant(c_rs: FloatArray, c_st: FloatArray, c_rt: FloatArray) -> FloatArray:
+# Products for the resultant in u_t: row indices (into the 12 sampled rows a0..a2, x0..x2,
+# y0..y2, w0..w2) of the factors of x_a x_b and y_a w_b, and the signed sums over the
+# anti-diagonals a + b = j that give r_j.
+_XY_LEFT = np.array([3 + i for i in range(3) for _ in range(3)]
+                    + [6 + i for i in range(3) for _ in range(3)])
+_XY_RIGHT = np.array([3 + j for _ in range(3) for j in range(3)]
+                     + [9 + j for _ in range(3) for j in range(3)])
+_R_SUMS = np.hstack((_ANTIDIAGONAL, -_ANTIDIAGONAL))
+
+
+def eliminant(c_rs, c_st, c_rt) -> FloatArray:
     """
     Coefficients of the degree-16 eliminant in ``u_r``, constant term first.
 
-    :param c_rs: biquadratic E1 in ``(u_r, u_s)``, shape (3, 3).
-    :param c_st: biquadratic E2 in ``(u_s, u_t)``, shape (3, 3).
-    :param c_rt: biquadratic E3 in ``(u_r, u_t)``, shape (3, 3).
+    :param c_rs: biquadratic E1 in ``(u_r, u_s)``, 3x3 (nested lists or an array).
+    :param c_st: biquadratic E2 in ``(u_s, u_t)``, 3x3.
+    :param c_rt: biquadratic E3 in ``(u_r, u_t)``, 3x3.
     :returns: 17 real coefficients; the polynomial is zero at ``u_r = tan(theta_r / 2)`` of
         every real and complex assembly mode.
     """
-    a0, a1, a2 = c_rs.T @ _ZPOW     # coefficients of u_s^0..2 in E1, as values in u_r
     # Resultant in u_t of E2 = f2 u_t^2 + f1 u_t + f0 (f_k quadratic in u_s, constant in
     # u_r) and E3 = q2 u_t^2 + q1 u_t + q0 (q_k quadratic in u_r):
-    # (f2 q0 - f0 q2)^2 - (f2 q1 - f1 q2)(f1 q0 - f0 q1). The three brackets are linear in
-    # q, so one product gives their u_s-coefficients x, y, w at every sample point.
-    f0, f1, f2 = c_st.T
-    zero = np.zeros(3)
-    B = np.empty((9, 3))
-    B[0:3] = np.column_stack((f2, zero, -f0))
-    B[3:6] = np.column_stack((zero, f2, -f1))
-    B[6:9] = np.column_stack((f1, -f0, zero))
-    xyw = (B @ c_rt.T) @ _ZPOW
-    x, y, w = xyw[0:3], xyw[3:6], xyw[6:9]
-    outer = x[:, None, :] * x[None, :, :] - y[:, None, :] * w[None, :, :]
-    r = _ANTIDIAGONAL @ outer.reshape(9, -1)           # r[j]: coefficient of u_s^j
+    # (f2 q0 - f0 q2)^2 - (f2 q1 - f1 q2)(f1 q0 - f0 q1). The three brackets x, y, w are
+    # quadratics in u_s whose coefficients are quadratics in u_r, formed here in pure
+    # Python (coefficient [s][a] of u_s^s u_r^a) with the coefficients a_j of u_s^j in E1.
+    (f00, f01, f02), (f10, f11, f12), (f20, f21, f22) = c_st     # [s][t]
+    rows = [[c_rs[a][j] for a in range(3)] for j in range(3)]    # a_j: powers of u_r
+    q0, q1, q2 = ([c_rt[a][t] for a in range(3)] for t in range(3))
+    for f0, f1, f2 in ((f00, f01, f02), (f10, f11, f12), (f20, f21, f22)):   # x_s
+        rows.append([f2 * u - f0 * w for u, w in zip(q0, q2)])
+    for f0, f1, f2 in ((f00, f01, f02), (f10, f11, f12), (f20, f21, f22)):   # y_s
+        rows.append([f2 * u - f1 * w for u, w in zip(q1, q2)])
+    for f0, f1, f2 in ((f00, f01, f02), (f10, f11, f12), (f20, f21, f22)):   # w_s
+        rows.append([f1 * u - f0 * w for u, w in zip(q0, q1)])
+    values = np.array(rows) @ _ZPOW                  # (12, K): every row at the samples
+    # r[j]: coefficient of u_s^j in R = x^2 - y w.
+    r = _R_SUMS @ (values[_XY_LEFT] * values[_XY_RIGHT])
     # Resultant in u_s of E1 = a2 u_s^2 + a1 u_s + a0 and R = sum r_j u_s^j, without
     # division: a2^4 R(s1) R(s2) = sum_(j, k) r_j r_k W_jk with
     # W_jk = a0^min(j, k) a2^(4 - max(j, k)) S_|j - k| (halved off the diagonal, S_0 = 2),
     # where S_m = a2^m (s1^m + s2^m) are the scaled power sums of the roots s1, s2 of E1.
+    a0, a1, a2 = values[0], values[1], values[2]
+    # Rows of the table: a0^0..4, a2^0..4 (running products), halved power sums h_1..h_4
+    # by the recurrence h_m = -a1 h_(m-1) - a0 a2 h_(m-2), h_0 = 1, h_1 = -a1 / 2.
+    table = np.empty((14, _K), dtype=complex)
+    powers = table[0:10].reshape(2, 5, _K)
+    powers[:, 0] = 1.0
+    powers[:, 1:] = values[0:3:2, None, :]
+    np.cumprod(powers, axis=1, out=powers)
     a0a2 = a0 * a2
-    a1sq = a1 * a1
-    table = np.empty((14, _K), dtype=complex)          # a0^0..4, a2^0..4, S_1..S_4 / 2
-    table[0] = table[5] = 1.0
-    table[1], table[6] = a0, a2
-    table[2], table[7] = a0 * a0, a2 * a2
-    table[3], table[8] = table[2] * a0, table[7] * a2
-    table[4], table[9] = table[2] * table[2], table[7] * table[7]
-    table[10] = -0.5 * a1
-    table[11] = 0.5 * a1sq - a0a2
-    table[12] = a1 * (1.5 * a0a2 - 0.5 * a1sq)
-    table[13] = 0.5 * a1sq * (a1sq - 4.0 * a0a2) + a0a2 * a0a2
+    h1 = np.multiply(a1, -0.5, out=table[10])
+    h2 = np.multiply(a1, 0.5 * a1, out=table[11])
+    h2 -= a0a2
+    h3 = np.multiply(a1, h2, out=table[12])
+    h3 += a0a2 * h1
+    np.negative(h3, out=h3)
+    h4 = np.multiply(a1, h3, out=table[13])
+    h4 += a0a2 * h2
+    np.negative(h4, out=h4)
     weights = table[_MIN] * table[_MAX] * table[_DIFF_ROW]
-    values = ((r[:, None, :] * r[None, :, :]) * weights).sum(axis=(0, 1))
-    return (_INVERSE_DFT @ values).real
+    sampled = ((weights * r[:, None, :]).sum(axis=0) * r).sum(axis=0)
+    return (_INVERSE_DFT @ sampled).real
 
 
 def _newton_on_polynomial(u: list, poly: list, steps: int = 2) -> list:
