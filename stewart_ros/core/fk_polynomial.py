@@ -173,18 +173,21 @@ def eliminant(c_rs, c_st, c_rt) -> FloatArray:
     # Resultant in u_t of E2 = f2 u_t^2 + f1 u_t + f0 (f_k quadratic in u_s, constant in
     # u_r) and E3 = q2 u_t^2 + q1 u_t + q0 (q_k quadratic in u_r):
     # (f2 q0 - f0 q2)^2 - (f2 q1 - f1 q2)(f1 q0 - f0 q1). The three brackets x, y, w are
-    # quadratics in u_s whose coefficients are quadratics in u_r, formed here in pure
-    # Python (coefficient [s][a] of u_s^s u_r^a) with the coefficients a_j of u_s^j in E1.
+    # quadratics in u_s whose coefficients are quadratics in u_r. One product forms the
+    # coefficients a_j of u_s^j in E1 and q_t at the samples, a second the brackets (rows
+    # x_s = f2[s] q0 - f0[s] q2, y_s = f2[s] q1 - f1[s] q2, w_s = f1[s] q0 - f0[s] q1).
     (f00, f01, f02), (f10, f11, f12), (f20, f21, f22) = c_st     # [s][t]
-    rows = [[c_rs[a][j] for a in range(3)] for j in range(3)]    # a_j: powers of u_r
-    q0, q1, q2 = ([c_rt[a][t] for a in range(3)] for t in range(3))
-    for f0, f1, f2 in ((f00, f01, f02), (f10, f11, f12), (f20, f21, f22)):   # x_s
-        rows.append([f2 * u - f0 * w for u, w in zip(q0, q2)])
-    for f0, f1, f2 in ((f00, f01, f02), (f10, f11, f12), (f20, f21, f22)):   # y_s
-        rows.append([f2 * u - f1 * w for u, w in zip(q1, q2)])
-    for f0, f1, f2 in ((f00, f01, f02), (f10, f11, f12), (f20, f21, f22)):   # w_s
-        rows.append([f1 * u - f0 * w for u, w in zip(q0, q1)])
-    values = np.array(rows) @ _ZPOW                  # (12, K): every row at the samples
+    # Row j of c^T holds the u_r coefficients of u_s^j (or u_t^j).
+    samples = np.array((c_rs, c_rt)).transpose(0, 2, 1).reshape(6, 3) @ _ZPOW
+    brackets = np.array(((1.0, 0.0, 0.0, 0.0, 0.0, 0.0), (0.0, 1.0, 0.0, 0.0, 0.0, 0.0),
+                         (0.0, 0.0, 1.0, 0.0, 0.0, 0.0),
+                         (0.0, 0.0, 0.0, f02, 0.0, -f00), (0.0, 0.0, 0.0, f12, 0.0, -f10),
+                         (0.0, 0.0, 0.0, f22, 0.0, -f20),
+                         (0.0, 0.0, 0.0, 0.0, f02, -f01), (0.0, 0.0, 0.0, 0.0, f12, -f11),
+                         (0.0, 0.0, 0.0, 0.0, f22, -f21),
+                         (0.0, 0.0, 0.0, f01, -f00, 0.0), (0.0, 0.0, 0.0, f11, -f10, 0.0),
+                         (0.0, 0.0, 0.0, f21, -f20, 0.0)))
+    values = brackets @ samples                      # (12, K): a0..a2, x0..x2, y0..y2, w0..w2
     # r[j]: coefficient of u_s^j in R = x^2 - y w.
     r = _R_SUMS @ (values[_XY_LEFT] * values[_XY_RIGHT])
     # Resultant in u_s of E1 = a2 u_s^2 + a1 u_s + a0 and R = sum r_j u_s^j, without
