@@ -15,7 +15,7 @@ from stewart_ros.core.config import geometry_from_file
 from stewart_ros.core.fk_closed_form import (ClosedFormFK, FKInputError, FKStatus,
                                              solve_closed_form)
 from stewart_ros.core.fk_modes import matrix_to_quaternion
-from stewart_ros.core.fk_polynomial import pair_circle
+from stewart_ros.core.fk_polynomial import _newton_on_polynomial, pair_circle, side_coefficients
 from stewart_ros.core.geometry import make_stewart_geometry
 
 GENG = geometry_from_file(CONFIG_DIR / 'geng1992_example.yaml')
@@ -281,3 +281,71 @@ def test_vectorised_quaternions_match_scipy():
     q = np.array([matrix_to_quaternion(tuple(map(tuple, r))) for r in R])
     assert_allclose(Rotation.from_quat(q).as_matrix(), R, atol=1e-14)
     assert np.all(q[:, 3] >= 0.0)
+
+
+@pytest.mark.parametrize('leg', range(6))
+@pytest.mark.parametrize('value', [float('nan'), float('inf'), -0.3, 0.0])
+def test_invalid_length_names_its_leg(leg, value):
+    lengths = [0.3] * 6
+    lengths[leg] = value
+    with pytest.raises(FKInputError, match=f'leg {leg + 1}:'):
+        solve_closed_form(GENG, lengths)
+
+
+def test_side_coefficients_are_the_distance_of_the_circle_points(rng):
+    """The biquadratic of each side, at u = tan(theta / 2), is |X_c - X_d|^2 - G^2."""
+    geometry = random_geometry(rng, six_three=True)
+    p, R = random_pose(rng, geometry.home_position)
+    lengths = ik.leg_lengths(geometry, p, R)
+    pairs = geometry.pairs
+    circles = [pair_circle(geometry.base_joints[i], geometry.base_joints[j], lengths[i],
+                           lengths[j]) for i, j in pairs]
+    points = geometry.platform_joints[[i for i, _ in pairs]]
+    for c, d in ((0, 1), (1, 2), (0, 2)):
+        X, Y = circles[c], circles[d]
+        delta = X.center - Y.center
+        projections = [delta @ X.u, delta @ X.v, delta @ Y.u, delta @ Y.v]
+        dots = [[X.u @ Y.u, X.u @ Y.v], [X.v @ Y.u, X.v @ Y.v]]
+        side = float(np.linalg.norm(points[c] - points[d]))
+        C = np.array(side_coefficients(delta, X.radius, Y.radius, projections, dots, side))
+        for theta_c, theta_d in rng.uniform(-3.0, 3.0, (20, 2)):
+            u_c, u_d = math.tan(0.5 * theta_c), math.tan(0.5 * theta_d)
+            value = (np.array([1.0, u_c, u_c ** 2]) @ C @ np.array([1.0, u_d, u_d ** 2])
+                     / ((1.0 + u_c ** 2) * (1.0 + u_d ** 2)))
+            gap = X.point(theta_c) - Y.point(theta_d)
+            assert value == pytest.approx(gap @ gap - side ** 2, abs=1e-13)
+
+
+@pytest.mark.parametrize('seed', range(6))
+def test_eliminant_vanishes_at_every_mode(seed):
+    """Each real mode's u_r, measured from its R point, is a root of the eliminant."""
+    rng = np.random.default_rng(100 + seed)
+    geometry = random_geometry(rng, six_three=True)
+    p, R = random_pose(rng, geometry.home_position)
+    lengths = ik.leg_lengths(geometry, p, R)
+    result = ClosedFormFK(geometry).solve(lengths)
+    i, j = geometry.pairs[0]
+    circle = pair_circle(geometry.base_joints[i], geometry.base_joints[j], lengths[i],
+                         lengths[j])
+    poly = result.polynomial
+    dpoly = np.polynomial.polynomial.polyder(poly)
+    for q, S in zip(result.positions, result.rotations):
+        w = q + S @ geometry.platform_joints[i] - circle.center
+        u_r = math.tan(0.5 * math.atan2(w @ circle.v, w @ circle.u))
+        # Relative to the size of the terms: |p(u)| against sum |c_k| |u|^k.
+        scale = np.polynomial.polynomial.polyval(abs(u_r), np.abs(poly))
+        value = np.polynomial.polynomial.polyval(u_r, poly)
+        slope = np.polynomial.polynomial.polyval(u_r, dpoly)
+        assert abs(value) <= 1e-10 * scale or abs(value / slope) <= 1e-8 * (1 + abs(u_r))
+
+
+def test_clustered_root_refinement_keeps_each_root():
+    """Two roots 1e-6 apart and one far off: small Newton steps refine, never jump."""
+    roots = [0.5, 0.5 + 1e-6, -2.0]
+    poly = np.polynomial.polynomial.polyfromroots(roots + [3.0 + 1j, 3.0 - 1j]).real
+    estimates = [0.5 - 2e-7, 0.5 + 1.2e-6, -2.0 + 1e-5, 2e3]
+    refined = _newton_on_polynomial(estimates, poly.tolist())
+    assert refined[0] == pytest.approx(0.5, abs=1e-7)
+    assert refined[1] == pytest.approx(0.5 + 1e-6, abs=1e-7)
+    assert refined[2] == pytest.approx(-2.0, abs=1e-12)
+    assert refined[3] == 2e3                      # beyond 1e3: left to the angle polishing

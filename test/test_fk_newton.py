@@ -13,7 +13,7 @@ from scipy.spatial.transform import Rotation
 from stewart_ros.core import ik
 from stewart_ros.core.config import geometry_from_file
 from stewart_ros.core.fk_closed_form import ClosedFormFK
-from stewart_ros.core.fk_newton import NewtonFK, NewtonStatus, solve_newton
+from stewart_ros.core.fk_newton import _solve6, NewtonFK, NewtonStatus, solve_newton
 from stewart_ros.core.fk_tracker import pose_distance
 from stewart_ros.core.geometry import make_stewart_geometry
 from stewart_ros.core.pose import quaternion_to_matrix
@@ -153,3 +153,36 @@ def test_nan_lengths_diverge_immediately():
     result = solve_newton(HEXAPOD, lengths, HEXAPOD.home_position, HEXAPOD.home_quaternion)
     assert result.status is NewtonStatus.DIVERGED
     assert result.iterations == 0
+
+
+def test_solve6_matches_numpy(rng):
+    for _ in range(50):
+        A = rng.normal(size=(6, 6))
+        b = rng.normal(size=6)
+        x = _solve6(A.ravel().tolist(), b.tolist(), 1e-10)
+        assert_allclose(x, np.linalg.solve(A, b), rtol=1e-10, atol=1e-12)
+
+
+def test_solve6_refuses_small_pivots(rng):
+    A = rng.normal(size=(6, 6))
+    A[5] = A[0] + 2.0 * A[3]                       # rank 5
+    assert _solve6(A.ravel().tolist(), [1.0] * 6, 1e-10) is None
+    B = np.diag([1.0, 1.0, 1.0, 1.0, 1.0, 1e-11])  # last pivot below the tolerance
+    assert _solve6(B.ravel().tolist(), [1.0] * 6, 1e-10) is None
+    assert _solve6(B.ravel().tolist(), [1.0] * 6, 1e-12) == pytest.approx(
+        [1.0] * 5 + [1e11])
+
+
+@pytest.mark.parametrize('seed', range(4))
+def test_reported_residual_is_the_ik_error_of_the_returned_pose(seed):
+    rng = np.random.default_rng(50 + seed)
+    geometry = random_geometry(rng)
+    p, q = random_pose(rng, geometry.home_position)
+    lengths = ik.leg_lengths(geometry, p, quaternion_to_matrix(q))
+    for tolerance in (1e-6, 1e-12):
+        result = NewtonFK(geometry).solve(lengths, *nearby(rng, p, q), tolerance=tolerance)
+        assert result.converged
+        reached = ik.leg_lengths(geometry, np.array(result.position),
+                                 quaternion_to_matrix(result.quaternion))
+        assert result.residual == pytest.approx(np.abs(reached - lengths).max(), abs=1e-15)
+        assert result.residual <= tolerance

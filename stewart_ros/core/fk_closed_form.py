@@ -89,7 +89,10 @@ def check_lengths(lengths) -> LegLengths:
         raise FKInputError(f'leg lengths must be numbers, got {lengths!r}') from err
     if L.shape != (6,):
         raise FKInputError(f'expected 6 leg lengths, got {L.size}')
-    for i, value in enumerate(L):
+    values = L.tolist()
+    if min(values) > 0.0 and math.isfinite(sum(values)):       # the common case, at once
+        return L
+    for i, value in enumerate(values):
         if not math.isfinite(value):
             raise FKInputError(f'leg {i + 1}: length {value} is not finite')
         if value <= 0.0:
