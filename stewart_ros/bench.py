@@ -22,6 +22,7 @@ SUITES = {
     'fk': None,
     'dynamics': None,
     'prs3': None,
+    'nodes': 'hexapod.yaml',
 }
 
 

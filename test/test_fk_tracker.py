@@ -184,6 +184,7 @@ def test_no_real_solution_keeps_pose():
 
 def test_delta_grows_with_speed_and_time_without_acceptance():
     tracker = FKTracker(HEXAPOD, delta_floor=1e-3, delta_margin=2.0,
+                        max_linear_acceleration=0.0, max_angular_acceleration=0.0,
                         initial_pose=(HEXAPOD.home_position, HEXAPOD.home_quaternion))
     assert tracker.delta(0.01, twist=[0.1, 0.0, 0.0, 0.0, 0.0, 0.0]) == pytest.approx(
         1e-3 + 2.0 * 0.1 * 0.01)
@@ -192,6 +193,12 @@ def test_delta_grows_with_speed_and_time_without_acceptance():
         1e-3 + 2.0 * w * HEXAPOD.characteristic_length * 0.01)
     slow = tracker.delta(0.01, twist=np.zeros(6))
     assert slow == pytest.approx(1e-3)
+    # With an acceleration bound the radius also covers the speed gained in the cycle.
+    accelerating = FKTracker(HEXAPOD, delta_floor=1e-3, delta_margin=2.0,
+                             max_linear_acceleration=10.0, max_angular_acceleration=0.0,
+                             initial_pose=(HEXAPOD.home_position, HEXAPOD.home_quaternion))
+    assert accelerating.delta(0.02, twist=np.zeros(6)) == pytest.approx(
+        1e-3 + 2.0 * 0.5 * 10.0 * 0.02 ** 2)
 
 
 def test_bad_configuration_rejected():
@@ -201,3 +208,26 @@ def test_bad_configuration_rejected():
         FKTracker(HEXAPOD, method='magic')
     with pytest.raises(ValueError, match='delta_floor'):
         FKTracker(HEXAPOD, delta_floor=-1.0)
+
+
+def test_platform_starting_from_rest_stays_tracked():
+    """
+    A platform at rest that starts moving is not lost (the delta allows for acceleration).
+
+    After an accepted pose identical to the previous one the speed estimate is zero; the
+    next cycle must still admit the distance covered at the largest acceleration. Here
+    2 mm in the first 20 ms cycle at 10 m/s^2: more than the 1 mm floor.
+    """
+    g = HEXAPOD
+    tracker = FKTracker(g, initial_pose=(g.home_position, g.home_quaternion),
+                        max_linear_acceleration=12.0, max_angular_acceleration=0.0)
+    dt = 0.02
+    R = np.eye(3)
+    for k in range(12):
+        # z(t) = z0 + a t^2 / 2 with a = 10 m/s^2 (below the 12 m/s^2 bound), from rest.
+        z = g.home_position[2] + 0.5 * 10.0 * (k * dt) ** 2
+        p = g.home_position.copy()
+        p[2] = z
+        result = tracker.update(ik.leg_lengths(g, p, R), dt)
+        assert result.status is TrackStatus.OK, (k, result.reason)
+        assert abs(result.position[2] - z) < 1e-9

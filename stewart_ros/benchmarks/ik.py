@@ -84,8 +84,12 @@ def node_rows(config, count: int) -> list:
     def relay_output():
         return JointState(name=names, position=[0.6] * 6)
 
-    node_lat, relay_lat = node_latency(
-        lambda ctx: IKNode(context=ctx, parameter_overrides=parameter_overrides(params)),
-        PoseStamped, 'target_pose', JointState, 'leg_lengths', make_input, relay_output,
-        count=count)
-    return latency_rows('ik_node pose->lengths', node_lat, relay_lat, target_ratio=1.5)
+    rows = []
+    for executor in ('events', 'single'):
+        node_lat, relay_lat = node_latency(
+            lambda ctx: IKNode(context=ctx, parameter_overrides=parameter_overrides(params)),
+            PoseStamped, 'target_pose', JointState, 'leg_lengths', make_input, relay_output,
+            count=count, executor=executor)
+        rows += latency_rows(f'ik_node pose->lengths ({executor} executor)', node_lat,
+                             relay_lat, target_ratio=1.5)
+    return rows

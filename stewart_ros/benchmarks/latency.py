@@ -15,8 +15,11 @@ import time
 import numpy as np
 import rclpy
 from rclpy.context import Context
-from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
+
+
+#: Time between the stamps of consecutive inputs, ns.
+STAMP_STEP_NS = 10_000_000
 
 
 class Relay(Node):
@@ -37,39 +40,48 @@ class Relay(Node):
 def _measure(executor, probe, in_type, in_topic, out_type, out_topic, make_input, count):
     pub = probe.create_publisher(in_type, in_topic, 10)
     arrivals = {}
+
+    def key(stamp):
+        return stamp.sec * 1_000_000_000 + stamp.nanosec
+
     probe.create_subscription(
         out_type, out_topic,
-        lambda m: arrivals.setdefault(m.header.stamp.nanosec, time.perf_counter()), 10)
+        lambda m: arrivals.setdefault(key(m.header.stamp), time.perf_counter()), 10)
     deadline = time.monotonic() + 5.0
     while pub.get_subscription_count() < 1 and time.monotonic() < deadline:
         executor.spin_once(timeout_sec=0.01)
     latencies = []
     for k in range(count + 20):
         msg = make_input(k)
-        msg.header.stamp.nanosec = k
+        # Stamps 10 ms apart identify the answers (and look like a 100 Hz stream).
+        ns = k * STAMP_STEP_NS
+        msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(ns, 1_000_000_000)
         t0 = time.perf_counter()
         pub.publish(msg)
         limit = time.monotonic() + 1.0
-        while k not in arrivals and time.monotonic() < limit:
+        while ns not in arrivals and time.monotonic() < limit:
             executor.spin_once(timeout_sec=0.001)
-        if k in arrivals and k >= 20:            # the first 20 warm up
-            latencies.append(arrivals[k] - t0)
+        if ns in arrivals and k >= 20:           # the first 20 warm up
+            latencies.append(arrivals[ns] - t0)
     return np.array(latencies)
 
 
 def node_latency(node_factory, in_type, in_topic, out_type, out_topic, make_input,
-                 make_relay_output, *, count: int = 1000):
+                 make_relay_output, *, count: int = 1000, executor: str = 'single'):
     """
     Latency of a node and of the relay, in seconds.
 
     :param node_factory: ``node_factory(context) -> Node`` building the node under test.
-    :param make_input: ``make_input(k) -> msg`` (a valid input; its stamp is overwritten).
+    :param make_input: ``make_input(k) -> msg``, the k-th of a stream of valid inputs
+        ``STAMP_STEP_NS`` apart; its stamp is overwritten.
     :param make_relay_output: returns the relay's output message (same type as the node's).
+    :param executor: ``single`` (SingleThreadedExecutor) or ``events`` (EventsExecutor).
     :returns: ``(node_latencies, relay_latencies)`` as arrays (lost messages left out).
     """
     context = Context()
     rclpy.init(context=context)
-    executor = SingleThreadedExecutor(context=context)
+    from stewart_ros.bringup import make_executor
+    executor = make_executor(executor, context)
     probe = rclpy.create_node('latency_probe', context=context)
     node = node_factory(context)
     relay = Relay(in_type, out_type, make_relay_output, context=context)

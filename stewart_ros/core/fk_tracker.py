@@ -12,10 +12,13 @@ about to merge near a singular pose) the status is AMBIGUOUS and the one nearest
 motion extrapolated at constant velocity (on the platform joints) is taken.
 
 Pose metric (m): ``d = |p_1 - p_2| + angle(R_1^T R_2) * geometry.characteristic_length``.
-Radius: ``delta = delta_floor + delta_margin * speed * dt_since_last_accepted``, with
-``speed = |v| + |w| * characteristic_length`` from a measured twist when given, else from
-the last two accepted poses, capped at ``max_linear_speed + max_angular_speed * length``;
-the cap is the estimate right after a reset, when the velocity is unknown.
+Radius: ``delta = delta_floor + delta_margin * (speed * T + accel * T**2 / 2)`` with ``T``
+the time since the last accepted pose, ``speed = |v| + |w| * characteristic_length`` from a
+measured twist when given, else from the last two accepted poses, capped at
+``max_linear_speed + max_angular_speed * length`` (the cap is the estimate right after a
+reset, when the velocity is unknown), and ``accel = max_linear_acceleration +
+max_angular_acceleration * length``, the most the speed can grow meanwhile (a platform
+starting from rest).
 
 Start-up without a previous pose (after construction without ``initial_pose``, or
 :meth:`FKTracker.reset` without a pose): the backend's candidates (every mode where it has
@@ -128,6 +131,8 @@ class FKTracker:
     :param delta_margin: factor on the distance predicted from the speed.
     :param max_linear_speed: cap on the platform speed, m/s.
     :param max_angular_speed: cap on the platform angular speed, rad/s.
+    :param max_linear_acceleration: largest platform acceleration, m/s^2.
+    :param max_angular_acceleration: largest platform angular acceleration, rad/s^2.
     :param acquisition_margin: at start-up, how much farther from home (m, pose metric) the
         second-nearest admissible mode must be for the nearest to be accepted.
     :param initial_pose: optional known start pose ``(position, quaternion)``; without it
@@ -139,11 +144,14 @@ class FKTracker:
     def __init__(self, geometry, *, method: str = AUTO,
                  delta_floor: float = 1e-3, delta_margin: float = 2.0,
                  max_linear_speed: float = 0.5, max_angular_speed: float = 2.0,
-                 acquisition_margin: float = 0.01, initial_pose=None,
+                 max_linear_acceleration: float = 10.0,
+                 max_angular_acceleration: float = 40.0, acquisition_margin: float = 0.01, initial_pose=None,
                  newton_tolerance: float = 1e-10, newton_max_iterations: int = 20):
         for name, value in (('delta_floor', delta_floor), ('delta_margin', delta_margin),
                             ('max_linear_speed', max_linear_speed),
                             ('max_angular_speed', max_angular_speed),
+                            ('max_linear_acceleration', max_linear_acceleration),
+                            ('max_angular_acceleration', max_angular_acceleration),
                             ('acquisition_margin', acquisition_margin)):
             if not (math.isfinite(value) and value >= 0.0):
                 raise ValueError(f'{name}: {value!r} is not a finite value >= 0')
@@ -157,6 +165,7 @@ class FKTracker:
         self.acquisition_margin = float(acquisition_margin)
         self._length = geometry.characteristic_length
         self._speed_cap = max_linear_speed + max_angular_speed * self._length
+        self._accel = max_linear_acceleration + max_angular_acceleration * self._length
         self._home_R = quaternion_to_matrix(geometry.home_quaternion)
         self.reset(*(initial_pose if initial_pose is not None else (None, None)))
 
@@ -201,7 +210,8 @@ class FKTracker:
             t = np.asarray(twist, dtype=float)
             speed = float(np.linalg.norm(t[:3]) + np.linalg.norm(t[3:]) * self._length)
         speed = min(speed, self._speed_cap)
-        return self.delta_floor + self.delta_margin * speed * (self._since + dt)
+        T = self._since + dt
+        return self.delta_floor + self.delta_margin * (speed * T + 0.5 * self._accel * T * T)
 
     def update(self, lengths, dt: float, *, twist=None) -> TrackResult:
         """

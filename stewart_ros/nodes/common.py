@@ -66,18 +66,23 @@ def declare_parameters(node, specs) -> dict:
 
     Required parameters (no default) are declared statically typed and left out of the
     result when no params file sets them, so the core's factory reports them as missing.
+    An empty-list default is declared statically typed too (rclpy would infer a byte array
+    from ``[]``) and reads as the empty list when not set.
     """
     values = {}
     for spec in specs:
+        empty = isinstance(spec.default, list) and not spec.default
         if node.has_parameter(spec.name):
             pass
-        elif spec.default is None:
+        elif spec.default is None or empty:
             node.declare_parameter(spec.name, _TYPES[spec.kind], descriptor(spec))
         else:
             node.declare_parameter(spec.name, spec.default, descriptor(spec))
         try:
             value = node.get_parameter(spec.name).value
         except ParameterUninitializedException:
+            if empty:
+                values[spec.name] = []
             continue
         if value is not None and spec.kind in (DOUBLE_ARRAY, STRING_ARRAY):
             value = list(value)

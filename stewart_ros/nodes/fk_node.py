@@ -98,6 +98,8 @@ class FKNode(Node):
                              delta_margin=p['fk_delta_margin'],
                              max_linear_speed=p['fk_max_linear_speed'],
                              max_angular_speed=p['fk_max_angular_speed'],
+                             max_linear_acceleration=p['fk_max_linear_acceleration'],
+                             max_angular_acceleration=p['fk_max_angular_acceleration'],
                              acquisition_margin=p['fk_acquisition_margin'],
                              initial_pose=(initial[:3], initial[3:]) if initial else None,
                              newton_tolerance=p['fk_newton_tolerance'],

@@ -18,6 +18,11 @@ PARAMETERS = (
               low=0.0, high=1000.0, read_only=True),
     ParamSpec('fk_max_angular_speed', DOUBLE, 'Cap on the estimated platform angular speed, '
               'rad/s.', 2.0, low=0.0, high=1000.0, read_only=True),
+    ParamSpec('fk_max_linear_acceleration', DOUBLE, 'Largest platform acceleration, m/s^2: '
+              'how much faster the platform may move than at its last estimated speed.', 10.0,
+              low=0.0, high=1e6, read_only=True),
+    ParamSpec('fk_max_angular_acceleration', DOUBLE, 'Largest platform angular acceleration, '
+              'rad/s^2.', 40.0, low=0.0, high=1e6, read_only=True),
     ParamSpec('fk_acquisition_margin', DOUBLE, 'At start-up, how much farther from home (m, '
               'pose metric) the second admissible mode must be for the nearest to be '
               'taken.', 0.01, low=0.0, high=100.0, read_only=True),
