@@ -145,7 +145,8 @@ class FKTracker:
                  delta_floor: float = 1e-3, delta_margin: float = 2.0,
                  max_linear_speed: float = 0.5, max_angular_speed: float = 2.0,
                  max_linear_acceleration: float = 10.0,
-                 max_angular_acceleration: float = 40.0, acquisition_margin: float = 0.01, initial_pose=None,
+                 max_angular_acceleration: float = 40.0, acquisition_margin: float = 0.01,
+                 initial_pose=None,
                  newton_tolerance: float = 1e-10, newton_max_iterations: int = 20):
         for name, value in (('delta_floor', delta_floor), ('delta_margin', delta_margin),
                             ('max_linear_speed', max_linear_speed),
