@@ -9,9 +9,12 @@ Forward-kinematics benchmarks, each next to a scipy.optimize.fsolve baseline.
   from the previous pose.
 * One cycle of the tracker with each method, and a reference figure of the machine (six
   leg lengths in pure Python), so figures from different machines can be compared.
+* The floor of the closed form: the eigenvalues of the 16x16 companion matrix alone (one
+  LAPACK call, which every all-modes solve makes).
 """
 
 import numpy as np
+from scipy.linalg import lapack
 from scipy.optimize import fsolve
 from scipy.spatial.transform import Rotation
 
@@ -63,6 +66,13 @@ def run(quick: bool = False) -> list:
     found = cf.solve(L63).num_modes
     rows.append(Row(f'FK closed form, all {found} modes (6-3)', t_cf * 1e6, 'us', 150.0,
                     'fsolve x16 seeds', t_fs * 1e6))
+    poly = cf.solve(L63).polynomial
+    companion = np.zeros((16, 16))
+    companion[0] = -poly[15::-1] / poly[16]
+    companion.reshape(-1)[16::17] = 1.0
+    rows.append(Row('FK closed form floor: dgeev of the 16x16 companion', time_per_call(
+        lambda: lapack.dgeev(companion, compute_vl=0, compute_vr=0), repeat=repeat,
+        min_time=min_time) * 1e6, 'us'))
 
     hexapod = _config('hexapod.yaml')
     newton = NewtonFK(hexapod)
