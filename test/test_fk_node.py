@@ -203,3 +203,22 @@ def test_prs3_ik_node_to_fk_node_reproduces_the_reached_pose(ros):
         p_ref, q_ref = pose_of(ref)
         np.testing.assert_allclose(p, p_ref, atol=1e-9)
         assert abs(abs(np.dot(q, q_ref)) - 1.0) < 1e-12
+
+
+def test_diagnostics_go_stale_when_measurements_stop(ros):
+    from diagnostic_msgs.msg import DiagnosticStatus
+    start(ros, GENG_FILE, fk_stale_timeout=0.3)
+    lengths = ik.leg_lengths(GENG, GENG.home_position, np.eye(3))
+    ros.joints.publish(joint_state(GENG.leg_names, lengths))
+    assert ros.wait_for(lambda: ros.poses)
+
+    def levels():
+        return [s.level for a in ros.diagnostics for s in a.status
+                if s.name.endswith('forward kinematics')]
+    assert ros.wait_for(lambda: DiagnosticStatus.OK in levels())
+    assert ros.wait_for(lambda: levels()[-1] == DiagnosticStatus.STALE, timeout=3.0)
+    # A new measurement ends the staleness (after a gap this long every mode is inside
+    # delta: the pose is published and the ambiguity reported, as WARN).
+    ros.joints.publish(joint_state(GENG.leg_names, lengths, sec=8))
+    assert ros.wait_for(lambda: len(ros.poses) >= 2)
+    assert ros.wait_for(lambda: levels()[-1] in (DiagnosticStatus.OK, DiagnosticStatus.WARN))

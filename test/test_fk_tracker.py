@@ -220,7 +220,8 @@ def test_platform_starting_from_rest_stays_tracked():
     """
     g = HEXAPOD
     tracker = FKTracker(g, initial_pose=(g.home_position, g.home_quaternion),
-                        max_linear_acceleration=12.0, max_angular_acceleration=0.0)
+                        max_linear_speed=3.0, max_linear_acceleration=12.0,
+                        max_angular_acceleration=0.0)
     dt = 0.02
     R = np.eye(3)
     for k in range(12):

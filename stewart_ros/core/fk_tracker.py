@@ -18,7 +18,7 @@ measured twist when given, else from the last two accepted poses, capped at
 ``max_linear_speed + max_angular_speed * length`` (the cap is the estimate right after a
 reset, when the velocity is unknown), and ``accel = max_linear_acceleration +
 max_angular_acceleration * length``, the most the speed can grow meanwhile (a platform
-starting from rest).
+starting from rest), never beyond the speed cap.
 
 Start-up without a previous pose (after construction without ``initial_pose``, or
 :meth:`FKTracker.reset` without a pose): the backend's candidates (every mode where it has
@@ -212,7 +212,8 @@ class FKTracker:
             speed = float(np.linalg.norm(t[:3]) + np.linalg.norm(t[3:]) * self._length)
         speed = min(speed, self._speed_cap)
         T = self._since + dt
-        return self.delta_floor + self.delta_margin * (speed * T + 0.5 * self._accel * T * T)
+        reach = min(speed * T + 0.5 * self._accel * T * T, self._speed_cap * T)
+        return self.delta_floor + self.delta_margin * reach
 
     def update(self, lengths, dt: float, *, twist=None) -> TrackResult:
         """

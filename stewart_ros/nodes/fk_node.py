@@ -37,7 +37,7 @@ from stewart_ros.core.pose import PoseError
 from stewart_ros.nodes import fk_params
 from stewart_ros.nodes.common import (command_qos, declare_mechanism, declare_parameters,
                                       DiagnosticsReporter, ERROR, exit_with, OK, overridable,
-                                      run, StartupError, WARN)
+                                      run, STALE, StartupError, WARN)
 from stewart_ros.nodes.conversions import pose_message, pose_stamped
 
 _LEVELS = {TrackStatus.OK: OK, TrackStatus.AMBIGUOUS: WARN,
@@ -55,6 +55,7 @@ class FKNode(Node):
         p = declare_parameters(self, fk_params.PARAMETERS)
         self.tracker = self._make_tracker(p)
         self._default_period = p['fk_default_period']
+        self._stale_timeout = p['fk_stale_timeout']
         self._throttle = p['warn_throttle_period']
         self._names = list(self.mechanism.actuator_names)
         self._index = {name: i for i, name in enumerate(self._names)}
@@ -236,6 +237,12 @@ class FKNode(Node):
                 level = WARN
                 message = (f'{rejected_since} measurement(s) rejected since the last report, '
                            f'last: {self._last_rejection[0]}')
+        now = self.get_clock().now().nanoseconds
+        if self._last_receive_ns is not None:
+            age = (now - self._last_receive_ns) * 1e-9
+            values['measurement_age'] = age
+            if age > self._stale_timeout:
+                level, message = STALE, f'no joint_states for {age:.3g} s'
         self._diagnostics.publish(level, message, values)
 
 

@@ -7,7 +7,8 @@ Subscribes ``estimated_pose`` (geometry_msgs/PoseStamped, from ``fk_node``) and 
 ``markers`` (visualization_msgs/MarkerArray, frame = base frame, stamp of the pose): the
 base outline (grey), the platform outline (blue), the rails of a 3-PRS (grey), and each leg
 coloured by its stroke usage (:func:`stewart_ros.core.visual.usage_colour`: green at
-mid-stroke, red at a limit), at most ``marker_rate`` times a second.
+mid-stroke, red at a limit), at most ``marker_rate`` times a second. Its status (poses
+drawn, rejected, the largest stroke usage) goes to ``/diagnostics`` every second.
 """
 
 import math
@@ -18,7 +19,8 @@ from std_msgs.msg import ColorRGBA
 
 from stewart_ros.core.visual import scene, usage_colour
 from stewart_ros.nodes import marker_params
-from stewart_ros.nodes.common import declare_mechanism, declare_parameters, exit_with, run
+from stewart_ros.nodes.common import (declare_mechanism, declare_parameters,
+                                      DiagnosticsReporter, exit_with, OK, run, WARN)
 from visualization_msgs.msg import Marker, MarkerArray
 
 
@@ -39,6 +41,23 @@ class MarkerNode(Node):
         self._last_ns = None
         self._pub = self.create_publisher(MarkerArray, 'markers', 10)
         self.create_subscription(PoseStamped, 'estimated_pose', self._on_pose, 10)
+        self._diagnostics = DiagnosticsReporter(self, f'{self.get_name()}: markers',
+                                                self.mechanism.geometry.platform_frame)
+        self._drawn = self._rejected = self._reported_rejected = 0
+        self._usage = None
+        self.create_timer(1.0, self._publish_diagnostics)
+
+    def _publish_diagnostics(self) -> None:
+        rejected = self._rejected - self._reported_rejected
+        self._reported_rejected = self._rejected
+        values = {'poses_drawn': self._drawn, 'poses_rejected': self._rejected}
+        if self._usage is not None:
+            values['largest_stroke_usage'] = float(max(self._usage))
+        if rejected:
+            self._diagnostics.publish(WARN, f'{rejected} invalid pose(s) not drawn', values)
+        else:
+            self._diagnostics.publish(OK, 'drawing' if self._drawn else 'waiting for '
+                                      'estimated_pose', values)
 
     def _marker(self, stamp, ns, kind, points, rgb, width, colours=None) -> Marker:
         m = Marker(ns=ns, id=0, type=kind, action=Marker.ADD, points=_points(points))
@@ -61,6 +80,7 @@ class MarkerNode(Node):
         if not all(math.isfinite(v) for v in values) or abs(norm - 1.0) > 1e-3:
             self.get_logger().warning('estimated_pose: not a finite pose with a unit '
                                       'quaternion; not drawn', throttle_duration_sec=1.0)
+            self._rejected += 1
             return
         self._last_ns = now
         s = scene(self.mechanism, values[:3], [v / norm for v in values[3:]])
@@ -82,6 +102,8 @@ class MarkerNode(Node):
                                         s.rails.reshape(-1, 3), (0.6, 0.6, 0.6),
                                         self._width / 2))
         self._pub.publish(MarkerArray(markers=markers))
+        self._drawn += 1
+        self._usage = s.usage.tolist()
 
 
 def main(args=None) -> None:
