@@ -22,8 +22,8 @@ import math
 POLISH_THRESHOLD = 1e-13
 
 
-def _circle(center, mu, mv, theta):
-    c, s = math.cos(theta), math.sin(theta)
+def _circle_cs(center, mu, mv, c, s):
+    """Return the circle point of the angle with cosine c and sine s."""
     return (center[0] + c * mu[0] + s * mv[0], center[1] + c * mu[1] + s * mv[1],
             center[2] + c * mu[2] + s * mv[2])
 
@@ -108,8 +108,10 @@ class ModeRecovery:
         found = []
         seen = []
         for theta in dict.fromkeys(map(float, thetas)):    # equal roots: once
-            for angles in self._branches(theta, ctr, mu, mv, branch_tolerance):
-                (R, S, T), err = self._polish(angles, ctr, mu, mv, polish_steps)
+            for angles, trig, points in self._branches(theta, ctr, mu, mv,
+                                                       branch_tolerance):
+                (R, S, T), err = self._polish(angles, ctr, mu, mv, polish_steps,
+                                              (trig, points))
                 if err > side_tolerance:
                     continue
                 flat = R + S + T
@@ -129,7 +131,9 @@ class ModeRecovery:
 
     def _branches(self, theta, ctr, mu, mv, tolerance):
         """Angle triples of R, S, T with RS and RT closed and ST within the tolerance."""
-        rx, ry, rz = _circle(ctr[0], mu[0], mv[0], theta)
+        c0, s0 = math.cos(theta), math.sin(theta)
+        R = _circle_cs(ctr[0], mu[0], mv[0], c0, s0)
+        rx, ry, rz = R
         options = []
         for k, g2 in ((1, self._g2[0]), (2, self._g2[2])):
             # |R - X_k(t)|^2 = G^2  <=>  A cos(t) + B sin(t) = C
@@ -147,18 +151,27 @@ class ModeRecovery:
             phi = math.atan2(B, A)
             options.append((phi + half, phi - half))
         g2 = self._g2[1]
-        points_T = [(tt, _circle(ctr[2], mu[2], mv[2], tt)) for tt in options[1]]
+        points_T = [(tt, math.cos(tt), math.sin(tt)) for tt in options[1]]
+        points_T = [(tt, c, s, _circle_cs(ctr[2], mu[2], mv[2], c, s))
+                    for tt, c, s in points_T]
         out = []
         for ts in options[0]:
-            sx, sy, sz = _circle(ctr[1], mu[1], mv[1], ts)
-            for tt, (tx, ty, tz) in points_T:
-                dx, dy, dz = sx - tx, sy - ty, sz - tz
+            c1, s1 = math.cos(ts), math.sin(ts)
+            S = _circle_cs(ctr[1], mu[1], mv[1], c1, s1)
+            for tt, c2, s2, T in points_T:
+                dx, dy, dz = S[0] - T[0], S[1] - T[1], S[2] - T[2]
                 if abs((dx * dx + dy * dy + dz * dz) / g2 - 1.0) <= tolerance:
-                    out.append((theta, ts, tt))
+                    # With the sines, cosines and points, for the first polishing step.
+                    out.append(((theta, ts, tt), (c0, s0, c1, s1, c2, s2), (R, S, T)))
         return out
 
-    def _polish(self, angles, ctr, mu, mv, steps):
-        """Damped Newton on the three sides; returns the points and the relative error."""
+    def _polish(self, angles, ctr, mu, mv, steps, first=None):
+        """
+        Damped Newton on the three sides; returns the points and the relative error.
+
+        :param first: optional sines, cosines and points at ``angles`` (from the branch
+            search), which the first evaluation then reuses.
+        """
         g_rs, g_st, g_rt = self._g2
         (o0x, o0y, o0z), (o1x, o1y, o1z), (o2x, o2y, o2z) = ctr
         (u0x, u0y, u0z), (u1x, u1y, u1z), (u2x, u2y, u2z) = mu
@@ -166,13 +179,16 @@ class ModeRecovery:
         cos, sin = math.cos, math.sin
         t0, t1, t2 = angles
         for step in range(steps + 1):
-            c0, s0, c1, s1, c2, s2 = cos(t0), sin(t0), cos(t1), sin(t1), cos(t2), sin(t2)
-            X0 = (o0x + c0 * u0x + s0 * v0x, o0y + c0 * u0y + s0 * v0y,
-                  o0z + c0 * u0z + s0 * v0z)
-            X1 = (o1x + c1 * u1x + s1 * v1x, o1y + c1 * u1y + s1 * v1y,
-                  o1z + c1 * u1z + s1 * v1z)
-            X2 = (o2x + c2 * u2x + s2 * v2x, o2y + c2 * u2y + s2 * v2y,
-                  o2z + c2 * u2z + s2 * v2z)
+            if step == 0 and first is not None:
+                (c0, s0, c1, s1, c2, s2), (X0, X1, X2) = first
+            else:
+                c0, s0, c1, s1, c2, s2 = cos(t0), sin(t0), cos(t1), sin(t1), cos(t2), sin(t2)
+                X0 = (o0x + c0 * u0x + s0 * v0x, o0y + c0 * u0y + s0 * v0y,
+                      o0z + c0 * u0z + s0 * v0z)
+                X1 = (o1x + c1 * u1x + s1 * v1x, o1y + c1 * u1y + s1 * v1y,
+                      o1z + c1 * u1z + s1 * v1z)
+                X2 = (o2x + c2 * u2x + s2 * v2x, o2y + c2 * u2y + s2 * v2y,
+                      o2z + c2 * u2z + s2 * v2z)
             ax, ay, az = X0[0] - X1[0], X0[1] - X1[1], X0[2] - X1[2]      # RS
             bx, by, bz = X1[0] - X2[0], X1[1] - X2[1], X1[2] - X2[2]      # ST
             cx, cy, cz = X0[0] - X2[0], X0[1] - X2[1], X0[2] - X2[2]      # RT
