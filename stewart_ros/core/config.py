@@ -173,21 +173,30 @@ def unknown_parameters(params: dict, specs) -> list:
     return out
 
 
-def stewart_geometry_from_parameters(params: dict) -> StewartGeometry:
+def factory_arguments(params: dict, specs) -> dict:
     """
-    Build the hexapod geometry from a flat parameter dict (ROS parameters or YAML).
+    Return the value of every spec but ``mechanism``: given, else its default.
 
-    :raises GeometryError: naming the missing or invalid parameter.
+    :raises GeometryError: naming a required parameter that is missing.
     """
     values = {}
-    for spec in GEOMETRY_PARAMETERS:
+    for spec in specs:
         if spec.name == 'mechanism':
             continue
         value = params.get(spec.name, spec.default)
         if value is None:
             raise GeometryError(spec.name, 'required parameter is missing')
         values[spec.name] = value
-    return make_stewart_geometry(**values)
+    return values
+
+
+def stewart_geometry_from_parameters(params: dict) -> StewartGeometry:
+    """
+    Build the hexapod geometry from a flat parameter dict (ROS parameters or YAML).
+
+    :raises GeometryError: naming the missing or invalid parameter.
+    """
+    return make_stewart_geometry(**factory_arguments(params, GEOMETRY_PARAMETERS))
 
 
 def geometry_from_file(path) -> StewartGeometry:

@@ -16,17 +16,10 @@ import numpy as np
 
 from stewart_ros.core.pose import PoseError, quaternion_to_matrix, validate_pose
 from stewart_ros.core.shapes import FloatArray, JointPoints, Quaternion, Vector3
+from stewart_ros.core.validation import checked_array, frozen, GeometryError
 
 #: Two platform joints closer than this (m) count as one point (the 6-3 class).
 COINCIDENCE_TOLERANCE = 1e-9
-
-
-class GeometryError(ValueError):
-    """An invalid mechanism description; ``parameter`` names the offending parameter."""
-
-    def __init__(self, parameter: str, message: str):
-        super().__init__(f'{parameter}: {message}')
-        self.parameter = parameter
 
 
 @dataclass(frozen=True, eq=False)
@@ -81,29 +74,8 @@ class StewartGeometry:
         return 6
 
 
-def _frozen(a: FloatArray) -> FloatArray:
-    a = np.array(a, dtype=float)
-    a.setflags(write=False)
-    return a
-
-
-def _array(name: str, value, shape) -> FloatArray:
-    try:
-        a = np.asarray(value, dtype=float)
-    except (TypeError, ValueError) as err:
-        raise GeometryError(name, f'expected numbers, got {value!r}') from err
-    size = int(np.prod(shape))
-    if a.size != size:
-        raise GeometryError(name, f'expected {size} values, got {a.size}')
-    a = a.reshape(shape)
-    bad = np.flatnonzero(~np.isfinite(a.reshape(-1)))
-    if bad.size:
-        raise GeometryError(name, f'value at index {int(bad[0])} is not finite')
-    return a
-
-
 def _unit_axes(name: str, value) -> FloatArray:
-    axes = _array(name, value, (6, 3))
+    axes = checked_array(name, value, (6, 3))
     norms = np.linalg.norm(axes, axis=1)
     for i, n in enumerate(norms):
         if n < 1e-12:
@@ -159,10 +131,10 @@ def make_stewart_geometry(*, base_joints, platform_joints, leg_min_length, leg_m
     :param platform_joint_max_angle: cone half-angle at the platform joints, rad, in (0, pi].
     :raises GeometryError: naming the parameter, the value and the reason.
     """
-    b = _array('base_joints', base_joints, (6, 3))
-    a = _array('platform_joints', platform_joints, (6, 3))
-    lmin = _array('leg_min_length', leg_min_length, (6,))
-    lmax = _array('leg_max_length', leg_max_length, (6,))
+    b = checked_array('base_joints', base_joints, (6, 3))
+    a = checked_array('platform_joints', platform_joints, (6, 3))
+    lmin = checked_array('leg_min_length', leg_min_length, (6,))
+    lmax = checked_array('leg_max_length', leg_max_length, (6,))
     names = tuple(f'leg_{i + 1}' for i in range(6)) if leg_names is None else tuple(leg_names)
     if len(names) != 6 or not all(isinstance(n, str) and n for n in names):
         raise GeometryError('leg_names', f'expected 6 non-empty names, got {list(names)!r}')
@@ -195,7 +167,7 @@ def make_stewart_geometry(*, base_joints, platform_joints, leg_min_length, leg_m
         raise GeometryError('base_joints', 'all base joints lie on one line')
     if _collinear(a, 1e-9):
         raise GeometryError('platform_joints', 'all platform joints lie on one line')
-    home = _array('home_pose', home_pose, (7,))
+    home = checked_array('home_pose', home_pose, (7,))
     try:
         home_p, home_q = validate_pose(home[:3], home[3:])
     except PoseError as err:
@@ -204,12 +176,12 @@ def make_stewart_geometry(*, base_joints, platform_joints, leg_min_length, leg_m
         if not isinstance(frame, str) or not frame:
             raise GeometryError(name, f'expected a non-empty frame id, got {frame!r}')
     geometry = StewartGeometry(
-        base_joints=_frozen(b), platform_joints=_frozen(a), leg_names=names,
-        leg_min_length=_frozen(lmin), leg_max_length=_frozen(lmax),
-        base_joint_axes=_frozen(b_axes), platform_joint_axes=_frozen(a_axes),
+        base_joints=frozen(b), platform_joints=frozen(a), leg_names=names,
+        leg_min_length=frozen(lmin), leg_max_length=frozen(lmax),
+        base_joint_axes=frozen(b_axes), platform_joint_axes=frozen(a_axes),
         base_joint_max_angle=float(base_joint_max_angle),
         platform_joint_max_angle=float(platform_joint_max_angle),
-        home_position=_frozen(home_p), home_quaternion=_frozen(home_q),
+        home_position=frozen(home_p), home_quaternion=frozen(home_q),
         base_frame=base_frame, platform_frame=platform_frame,
         pairs=find_pairs(a, tol),
         characteristic_length=float(np.linalg.norm(a, axis=1).max()) or float(size))

@@ -19,46 +19,10 @@ import math
 import numpy as np
 
 from stewart_ros.core.geometry import StewartGeometry
+from stewart_ros.core.limits import (BASE_JOINT_ANGLE, LimitViolation, MAX_LENGTH, MIN_LENGTH,
+                                     PLATFORM_JOINT_ANGLE)
 from stewart_ros.core.pose import quaternion_to_matrix, quaternion_to_matrix_tuple
 from stewart_ros.core.shapes import FloatArray, Jacobian, LegLengths, Rotation3, Vector3
-
-MIN_LENGTH = 'min_length'
-MAX_LENGTH = 'max_length'
-BASE_JOINT_ANGLE = 'base_joint_angle'
-PLATFORM_JOINT_ANGLE = 'platform_joint_angle'
-#: A leg that cannot reach its platform joint at all (mechanisms with fixed-length legs).
-REACH = 'reach'
-_UNITS = {MIN_LENGTH: 'm', MAX_LENGTH: 'm', BASE_JOINT_ANGLE: 'rad', PLATFORM_JOINT_ANGLE: 'rad',
-          REACH: 'm'}
-
-
-@dataclass(frozen=True)
-class LimitViolation:
-    """One limit that one leg violates, and by how much (``excess`` > 0, in m or rad)."""
-
-    leg: int
-    leg_name: str
-    limit: str
-    value: float
-    bound: float
-
-    @property
-    def excess(self) -> float:
-        """Amount beyond the bound (m or rad), always positive."""
-        return abs(self.value - self.bound)
-
-    def __str__(self) -> str:
-        if self.limit == REACH:
-            return f'{self.leg_name}: the leg cannot reach its platform joint'
-        unit = _UNITS[self.limit]
-        side = 'below' if self.limit == MIN_LENGTH else 'above'
-        return (f'{self.leg_name}: {self.limit} {side} bound {self.bound:.6g} {unit} '
-                f'(value {self.value:.6g} {unit}, by {self.excess:.3g} {unit})')
-
-    def as_dict(self) -> dict:
-        """Plain-data form for JSON output and diagnostics."""
-        return {'leg': self.leg_name, 'limit': self.limit, 'value': self.value,
-                'bound': self.bound, 'excess': self.excess}
 
 
 @dataclass(frozen=True)

@@ -18,6 +18,7 @@ import numpy as np
 from stewart_ros.core.config import DOUBLE, DOUBLE_ARRAY, ParamSpec
 from stewart_ros.core.geometry import GeometryError, StewartGeometry
 from stewart_ros.core.shapes import FloatArray, Vector3
+from stewart_ros.core.validation import checked_array, frozen
 
 #: Relative tolerance on the symmetry and the triangle inequality of the inertia tensor.
 INERTIA_TOLERANCE = 1e-9
@@ -64,7 +65,7 @@ class MassProperties:
 
     def with_massless_legs(self) -> 'MassProperties':
         """Return a copy with zero leg masses (the rigid-platform, massless-rod model)."""
-        zero = _frozen(np.zeros(6))
+        zero = frozen(np.zeros(6))
         values = {k: getattr(self, k) for k in self.__dataclass_fields__}
         values.update(leg_cylinder_mass=zero, leg_rod_mass=zero)
         return MassProperties(**values)
@@ -94,27 +95,6 @@ MASS_PARAMETERS = (
     ParamSpec('leg_force_limit', DOUBLE_ARRAY, 'Largest admissible absolute leg force of '
               'each leg, N (reported on /diagnostics when exceeded).', [2000.0] * 6, size=6),
 )
-
-
-def _frozen(a) -> FloatArray:
-    a = np.array(a, dtype=float)
-    a.setflags(write=False)
-    return a
-
-
-def _array(name: str, value, shape) -> FloatArray:
-    try:
-        a = np.asarray(value, dtype=float)
-    except (TypeError, ValueError) as err:
-        raise MassPropertiesError(name, f'expected numbers, got {value!r}') from err
-    size = int(np.prod(shape))
-    if a.size != size:
-        raise MassPropertiesError(name, f'expected {size} values, got {a.size}')
-    a = a.reshape(shape)
-    bad = np.flatnonzero(~np.isfinite(a.reshape(-1)))
-    if bad.size:
-        raise MassPropertiesError(name, f'value at index {int(bad[0])} is not finite')
-    return a
 
 
 def _check_inertia(inertia: FloatArray, mass: float, tol: float) -> None:
@@ -160,20 +140,20 @@ def make_mass_properties(geometry: StewartGeometry, *, platform_mass, platform_c
     :param inertia_tolerance: relative tolerance of the symmetry and triangle checks.
     :raises MassPropertiesError: naming the parameter, the value and the reason.
     """
-    mass = float(_array('platform_mass', platform_mass, (1,))[0])
+    mass = float(checked_array('platform_mass', platform_mass, (1,), MassPropertiesError)[0])
     if mass < 0.0:
         raise MassPropertiesError('platform_mass', f'{mass:g} kg is negative')
-    com = _array('platform_com', platform_com, (3,))
-    inertia = _array('platform_inertia', platform_inertia, (3, 3))
+    com = checked_array('platform_com', platform_com, (3,), MassPropertiesError)
+    inertia = checked_array('platform_inertia', platform_inertia, (3, 3), MassPropertiesError)
     _check_inertia(inertia, mass, inertia_tolerance)
-    g = _array('gravity', gravity, (3,))
+    g = checked_array('gravity', gravity, (3,), MassPropertiesError)
     raw = {'leg_cylinder_mass': (leg_cylinder_mass, 'kg'),
            'leg_cylinder_length': (leg_cylinder_length, 'm'),
            'leg_rod_mass': (leg_rod_mass, 'kg'), 'leg_rod_length': (leg_rod_length, 'm'),
            'leg_force_limit': (leg_force_limit, 'N')}
     legs = {}
     for name, (value, unit) in raw.items():
-        values = _array(name, value, (6,))
+        values = checked_array(name, value, (6,), MassPropertiesError)
         for i, v in enumerate(values):
             if v < 0.0 or (v == 0.0 and name in ('leg_rod_length', 'leg_force_limit')):
                 raise MassPropertiesError(name, f'{geometry.leg_names[i]}: {v:g} {unit} is '
@@ -196,14 +176,14 @@ def make_mass_properties(geometry: StewartGeometry, *, platform_mass, platform_c
                                       f'{eta:g} m is shorter than the maximum leg length '
                                       f'{lmax:g} m (the rod would leave the cylinder)')
     return MassProperties(
-        platform_mass=mass, platform_com=_frozen(com),
-        platform_inertia=_frozen(0.5 * (inertia + inertia.T)), gravity=_frozen(g),
-        leg_cylinder_mass=_frozen(legs['leg_cylinder_mass']),
-        leg_cylinder_length=_frozen(legs['leg_cylinder_length']),
-        leg_rod_mass=_frozen(legs['leg_rod_mass']),
-        leg_rod_length=_frozen(legs['leg_rod_length']),
-        tool_point=_frozen(_array('tool_point', tool_point, (3,))),
-        leg_force_limit=_frozen(legs['leg_force_limit']))
+        platform_mass=mass, platform_com=frozen(com),
+        platform_inertia=frozen(0.5 * (inertia + inertia.T)), gravity=frozen(g),
+        leg_cylinder_mass=frozen(legs['leg_cylinder_mass']),
+        leg_cylinder_length=frozen(legs['leg_cylinder_length']),
+        leg_rod_mass=frozen(legs['leg_rod_mass']),
+        leg_rod_length=frozen(legs['leg_rod_length']),
+        tool_point=frozen(checked_array('tool_point', tool_point, (3,), MassPropertiesError)),
+        leg_force_limit=frozen(legs['leg_force_limit']))
 
 
 def mass_properties_from_parameters(params: dict, geometry: StewartGeometry,

@@ -18,6 +18,7 @@ import numpy as np
 from stewart_ros.core import ik
 from stewart_ros.core.config import (check_types, ConfigError, GEOMETRY_PARAMETERS,
                                      load_params_file, stewart_geometry_from_parameters)
+from stewart_ros.core.limits import LimitViolation, REACH
 from stewart_ros.core.pose import quaternion_to_matrix
 
 STEWART = 'stewart'
@@ -103,8 +104,8 @@ class Prs3Mechanism:
             (x, y, z), (qx, qy, qz, qw), None if twist is None else twist)
         solution = prs3.solve_ik(self.geometry, *coords, x_dot=coords_dot)
         violations = solution.violations + tuple(
-            ik.LimitViolation(i, self.actuator_names[i], ik.REACH, math.nan,
-                              self.geometry.leg_length) for i in solution.unreachable)
+            LimitViolation(i, self.actuator_names[i], REACH, math.nan, self.geometry.leg_length)
+            for i in solution.unreachable)
         rates = None if solution.rates is None else solution.rates.tolist()
         return IKAnswer(solution.sliders.tolist(), rates, violations,
                         (solution.position, solution.quaternion))

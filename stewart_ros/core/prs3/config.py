@@ -10,8 +10,8 @@ so nodes can declare them with descriptors and ``stewart check-config`` can type
 
 import math
 
-from stewart_ros.core.config import (check_types, ConfigError, DOUBLE, DOUBLE_ARRAY,
-                                     load_params_file, ParamSpec, STRING, STRING_ARRAY)
+from stewart_ros.core.config import (ConfigError, DOUBLE, DOUBLE_ARRAY, factory_arguments,
+                                     ParamSpec, STRING, STRING_ARRAY)
 from stewart_ros.core.geometry import GeometryError
 from stewart_ros.core.prs3.geometry import make_prs3_geometry, Prs3Geometry
 
@@ -63,28 +63,18 @@ def prs3_geometry_from_parameters(params: dict) -> Prs3Geometry:
     mechanism = params.get('mechanism', MECHANISM)
     if mechanism != MECHANISM:
         raise GeometryError('mechanism', f'expected {MECHANISM!r}, got {mechanism!r}')
-    values = {}
-    for spec in PRS3_PARAMETERS:
-        if spec.name == 'mechanism':
-            continue
-        value = params.get(spec.name, spec.default)
-        if value is None:
-            raise GeometryError(spec.name, 'required parameter is missing')
-        values[spec.name] = value
-    return make_prs3_geometry(**values)
+    return make_prs3_geometry(**factory_arguments(params, PRS3_PARAMETERS))
 
 
 def prs3_geometry_from_file(path) -> Prs3Geometry:
     """
     Load, type-check and validate the 3-PRS geometry of a params file.
 
-    :raises ConfigError: with the file name and every reason.
+    :raises ConfigError: with the file name and every reason (also when the file describes
+        another mechanism).
     """
-    params = load_params_file(path)
-    problems = check_types(params, PRS3_PARAMETERS)
-    if problems:
-        raise ConfigError(f'{path}: ' + '; '.join(problems))
-    try:
-        return prs3_geometry_from_parameters(params)
-    except GeometryError as err:
-        raise ConfigError(f'{path}: {err}') from err
+    from stewart_ros.core.mechanism import mechanism_from_file
+    mechanism = mechanism_from_file(path)
+    if mechanism.name != MECHANISM:
+        raise ConfigError(f'{path}: mechanism: expected {MECHANISM!r}, got {mechanism.name!r}')
+    return mechanism.geometry

@@ -20,6 +20,7 @@ import numpy as np
 from stewart_ros.core.geometry import GeometryError
 from stewart_ros.core.pose import PoseError, validate_pose
 from stewart_ros.core.shapes import FloatArray, Quaternion, Vector3
+from stewart_ros.core.validation import checked_array, frozen
 
 #: Largest accepted distance (m, with rotations scaled by the platform radius) between the
 #: configured home pose and the constrained pose with the same height and tilts.
@@ -94,25 +95,6 @@ class Prs3Geometry:
         return constrained_pose(self, *self.home)[1]
 
 
-def _frozen(a) -> FloatArray:
-    a = np.array(a, dtype=float)
-    a.setflags(write=False)
-    return a
-
-
-def _array(name: str, value, size: int) -> FloatArray:
-    try:
-        a = np.asarray(value, dtype=float).reshape(-1)
-    except (TypeError, ValueError) as err:
-        raise GeometryError(name, f'expected numbers, got {value!r}') from err
-    if a.size != size:
-        raise GeometryError(name, f'expected {size} values, got {a.size}')
-    bad = np.flatnonzero(~np.isfinite(a))
-    if bad.size:
-        raise GeometryError(name, f'value at index {int(bad[0])} is not finite')
-    return a
-
-
 def _scalar(name: str, value, low: float, *, strict: bool = True, high=None) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise GeometryError(name, f'expected a number, got {value!r}')
@@ -126,7 +108,7 @@ def _scalar(name: str, value, low: float, *, strict: bool = True, high=None) -> 
 
 
 def _inertia(value) -> FloatArray:
-    inertia = _array('platform_inertia', value, 9).reshape(3, 3)
+    inertia = checked_array('platform_inertia', value, (9,)).reshape(3, 3)
     if not np.allclose(inertia, inertia.T, rtol=1e-9, atol=1e-12):
         raise GeometryError('platform_inertia', 'the inertia tensor is not symmetric')
     ev = np.linalg.eigvalsh(0.5 * (inertia + inertia.T))
@@ -171,8 +153,8 @@ def make_prs3_geometry(*, base_radius, platform_radius, leg_length, rail_angle, 
     b = _scalar('platform_radius', platform_radius, 0.0)
     leg = _scalar('leg_length', leg_length, 0.0)
     alpha = _scalar('rail_angle', rail_angle, 0.0, strict=False, high=math.pi)
-    lo = _array('slider_min', slider_min, 3)
-    hi = _array('slider_max', slider_max, 3)
+    lo = checked_array('slider_min', slider_min, (3,))
+    hi = checked_array('slider_max', slider_max, (3,))
     names = ('leg_1', 'leg_2', 'leg_3') if leg_names is None else tuple(leg_names)
     if len(names) != 3 or not all(isinstance(n, str) and n for n in names):
         raise GeometryError('leg_names', f'expected 3 non-empty names, got {list(names)!r}')
@@ -186,11 +168,11 @@ def make_prs3_geometry(*, base_radius, platform_radius, leg_length, rail_angle, 
         ('platform_mass', platform_mass), ('slider_mass', slider_mass),
         ('leg_mass', leg_mass))]
     inertia = _inertia(platform_inertia)
-    g = _array('gravity', gravity, 3)
+    g = checked_array('gravity', gravity, (3,))
     for name, frame in (('base_frame', base_frame), ('platform_frame', platform_frame)):
         if not isinstance(frame, str) or not frame:
             raise GeometryError(name, f'expected a non-empty frame id, got {frame!r}')
-    home = _array('home_pose', home_pose, 7)
+    home = checked_array('home_pose', home_pose, (7,))
     try:
         home_p, home_q = validate_pose(home[:3], home[3:])
     except PoseError as err:
@@ -200,12 +182,12 @@ def make_prs3_geometry(*, base_radius, platform_radius, leg_length, rail_angle, 
     rails = np.hstack((-math.cos(alpha) * radial[:, :2], np.full((3, 1), math.sin(alpha))))
     geometry = Prs3Geometry(
         base_radius=a, platform_radius=b, leg_length=leg, rail_angle=alpha,
-        slider_min=_frozen(lo), slider_max=_frozen(hi), platform_mass=masses[0],
-        slider_mass=masses[1], leg_mass=masses[2], platform_inertia=_frozen(inertia),
-        gravity=_frozen(g), leg_names=names, base_frame=base_frame,
-        platform_frame=platform_frame, home=(0.0, 0.0, 0.0), radial=_frozen(radial),
-        normals=_frozen(normals), rail_points=_frozen(a * radial),
-        rail_directions=_frozen(rails), platform_points=_frozen(b * radial))
+        slider_min=frozen(lo), slider_max=frozen(hi), platform_mass=masses[0],
+        slider_mass=masses[1], leg_mass=masses[2], platform_inertia=frozen(inertia),
+        gravity=frozen(g), leg_names=names, base_frame=base_frame,
+        platform_frame=platform_frame, home=(0.0, 0.0, 0.0), radial=frozen(radial),
+        normals=frozen(normals), rail_points=frozen(a * radial),
+        rail_directions=frozen(rails), platform_points=frozen(b * radial))
     return _with_checked_home(geometry, home_p, home_q, home_tolerance)
 
 

@@ -15,42 +15,14 @@ import math
 
 import numpy as np
 
+from stewart_ros.core.limits import LimitViolation, SLIDER_MAX, SLIDER_MIN
 from stewart_ros.core.prs3.fast import fast_kinematics
 from stewart_ros.core.prs3.motion import DEFAULT_ROOTS, platform_motion, slider_jacobian
 from stewart_ros.core.shapes import FloatArray, Quaternion, Rotation3, Vector3
 
-SLIDER_MIN = 'slider_min'
-SLIDER_MAX = 'slider_max'
-
 OK = 'ok'
 LIMIT = 'limit'
 UNREACHABLE = 'unreachable'
-
-
-@dataclass(frozen=True)
-class SliderLimitViolation:
-    """One slider outside its stroke, and by how much (``excess`` > 0, m)."""
-
-    leg: int
-    leg_name: str
-    limit: str
-    value: float
-    bound: float
-
-    @property
-    def excess(self) -> float:
-        """Amount beyond the bound, m."""
-        return abs(self.value - self.bound)
-
-    def __str__(self) -> str:
-        side = 'below' if self.limit == SLIDER_MIN else 'above'
-        return (f'{self.leg_name}: {self.limit} {side} bound {self.bound:.6g} m '
-                f'(value {self.value:.6g} m, by {self.excess:.3g} m)')
-
-    def as_dict(self) -> dict:
-        """Plain-data form for JSON output and diagnostics."""
-        return {'leg': self.leg_name, 'limit': self.limit, 'value': self.value,
-                'bound': self.bound, 'excess': self.excess}
 
 
 @dataclass(frozen=True)
@@ -103,9 +75,9 @@ def check_limits(geometry, sliders) -> tuple:
     for i, d in enumerate(np.asarray(sliders, dtype=float)):
         lo, hi = float(geometry.slider_min[i]), float(geometry.slider_max[i])
         if d < lo:
-            out.append(SliderLimitViolation(i, geometry.leg_names[i], SLIDER_MIN, float(d), lo))
+            out.append(LimitViolation(i, geometry.leg_names[i], SLIDER_MIN, float(d), lo))
         elif d > hi:
-            out.append(SliderLimitViolation(i, geometry.leg_names[i], SLIDER_MAX, float(d), hi))
+            out.append(LimitViolation(i, geometry.leg_names[i], SLIDER_MAX, float(d), hi))
     return tuple(out)
 
 
