@@ -23,15 +23,13 @@ RS, E2(u_s, u_t) for ST and E3(u_r, u_t) for RT.
 Elimination: the resultant of E2 and E3 with respect to u_t is a quartic R(u_s) whose
 coefficients are quartics in u_r; the resultant of E1 and R with respect to u_s is a
 polynomial of degree 16 in u_r, which vanishes at every assembly mode. Instead of the
-paper's two squarings of square-root terms (eqs. 3.20-3.31), which bring in spurious
-factors, both resultants are the exact Sylvester resultants: the first written out, the
-second the determinant of the 6x6 Sylvester matrix of E1 and R.
+paper's two squarings of square-root terms (eqs. 3.20-3.31), the second resultant is
+written with the power sums of the two roots of E1, which keeps it free of spurious factors.
 Products of polynomials are formed by the convolution theorem: every polynomial in u_r is
 held by its values at the 17 roots of unity, where a product of polynomials is the
 pointwise product of values (exact up to degree 16), and the coefficients are recovered by
 one discrete Fourier transform. This is the paper's convolution (eq. 3.32) done for all
-products at once, which is what makes the solve fast in numpy; as the coefficients are
-real, nine of the 17 samples suffice (the others are their conjugates).
+products at once, which is what makes the solve fast in numpy.
 """
 
 from dataclasses import dataclass
@@ -46,28 +44,23 @@ from stewart_ros.core.shapes import FloatArray, Vector3
 #: Number of sample points: one more than the degree of the eliminant.
 DEGREE = 16
 _K = DEGREE + 1
-# The eliminant has real coefficients, so its values at conjugate roots of unity are
-# conjugate: it is sampled at z_k = exp(2 pi i k / K) for k = 0..8 only, and the inverse
-# transform c_m = (v_0 + 2 Re sum_(k >= 1) v_k z_k^-m) / K takes those nine values.
-_HALF = DEGREE // 2 + 1
-_Z = np.exp(2j * np.pi * np.arange(_HALF) / _K)
-_ZPOW = np.vstack((np.ones(_HALF), _Z, _Z * _Z))        # (3, 9): 1, z, z^2
-_INVERSE_DFT = (np.exp(-2j * np.pi * np.outer(np.arange(_K), np.arange(_HALF)) / _K)
-                * np.r_[1.0, np.full(_HALF - 1, 2.0)] / _K)
+_Z = np.exp(2j * np.pi * np.arange(_K) / _K)
+_ZPOW = np.vstack((np.ones(_K), _Z, _Z * _Z))           # (3, K): 1, z, z^2
+_INVERSE_DFT = np.exp(-2j * np.pi * np.outer(np.arange(_K), np.arange(_K)) / _K) / _K
 # Products of two quadratics: coefficient m of the product sums the outer product's
 # anti-diagonal i + j = m.
 _ANTIDIAGONAL = np.zeros((5, 9))
 for _i in range(3):
     for _j in range(3):
         _ANTIDIAGONAL[_i + _j, 3 * _i + _j] = 1.0
-# Sylvester matrix of E1 = a2 u_s^2 + a1 u_s + a0 and R = r4 u_s^4 + ... + r0 in u_s, as
-# indices into the rows (a0, a1, a2, r0, ..., r4, 0): four shifted rows of E1, then two
-# of R; its determinant is the resultant a2^4 R(s1) R(s2).
-_SYLVESTER = np.full((6, 6), 8)
-for _i in range(4):
-    _SYLVESTER[_i, _i:_i + 3] = (2, 1, 0)
-for _i in range(2):
-    _SYLVESTER[4 + _i, _i:_i + 5] = (7, 6, 5, 4, 3)
+# Index tables of the weights W_jk (see :func:`eliminant`): rows of a0^min(j, k),
+# a2^(4 - max(j, k)) and of the halved power sum S_|j - k| / 2 (row 5, a2^0 = 1, serves
+# the diagonal).
+_JJ, _KJ = np.meshgrid(np.arange(5), np.arange(5), indexing='ij')
+_MIN = np.minimum(_JJ, _KJ)
+_MAX = 9 - np.maximum(_JJ, _KJ)
+_DIFF = np.abs(_JJ - _KJ)
+_DIFF_ROW = np.where(_DIFF == 0, 5, 9 + _DIFF)
 
 
 @dataclass(frozen=True)
@@ -194,15 +187,33 @@ def eliminant(c_rs, c_st, c_rt) -> FloatArray:
                          (0.0, 0.0, 0.0, 0.0, f22, -f21),
                          (0.0, 0.0, 0.0, f01, -f00, 0.0), (0.0, 0.0, 0.0, f11, -f10, 0.0),
                          (0.0, 0.0, 0.0, f21, -f20, 0.0)))
-    values = brackets @ samples                      # (12, 9): a0..a2, x0..x2, y0..y2, w0..w2
+    values = brackets @ samples                      # (12, K): a0..a2, x0..x2, y0..y2, w0..w2
     # r[j]: coefficient of u_s^j in R = x^2 - y w.
-    rows = np.empty((9, _HALF), dtype=complex)      # a0, a1, a2, r0..r4, 0
-    rows[0:3] = values[0:3]
-    rows[3:8] = _R_SUMS @ (values[_XY_LEFT] * values[_XY_RIGHT])
-    rows[8] = 0.0
-    # Resultant in u_s of E1 and R: the determinant of their Sylvester matrix at each
-    # sample (LU with partial pivoting, backward stable), then the inverse transform.
-    sampled = np.linalg.det(rows.T[:, _SYLVESTER])
+    r = _R_SUMS @ (values[_XY_LEFT] * values[_XY_RIGHT])
+    # Resultant in u_s of E1 = a2 u_s^2 + a1 u_s + a0 and R = sum r_j u_s^j, without
+    # division: a2^4 R(s1) R(s2) = sum_(j, k) r_j r_k W_jk with
+    # W_jk = a0^min(j, k) a2^(4 - max(j, k)) S_|j - k| (halved off the diagonal, S_0 = 2),
+    # where S_m = a2^m (s1^m + s2^m) are the scaled power sums of the roots s1, s2 of E1.
+    a0, a1, a2 = values[0], values[1], values[2]
+    # Rows of the table: a0^0..4, a2^0..4 (running products), halved power sums h_1..h_4
+    # by the recurrence h_m = -a1 h_(m-1) - a0 a2 h_(m-2), h_0 = 1, h_1 = -a1 / 2.
+    table = np.empty((14, _K), dtype=complex)
+    powers = table[0:10].reshape(2, 5, _K)
+    powers[:, 0] = 1.0
+    powers[:, 1:] = values[0:3:2, None, :]
+    np.cumprod(powers, axis=1, out=powers)
+    a0a2 = a0 * a2
+    h1 = np.multiply(a1, -0.5, out=table[10])
+    h2 = np.multiply(a1, 0.5 * a1, out=table[11])
+    h2 -= a0a2
+    h3 = np.multiply(a1, h2, out=table[12])
+    h3 += a0a2 * h1
+    np.negative(h3, out=h3)
+    h4 = np.multiply(a1, h3, out=table[13])
+    h4 += a0a2 * h2
+    np.negative(h4, out=h4)
+    weights = table[_MIN] * table[_MAX] * table[_DIFF_ROW]
+    sampled = ((weights * r[:, None, :]).sum(axis=0) * r).sum(axis=0)
     return (_INVERSE_DFT @ sampled).real
 
 
