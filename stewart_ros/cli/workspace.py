@@ -10,6 +10,7 @@ progress bar; a JSON summary goes to stdout and PNG plots to ``--out``.
 """
 
 from concurrent.futures import ProcessPoolExecutor
+import multiprocessing
 import os
 from pathlib import Path
 
@@ -123,7 +124,9 @@ def run(args) -> int:
     if args.jobs == 1:
         slices = [compute_slice(t) for t in _progress(tasks, len(tasks))]
     else:
-        with ProcessPoolExecutor(max_workers=min(args.jobs, len(tasks))) as pool:
+        # 'spawn': forking a process that runs threads (rclpy, BLAS) may deadlock.
+        with ProcessPoolExecutor(max_workers=min(args.jobs, len(tasks)),
+                                 mp_context=multiprocessing.get_context('spawn')) as pool:
             slices = list(_progress(pool.map(compute_slice, tasks), len(tasks)))
     result = {'mechanism': mechanism.name, 'grid_points': args.points, 'extent': extent,
               'slices': [_summary(s) for s in slices]}
