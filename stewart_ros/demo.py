@@ -36,7 +36,7 @@ def print_report(report, config, out=sys.stdout) -> None:
     def deg(x):
         return f'{math.degrees(x):.3f} deg' if math.isfinite(x) else 'n/a'
 
-    print(f'stewart_demo: {config} ({report.mechanism}), {report.duration:g} s, '
+    print(f'stewart_demo: {Path(config).name} ({report.mechanism}), {report.duration:g} s, '
           f'{report.targets} targets, {report.estimates} estimated poses', file=out)
     print(f'  tracking error (after settling): position RMS {mm(report.position_error_rms)}, '
           f'max {mm(report.position_error_max)}; angle RMS {deg(report.angle_error_rms)}, '
