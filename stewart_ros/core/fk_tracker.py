@@ -108,16 +108,21 @@ class TrackResult:
 
 def _second(d, best: int) -> float:
     """Smallest entry of ``d`` other than ``d[best]`` (inf when there is none)."""
-    others = np.delete(d, best)
-    return float(others.min()) if others.size else math.inf
+    return min((x for k, x in enumerate(d) if k != best), default=math.inf)
+
+
+def _distance(p_a, R_a, p_b, R_b, length_scale: float) -> float:
+    # Positions as 3 floats, rotations as 9 row-major floats: trace(R_a^T R_b) = sum R_a R_b.
+    c = 0.5 * (sum(x * y for x, y in zip(R_a, R_b)) - 1.0)
+    angle = math.acos(min(1.0, max(-1.0, c)))
+    dx, dy, dz = p_a[0] - p_b[0], p_a[1] - p_b[1], p_a[2] - p_b[2]
+    return math.sqrt(dx * dx + dy * dy + dz * dz) + angle * length_scale
 
 
 def pose_distance(p_a, R_a, p_b, R_b, length_scale: float) -> float:
     """Pose metric (m): translation distance + rotation angle (rad) x ``length_scale`` (m)."""
-    c = 0.5 * (float((R_a * R_b).sum()) - 1.0)           # trace(R_a^T R_b) = sum R_a * R_b
-    angle = math.acos(min(1.0, max(-1.0, c)))
-    dx, dy, dz = (float(a) - float(b) for a, b in zip(p_a, p_b))
-    return math.sqrt(dx * dx + dy * dy + dz * dz) + angle * length_scale
+    return _distance(np.ravel(p_a).tolist(), np.ravel(R_a).tolist(), np.ravel(p_b).tolist(),
+                     np.ravel(R_b).tolist(), length_scale)
 
 
 class FKTracker:
@@ -183,8 +188,8 @@ class FKTracker:
         if position is None:
             self._p = self._q = self._R = self._joints = None
         else:
-            self._p, self._q = validate_pose(position, quaternion)
-            self._R = quaternion_to_matrix(self._q)
+            p, q = validate_pose(position, quaternion)
+            self._set_pose(p, q, quaternion_to_matrix(q))
             self._joints = self._p + self._points @ self._R.T
         self._branch = branch
         self._joint_rate = np.zeros_like(self._points)
@@ -243,9 +248,11 @@ class FKTracker:
             return self._fail(status, delta, dt, err.reason)
         positions, quats, rots, res, its = (c.positions, c.quaternions, c.rotations,
                                             c.residuals, c.iterations)
-        d = np.array([pose_distance(self._p, self._R, p, R, self._length)
-                      for p, R in zip(positions, rots)])
-        inside = np.flatnonzero(d <= delta)
+        # Plain floats: these few candidates cost more in numpy calls than in arithmetic.
+        p0, R0 = self._p_list, self._R_list
+        d = [_distance(p0, R0, p, R, self._length)
+             for p, R in zip(positions.tolist(), rots.reshape(-1, 9).tolist())]
+        inside = np.array([k for k, x in enumerate(d) if x <= delta], dtype=int)
         if inside.size == 0:
             best = int(np.argmin(d))
             return self._fail(TrackStatus.NO_SOLUTION_IN_DELTA, delta, dt,
@@ -275,14 +282,21 @@ class FKTracker:
                            candidate_positions=positions, candidate_quaternions=quats,
                            residual=float(res[best]), iterations=its, reason=reason)
 
+    def _set_pose(self, p, q, R) -> None:
+        self._p, self._q, self._R = p, q, R
+        self._p_list, self._R_list = p.tolist(), R.reshape(9).tolist()
+
     def _accept(self, p, q, R, dt, distance, branch) -> None:
         elapsed = self._since + dt
         self._speed = distance / elapsed
-        self._p, self._q, self._R = np.array(p), np.array(q), np.array(R)
+        self._set_pose(np.array(p), np.array(q), np.array(R))
         self._branch = branch
-        joints = self._p + self._points @ self._R.T
-        self._joint_rate = (joints - self._joints) / elapsed
-        self._joints = joints
+        if self.method == CLOSED_FORM:
+            # Only a backend with several candidates per cycle needs the motion of the
+            # platform joints (to resolve AMBIGUOUS).
+            joints = self._p + self._points @ self._R.T
+            self._joint_rate = (joints - self._joints) / elapsed
+            self._joints = joints
         self._since = 0.0
         self.consecutive_failures = 0
 
