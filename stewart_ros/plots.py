@@ -19,6 +19,24 @@ def _rpy(rows):
     return Rotation.from_quat(np.asarray(rows)[:, 4:8]).as_euler('xyz', degrees=True)
 
 
+def _actuator_plot(plt, report, t, values, ylabel, title, path, limits=None):
+    fig, ax = plt.subplots(figsize=(8, 4.5))
+    for i, name in enumerate(report.actuator_names):
+        line, = ax.plot(t - t[0], values[:, i], label=name)
+        if limits is not None:
+            for bound in limits[i]:
+                ax.axhline(bound, color=line.get_color(), ls=':', lw=0.8)
+    ax.set_xlabel('t [s]')
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
+    ax.legend(fontsize=8, ncol=len(report.actuator_names))
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return path
+
+
 def plot_report(report, folder) -> list:
     """Write pose tracking, actuator positions and forces plots; return their paths."""
     plt = _pyplot()
@@ -48,35 +66,15 @@ def plot_report(report, folder) -> list:
         fig.savefig(paths[-1], dpi=100)
         plt.close(fig)
     js = np.asarray(report.series['joint_states'])
-    n = len(report.actuator_names)
     if len(js):
-        fig, ax = plt.subplots(figsize=(8, 4.5))
-        for i, name in enumerate(report.actuator_names):
-            line, = ax.plot(js[:, 0] - js[0, 0], js[:, 1 + i] * 1e3, label=name)
-            lo, hi = report.actuator_limits[i]
-            for bound in (lo, hi):
-                ax.axhline(bound * 1e3, color=line.get_color(), ls=':', lw=0.8)
-        ax.set_xlabel('t [s]')
-        ax.set_ylabel('actuator position [mm]')
-        ax.set_title('measured actuator positions and their strokes (dotted)')
-        ax.legend(fontsize=8, ncol=n)
-        ax.grid(alpha=0.3)
-        fig.tight_layout()
-        paths.append(folder / 'actuators.png')
-        fig.savefig(paths[-1], dpi=100)
-        plt.close(fig)
+        paths.append(_actuator_plot(
+            plt, report, js[:, 0], js[:, 1:1 + len(report.actuator_names)] * 1e3,
+            'actuator position [mm]', 'measured actuator positions and their strokes (dotted)',
+            folder / 'actuators.png', limits=np.asarray(report.actuator_limits) * 1e3))
     forces = np.asarray(report.series['forces'])
     if len(forces):
-        fig, ax = plt.subplots(figsize=(8, 4.5))
-        for i, name in enumerate(report.actuator_names):
-            ax.plot(forces[:, 0] - forces[0, 0], forces[:, 1 + i], label=name)
-        ax.set_xlabel('t [s]')
-        ax.set_ylabel('feed-forward force [N] (> 0 extends)')
-        ax.set_title('dynamics_node: actuator forces along the desired trajectory')
-        ax.legend(fontsize=8, ncol=n)
-        ax.grid(alpha=0.3)
-        fig.tight_layout()
-        paths.append(folder / 'forces.png')
-        fig.savefig(paths[-1], dpi=100)
-        plt.close(fig)
+        paths.append(_actuator_plot(
+            plt, report, forces[:, 0], forces[:, 1:], 'feed-forward force [N] (> 0 extends)',
+            'dynamics_node: actuator forces along the desired trajectory',
+            folder / 'forces.png'))
     return [str(p) for p in paths]

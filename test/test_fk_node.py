@@ -121,18 +121,24 @@ def test_twist_from_leg_velocities(ros):
     assert ros.twists[0].header.frame_id == HEXAPOD.base_frame
 
 
-@pytest.mark.parametrize('config, geometry', [(GENG_FILE, GENG), (HEXAPOD_FILE, HEXAPOD)],
-                         ids=['6-3 closed form', '6-6 newton'])
-def test_ik_node_to_fk_node_reproduces_the_command(ros, config, geometry):
+def ik_to_fk(ros, config):
+    """Start ik_node and fk_node (fed by ik_node's leg_lengths); return the target publisher."""
     ros.add(IKNode, config)
     fk = FKNode(context=ros.context, parameter_overrides=overrides(config),
                 cli_args=['--ros-args', '-r', 'joint_states:=leg_lengths'])
     ros.executor.add_node(fk)
     ros.nodes.append(fk)
     target = ros.probe.create_publisher(PoseStamped, 'target_pose', 10)
-    poses = ros.collect(PoseStamped, 'estimated_pose')
     assert ros.wait_for_subscribers(target)
     assert ros.wait_for(lambda: fk.count_publishers('leg_lengths') >= 1)
+    return target
+
+
+@pytest.mark.parametrize('config, geometry', [(GENG_FILE, GENG), (HEXAPOD_FILE, HEXAPOD)],
+                         ids=['6-3 closed form', '6-6 newton'])
+def test_ik_node_to_fk_node_reproduces_the_command(ros, config, geometry):
+    poses = ros.collect(PoseStamped, 'estimated_pose')
+    target = ik_to_fk(ros, config)
     p0 = geometry.home_position
     sent = []
     for k in range(5):
@@ -176,17 +182,9 @@ def test_closed_form_on_general_geometry_refused(ros):
 
 
 def test_prs3_ik_node_to_fk_node_reproduces_the_reached_pose(ros):
-    config = CONFIG_DIR / 'prs3_li_xu2005.yaml'
-    ros.add(IKNode, config)
-    fk = FKNode(context=ros.context, parameter_overrides=overrides(config),
-                cli_args=['--ros-args', '-r', 'joint_states:=leg_lengths'])
-    ros.executor.add_node(fk)
-    ros.nodes.append(fk)
-    target = ros.probe.create_publisher(PoseStamped, 'target_pose', 10)
     reached = ros.collect(PoseStamped, 'reachable_pose')
     poses = ros.collect(PoseStamped, 'estimated_pose')
-    assert ros.wait_for_subscribers(target)
-    assert ros.wait_for(lambda: fk.count_publishers('leg_lengths') >= 1)
+    target = ik_to_fk(ros, CONFIG_DIR / 'prs3_li_xu2005.yaml')
     for k in range(5):
         q = Rotation.from_euler('xy', [0.01 * k, -0.008 * k]).as_quat()
         msg = PoseStamped()

@@ -8,6 +8,7 @@ import sys
 
 from stewart_ros.core.config import ConfigError
 from stewart_ros.core.mechanism import mechanism_from_file
+from stewart_ros.core.pose import PoseError, validate_pose
 
 
 def fail(message: str) -> int:
@@ -22,6 +23,15 @@ def load_mechanism(path):
         return mechanism_from_file(path)
     except ConfigError as err:
         fail(str(err))
+        return None
+
+
+def pose_or_fail(values, flag: str):
+    """Return ``(position, unit quaternion)`` of 7 values, or print why not and return None."""
+    try:
+        return validate_pose(values[:3], values[3:])
+    except PoseError as err:
+        fail(f'{flag}: {err}')
         return None
 
 

@@ -10,13 +10,12 @@ the home pose) and gives one solution. For a 3-PRS (three slider positions) ever
 comes from the elimination of Li & Xu, and ``--near`` selects as for the hexapod.
 """
 
-from stewart_ros.cli.common import fail, load_mechanism, print_json
+from stewart_ros.cli.common import fail, load_mechanism, pose_or_fail, print_json
 from stewart_ros.core.fk_backends import make_backend, NoCandidates
 from stewart_ros.core.fk_closed_form import ClosedFormFK, FKInputError
 from stewart_ros.core.fk_newton import NewtonFK
 from stewart_ros.core.fk_tracker import FKTracker
 from stewart_ros.core.mechanism import STEWART
-from stewart_ros.core.pose import PoseError, validate_pose
 
 
 def register(subparsers) -> None:
@@ -55,10 +54,9 @@ def run(args) -> int:
         return fail(f'--lengths: {err}')
     near = None
     if args.near is not None:
-        try:
-            near = validate_pose(args.near[:3], args.near[3:])
-        except PoseError as err:
-            return fail(f'--near: {err}')
+        near = pose_or_fail(args.near, '--near')
+        if near is None:
+            return 2
     if not (args.delta > 0.0):
         return fail(f'--delta: {args.delta} m is not positive')
     data = {'mechanism': mechanism.name, 'leg_names': list(geometry.leg_names),

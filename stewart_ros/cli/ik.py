@@ -4,10 +4,10 @@
 
 import numpy as np
 
-from stewart_ros.cli.common import fail, load_mechanism, print_json
+from stewart_ros.cli.common import fail, load_mechanism, pose_or_fail, print_json
 from stewart_ros.core import ik
 from stewart_ros.core.mechanism import STEWART
-from stewart_ros.core.pose import PoseError, quaternion_to_matrix, validate_pose
+from stewart_ros.core.pose import quaternion_to_matrix
 
 
 def register(subparsers) -> None:
@@ -28,10 +28,10 @@ def run(args) -> int:
     mechanism = load_mechanism(args.config)
     if mechanism is None:
         return 2
-    try:
-        position, quaternion = validate_pose(args.pose[:3], args.pose[3:])
-    except PoseError as err:
-        return fail(f'--pose: {err}')
+    pose = pose_or_fail(args.pose, '--pose')
+    if pose is None:
+        return 2
+    position, quaternion = pose
     twist = None if args.twist is None else tuple(args.twist)
     if twist is not None and not np.all(np.isfinite(twist)):
         return fail('--twist: values must be finite')

@@ -2,8 +2,7 @@
 # SPDX-License-Identifier: Apache-2.0
 """``stewart check-pose`` and ``stewart check-trajectory``: reachability with reasons."""
 
-from stewart_ros.cli.common import fail, load_mechanism, print_json
-from stewart_ros.core.pose import PoseError, validate_pose
+from stewart_ros.cli.common import fail, load_mechanism, pose_or_fail, print_json
 from stewart_ros.core.reachability import check_poses
 from stewart_ros.core.trajectory_csv import read_trajectory, TrajectoryFileError
 
@@ -33,11 +32,10 @@ def run_pose(args) -> int:
     mechanism = load_mechanism(args.config)
     if mechanism is None:
         return 2
-    try:
-        p, q = validate_pose(args.pose[:3], args.pose[3:])
-    except PoseError as err:
-        return fail(f'--pose: {err}')
-    return _report(check_poses(mechanism, [p], [q]))
+    pose = pose_or_fail(args.pose, '--pose')
+    if pose is None:
+        return 2
+    return _report(check_poses(mechanism, [pose[0]], [pose[1]]))
 
 
 def run_trajectory(args) -> int:
