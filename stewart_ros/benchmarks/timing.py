@@ -40,7 +40,8 @@ class Row:
         """Whether the figure meets its target (None without one)."""
         if self.target is None:
             return None
-        return self.value <= self.target if self.lower_is_better else self.value >= self.target
+        met = self.value <= self.target if self.lower_is_better else self.value >= self.target
+        return bool(met)
 
 
 def time_per_call(fn, *, repeat: int = 7, min_time: float = 0.05) -> float:
