@@ -134,11 +134,20 @@ class IKNode(Node):
         if twist is not None and (self.get_clock().now().nanoseconds - self._twist_time_ns
                                   > self._twist_timeout_ns):
             twist = None
-        answer = self._solve(x, y, z, *q, twist)
+        try:
+            answer = self._solve(x, y, z, *q, twist)
+        except ZeroDivisionError:
+            # A leg of zero length (platform joint on its base joint) has no rate; the
+            # limits reject such a pose without the twist.
+            answer = self._solve(x, y, z, *q, None)
         if answer.violations:
             self._last_violations = answer.violations
             self._reject('limits', 'target unreachable: ' + '; '.join(
                 map(str, answer.violations)))
+            return
+        if answer.rates is not None and not all(math.isfinite(v) for v in answer.rates):
+            self._twist = None
+            self._reject('target_twist.twist', f'leg rates not finite for the twist {twist}')
             return
         lengths, rates = answer.commands, answer.rates
         out = JointState()
