@@ -4,8 +4,12 @@
 ``fk_node``: measured actuator positions -> estimated platform pose, one mode tracked.
 
 Subscribes ``joint_states`` (sensor_msgs/JointState, sensor-data QoS): the legs are picked
-by the configured leg names in any order, other joints are ignored; a message missing a leg
-or carrying a non-finite length is rejected with a diagnostic. Each measurement goes
+by the configured leg names in any order, other joints are ignored; a message missing a leg,
+naming one twice, with fewer or more positions than names or carrying a non-finite length
+is rejected with a diagnostic. Velocities of the wrong count or non-finite are not used (the
+pose is still estimated, and the diagnostics say why no twist came); a stamp that is not
+later than the previous one is reported, and the cycle time then comes from the arrival
+times. Each measurement goes
 through :class:`stewart_ros.core.fk_tracker.FKTracker` (closed form with every real mode
 for a 6-3 platform, Newton from the previous pose otherwise; for a 3-PRS, Newton in its
 three coordinates with every mode at start-up), which accepts only a solution inside the
@@ -27,6 +31,7 @@ import time
 
 from geometry_msgs.msg import PoseArray, PoseStamped, TwistStamped
 import numpy as np
+from rcl_interfaces.msg import SetParametersResult
 from rclpy.node import Node
 from rclpy.qos import qos_profile_sensor_data
 from sensor_msgs.msg import JointState
@@ -38,7 +43,7 @@ from stewart_ros.nodes import fk_params
 from stewart_ros.nodes.common import (command_qos, declare_mechanism, declare_parameters,
                                       DiagnosticsReporter, ERROR, exit_with, OK, overridable,
                                       run, STALE, StartupError, WARN)
-from stewart_ros.nodes.conversions import pose_message, pose_stamped
+from stewart_ros.nodes.conversions import MessageError, pose_message, pose_stamped
 
 _LEVELS = {TrackStatus.OK: OK, TrackStatus.AMBIGUOUS: WARN,
            TrackStatus.NO_SOLUTION_IN_DELTA: WARN, TrackStatus.NOT_ACQUIRED: WARN,
@@ -82,8 +87,21 @@ class FKNode(Node):
         self._solve_us = math.nan
         self._received = self._accepted = self._rejected = 0
         self._reported_rejected = 0
+        self._warnings = self._reported_warnings = 0
         self._last_immediate_ns = None
-        self.create_timer(p['diagnostics_period'], self._publish_diagnostics)
+        self._diag_timer = self.create_timer(p['diagnostics_period'],
+                                             self._publish_diagnostics)
+        self.add_on_set_parameters_callback(self._on_set_parameters)
+
+    def _on_set_parameters(self, params):
+        for param in params:
+            if param.name == 'fk_stale_timeout':
+                self._stale_timeout = param.value
+            elif param.name == 'warn_throttle_period':
+                self._throttle = param.value
+            elif param.name == 'diagnostics_period':
+                self._diag_timer.timer_period_ns = int(param.value * 1e9)
+        return SetParametersResult(successful=True)
 
     def _make_tracker(self, p) -> FKTracker:
         if p['fk_method'] not in fk_params.FK_METHODS:
@@ -111,29 +129,45 @@ class FKNode(Node):
     # -- measurements -----------------------------------------------------------------
 
     def _lengths(self, msg: JointState):
-        """Actuator positions and rates (or None) in leg order, or raise ValueError naming why."""
+        """
+        Return the actuator positions and rates in leg order.
+
+        :returns: ``(lengths, rates, rates_problem)``; rates are None when the message has
+            no usable velocities, and ``rates_problem`` then says why (None: none given).
+        :raises MessageError: naming the field of a message that gives no lengths.
+        """
         n = len(self._names)
         found = {}
         for k, name in enumerate(msg.name):
             i = self._index.get(name)
             if i is not None:
+                if i in found:
+                    raise MessageError('joint_states.name', f'joint_states: leg {name} '
+                                       'named more than once')
                 found[i] = k
         missing = [self._names[i] for i in range(n) if i not in found]
         if missing:
-            raise ValueError(f'joint_states: missing leg(s) {", ".join(missing)}')
+            raise MessageError('joint_states.name', f'joint_states: missing leg(s) '
+                               f'{", ".join(missing)}')
         if len(msg.position) != len(msg.name):
-            raise ValueError(f'joint_states: {len(msg.name)} names but '
-                             f'{len(msg.position)} positions')
+            raise MessageError('joint_states.position', f'joint_states: {len(msg.name)} '
+                               f'names but {len(msg.position)} positions')
         lengths = [msg.position[found[i]] for i in range(n)]
         bad = [self._names[i] for i in range(n) if not math.isfinite(lengths[i])]
         if bad:
-            raise ValueError(f'joint_states: non-finite length of {", ".join(bad)}')
-        rates = None
-        if len(msg.velocity) == len(msg.name):
-            rates = [msg.velocity[found[i]] for i in range(n)]
-            if not all(math.isfinite(v) for v in rates):
-                rates = None
-        return lengths, rates
+            raise MessageError('joint_states.position', f'joint_states: non-finite length '
+                               f'of {", ".join(bad)}')
+        if not msg.velocity:
+            return lengths, None, None
+        if len(msg.velocity) != len(msg.name):
+            return lengths, None, (f'joint_states: {len(msg.name)} names but '
+                                   f'{len(msg.velocity)} velocities; no twist')
+        rates = [msg.velocity[found[i]] for i in range(n)]
+        bad = [self._names[i] for i in range(n) if not math.isfinite(rates[i])]
+        if bad:
+            return lengths, None, (f'joint_states: non-finite velocity of {", ".join(bad)}; '
+                                   'no twist')
+        return lengths, rates, None
 
     def _period(self, msg: JointState) -> float:
         stamp_ns = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
@@ -141,21 +175,33 @@ class FKNode(Node):
         dt = math.nan
         if self._last_stamp_ns is not None and stamp_ns > self._last_stamp_ns:
             dt = (stamp_ns - self._last_stamp_ns) * 1e-9
-        elif self._last_receive_ns is not None and now_ns > self._last_receive_ns:
-            dt = (now_ns - self._last_receive_ns) * 1e-9
+        else:
+            if self._last_stamp_ns is not None:
+                self._reject('joint_states.header.stamp', f'stamp {stamp_ns * 1e-9:.9f} s is '
+                             f'not later than the previous {self._last_stamp_ns * 1e-9:.9f} s; '
+                             'cycle time from the arrival times', counted=False)
+            if self._last_receive_ns is not None and now_ns > self._last_receive_ns:
+                dt = (now_ns - self._last_receive_ns) * 1e-9
         self._last_stamp_ns, self._last_receive_ns = stamp_ns, now_ns
         return dt if math.isfinite(dt) else self._default_period
 
     def _on_joint_states(self, msg: JointState) -> None:
         self._received += 1
         try:
-            lengths, rates = self._lengths(msg)
-        except ValueError as err:
-            self._reject('joint_states', str(err))
+            lengths, rates, rates_problem = self._lengths(msg)
+        except MessageError as err:
+            self._reject(err.field, str(err))
             return
         dt = self._period(msg)
         t0 = time.perf_counter()        # compute time only; stamps come from the messages
-        result = self.tracker.update(lengths, dt, twist=self._twist)
+        try:
+            result = self.tracker.update(lengths, dt, twist=self._twist)
+        except ArithmeticError as err:
+            # Lengths so large that the solver's arithmetic overflows: no pose for them.
+            self._twist = None
+            self._reject('joint_states.position', f'joint_states: lengths {lengths} m '
+                         f'overflow the solver ({err})')
+            return
         self._solve_us = (time.perf_counter() - t0) * 1e6
         self._last = result
         stamp = msg.header.stamp
@@ -175,14 +221,25 @@ class FKNode(Node):
         self._twist = None
         if rates is not None:
             self._publish_twist(result, rates, stamp)
+        elif rates_problem is not None:
+            self._reject('joint_states.velocity', rates_problem, counted=False)
         if result.status is not TrackStatus.OK:
-            self._reject(result.status.value, result.reason)
+            self._reject(result.status.value, result.reason,
+                         counted=result.status is not TrackStatus.AMBIGUOUS)
 
     def _publish_twist(self, result, rates, stamp) -> None:
+        cond = self.mechanism.condition_number(result.position, result.quaternion)
         try:
+            if not cond <= fk_params.TWIST_CONDITION_LIMIT:
+                raise np.linalg.LinAlgError(f'condition number {cond:.3g}')
             twist = self.mechanism.twist_from_rates(result.position, result.quaternion, rates)
-        except np.linalg.LinAlgError:
-            self._reject('estimated_twist', 'singular Jacobian: no twist from leg rates')
+        except np.linalg.LinAlgError as err:
+            self._reject('estimated_twist', f'singular Jacobian ({err}): no twist from leg '
+                         'rates', counted=False)
+            return
+        if not np.all(np.isfinite(twist)):
+            self._reject('estimated_twist', f'leg rates {rates} m/s give a non-finite twist',
+                         counted=False)
             return
         self._twist = twist
         out = TwistStamped()
@@ -201,8 +258,10 @@ class FKNode(Node):
 
     # -- diagnostics ------------------------------------------------------------------
 
-    def _reject(self, field: str, reason: str) -> None:
-        if field not in (TrackStatus.AMBIGUOUS.value,):
+    def _reject(self, field: str, reason: str, *, counted: bool = True) -> None:
+        # counted=False: the measurement was used, the report is a warning about it.
+        self._warnings += 1
+        if counted:
             self._rejected += 1
         self._last_rejection = (field, reason)
         self.get_logger().warning(f'{field}: {reason}', throttle_duration_sec=self._throttle)
@@ -229,14 +288,16 @@ class FKNode(Node):
             if cond > fk_params.CONDITION_WARNING and level == OK:
                 level, message = WARN, f'near a singular pose (condition number {cond:.3g})'
         rejected_since = self._rejected - self._reported_rejected
-        self._reported_rejected = self._rejected
+        warned_since = self._warnings - self._reported_warnings
+        self._reported_rejected, self._reported_warnings = self._rejected, self._warnings
         if self._last_rejection is not None:
             values.update(last_rejection_field=self._last_rejection[0],
                           last_rejection=self._last_rejection[1])
-            if rejected_since and level == OK:
+            if warned_since and level == OK:
                 level = WARN
-                message = (f'{rejected_since} measurement(s) rejected since the last report, '
-                           f'last: {self._last_rejection[0]}')
+                message = (f'{rejected_since} measurement(s) rejected and '
+                           f'{warned_since - rejected_since} warning(s) since the last '
+                           f'report, last: {self._last_rejection[0]}')
         now = self.get_clock().now().nanoseconds
         if self._last_receive_ns is not None:
             age = (now - self._last_receive_ns) * 1e-9

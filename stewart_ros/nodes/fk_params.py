@@ -48,3 +48,7 @@ FK_METHODS = ('auto', 'closed_form', 'newton')
 
 #: Condition numbers above this make the diagnostics warn (near a singular pose).
 CONDITION_WARNING = 1e4
+
+#: Above this condition number no twist is estimated from leg rates (its relative error is
+#: about the condition number times the machine epsilon).
+TWIST_CONDITION_LIMIT = 1e10
