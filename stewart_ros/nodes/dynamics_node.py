@@ -11,7 +11,8 @@ Subscribes ``desired_trajectory`` (trajectory_msgs/MultiDOFJointTrajectory, head
 empty or the base frame). In each point ``transforms[0]`` is the platform pose in the base
 frame, ``velocities[0]`` the twist of the platform origin in the base frame and
 ``accelerations[0]`` its time derivative; a missing velocity or acceleration is taken as
-zero. For a 3-PRS only the height, the tilts and their rates are used: a point's x, y and
+zero (the diagnostics name the last such point). The points' ``time_from_start`` must
+increase. For a 3-PRS only the height, the tilts and their rates are used: a point's x, y and
 yaw (and their rates) are parasitic and follow from the constraints. Hexapod only:
 ``external_wrench`` (geometry_msgs/WrenchStamped, optional) is a force and moment acting on
 the platform at the tool point, in the base frame (empty frame id) or in the platform
@@ -24,7 +25,8 @@ forces in N, positive extending the leg or pushing the slider up its rising-inwa
 and ``leg_force_commands`` (std_msgs/Float64MultiArray, N, actuator order); when the input
 has several points also ``leg_trajectory`` (trajectory_msgs/JointTrajectory with positions,
 rates, accelerations and forces of every point). A trajectory with an invalid or
-unreachable point (stroke or joint-angle limits, a 3-PRS leg that cannot reach) publishes
+unreachable point (stroke or joint-angle limits, a 3-PRS leg that cannot reach) or with
+actuator values that are not finite (velocities or accelerations too large) publishes
 nothing; forces above the limit (``leg_force_limit`` of the hexapod,
 ``actuator_force_limit`` of the 3-PRS, none by default) are published and reported on
 ``/diagnostics`` with the actuator and the time of the point.
@@ -95,6 +97,7 @@ class DynamicsNode(Node):
         self._last_rejection = None
         self._last_excess = {}
         self._peak = None
+        self._defaulted = []
         self._last_immediate_ns = None
         self._diag_timer = self.create_timer(p['diagnostics_period'],
                                              self._publish_diagnostics)
@@ -169,13 +172,28 @@ class DynamicsNode(Node):
         P, Q, XI, XID = (arrays.positions, arrays.quaternions, arrays.twists,
                          arrays.accelerations)
         times = arrays.times
-        finite = np.all(np.isfinite(np.c_[P, Q, XI, XID]), axis=1)
+        for values, group in ((P, 'transforms[0].translation'), (Q, 'transforms[0].rotation'),
+                              (XI, 'velocities[0]'), (XID, 'accelerations[0]')):
+            bad = np.flatnonzero(~np.all(np.isfinite(values), axis=1))
+            if bad.size:
+                k = int(bad[0])
+                self._reject(f'desired_trajectory.points[{k}].{group}',
+                             f'non-finite values {values[k].tolist()}')
+                return
         norms = np.linalg.norm(Q, axis=1)
-        bad = np.flatnonzero(~finite | (np.abs(norms - 1.0) > self._quaternion_tolerance))
+        bad = np.flatnonzero(np.abs(norms - 1.0) > self._quaternion_tolerance)
         if bad.size:
             k = int(bad[0])
-            self._reject(f'desired_trajectory.points[{k}]', 'non-finite values or a '
-                         f'quaternion not within {self._quaternion_tolerance:g} of unit norm')
+            self._reject(f'desired_trajectory.points[{k}].transforms[0].rotation',
+                         f'quaternion norm {norms[k]:.6g} is not within '
+                         f'{self._quaternion_tolerance:g} of 1')
+            return
+        bad = np.flatnonzero(np.diff(times) <= 0.0)
+        if bad.size:
+            k = int(bad[0]) + 1
+            self._reject(f'desired_trajectory.points[{k}].time_from_start',
+                         f'{times[k]:.9g} s is not later than the previous point '
+                         f'({times[k - 1]:.9g} s)')
             return
         Q /= norms[:, None]
         try:
@@ -188,6 +206,19 @@ class DynamicsNode(Node):
             self._reject('limits', f'point {k} (t = {times[k]:.6g} s) unreachable: '
                          + '; '.join(map(str, out.violations[k])))
             return
+        finite = np.all(np.isfinite(np.c_[out.positions, out.rates, out.accelerations,
+                                          out.forces]), axis=1)
+        if not finite.all():
+            k = int(np.flatnonzero(~finite)[0])
+            self._reject('dynamics', f'point {k} (t = {times[k]:.6g} s): actuator rates, '
+                         'accelerations or forces are not finite (velocities, accelerations '
+                         'or wrench too large)')
+            return
+        self._defaulted = [f'desired_trajectory.points[{k}].{group}'
+                           for group, missing in (('velocities', arrays.missing_velocities),
+                                                  ('accelerations',
+                                                   arrays.missing_accelerations))
+                           for k in missing[-1:]]
         self._publish(msg, out)
         self._check_limits(out, times)
         self._accepted += 1
@@ -259,6 +290,8 @@ class DynamicsNode(Node):
             values.update(last_rejection_field=self._last_rejection[0],
                           last_rejection=self._last_rejection[1])
         values.update(self._last_excess)
+        if self._defaulted:
+            values['last_zero_filled'] = ', '.join(self._defaulted)
         rejected = self._rejected - self._reported[0]
         over = self._over_limit - self._reported[1]
         self._reported = (self._rejected, self._over_limit)
