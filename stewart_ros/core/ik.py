@@ -14,6 +14,7 @@ overhead) and :func:`batch_leg_lengths` / :func:`batch_solve` (many poses, one B
 """
 
 from dataclasses import dataclass
+import functools
 import math
 
 import numpy as np
@@ -226,6 +227,7 @@ class BatchIK:
                 K[10 + j, 3 * i + j] = 1.0
                 K[13, 3 * i + j] = -b[j]
         self._K = K
+        self._C = C.T.copy()                                 # (10, 9)
         self._sum = np.kron(np.eye(6), np.ones((3, 1)))     # (18, 6)
 
     def _features(self, positions, quaternions, out):
@@ -244,6 +246,12 @@ class BatchIK:
         n = positions.shape[0]
         F = self._features(positions, quaternions, np.empty((n, 14)))
         return (F @ self._K).reshape(n, 6, 3)
+
+    def rotations(self, quaternions) -> FloatArray:
+        """Rotation matrices of N unit quaternions, shape (N, 3, 3) (no scipy call)."""
+        q = np.asarray(quaternions, dtype=float).reshape(-1, 4)
+        F = self._features(np.zeros((len(q), 3)), q, np.empty((len(q), 14)))
+        return (F[:, :10] @ self._C).reshape(-1, 3, 3)
 
     def lengths(self, positions, quaternions) -> FloatArray:
         """Leg lengths of N poses, shape (N, 6), m."""
@@ -270,9 +278,15 @@ def _as_batch(positions, quaternions):
     return positions, quaternions
 
 
+@functools.lru_cache(maxsize=32)
+def batch_ik(geometry: StewartGeometry) -> BatchIK:
+    """Return the (cached) :class:`BatchIK` of a geometry; geometries are immutable."""
+    return BatchIK(geometry)
+
+
 def batch_leg_lengths(geometry: StewartGeometry, positions, quaternions) -> FloatArray:
     """Leg lengths for N poses, shape (N, 6), m; quaternions (N, 4) x, y, z, w, unit."""
-    return BatchIK(geometry).lengths(positions, quaternions)
+    return batch_ik(geometry).lengths(positions, quaternions)
 
 
 def batch_solve(geometry: StewartGeometry, positions, quaternions):
@@ -283,12 +297,13 @@ def batch_solve(geometry: StewartGeometry, positions, quaternions):
         or joint-angle limit is violated (use :func:`solve` on a pose to learn which).
     """
     positions, quaternions = _as_batch(positions, quaternions)
-    s = BatchIK(geometry).leg_vectors(positions, quaternions)
+    batch = batch_ik(geometry)
+    s = batch.leg_vectors(positions, quaternions)
     lengths = np.sqrt(np.einsum('nij,nij->ni', s, s))
     within = np.all((lengths >= geometry.leg_min_length)
                     & (lengths <= geometry.leg_max_length), axis=1)
     cos_b = np.einsum('nij,ij->ni', s, geometry.base_joint_axes) / lengths
-    axes_p = np.einsum('njk,ik->nij', quaternion_to_matrix(quaternions),
+    axes_p = np.einsum('njk,ik->nij', batch.rotations(quaternions),
                        geometry.platform_joint_axes)
     cos_p = -np.einsum('nij,nij->ni', s, axes_p) / lengths
     within &= np.all(cos_b >= math.cos(geometry.base_joint_max_angle), axis=1)
