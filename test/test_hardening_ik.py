@@ -1,0 +1,238 @@
+# Copyright 2026 stewart_ros contributors
+# SPDX-License-Identifier: Apache-2.0
+"""ik_node against bad messages (hexapod, 3-PRS): nothing unsafe, a diagnostic, still alive."""
+
+import math
+import time
+
+from conftest import CONFIG_DIR
+from diagnostic_msgs.msg import DiagnosticStatus
+from geometry_msgs.msg import PoseStamped, TwistStamped
+import numpy as np
+from numpy.testing import assert_allclose
+import pytest
+from ros_harness import overrides, RosHarness
+from scipy.spatial.transform import Rotation
+
+from stewart_ros.core.mechanism import mechanism_from_file
+from stewart_ros.nodes.ik_node import IKNode
+from test_hardening_support import (assert_ik_outputs_safe, capture, messages, pose_msg,
+                                    trajectory_msg, twist_msg, values, warned_fields)
+from trajectory_msgs.msg import MultiDOFJointTrajectory
+
+CONFIGS = {'hexapod': CONFIG_DIR / 'hexapod.yaml', 'prs3': CONFIG_DIR / 'prs3_li_xu2005.yaml'}
+MECHANISMS = {k: mechanism_from_file(v) for k, v in CONFIGS.items()}
+HEX = MECHANISMS['hexapod'].geometry
+IDENTITY = (0.0, 0.0, 0.0, 1.0)
+NAN, INF = math.nan, math.inf
+
+
+class Platform:
+    """One ik_node in its own namespace, the probe's publishers and the captured output."""
+
+    def __init__(self, ros, kind):
+        self.ros, self.kind = ros, kind
+        self.node = IKNode(context=ros.context, namespace=kind, parameter_overrides=overrides(
+            CONFIGS[kind], diagnostics_period=0.1, warn_throttle_period=10.0))
+        ros.executor.add_node(self.node)
+        ros.nodes.append(self.node)
+        self.mechanism = self.node.mechanism
+        self.out = capture(self.node)
+        probe = ros.probe
+        self.pubs = {
+            'target': probe.create_publisher(PoseStamped, f'/{kind}/target_pose', 10),
+            'twist': probe.create_publisher(TwistStamped, f'/{kind}/target_twist', 10),
+            'check_pose': probe.create_publisher(PoseStamped, f'/{kind}/check_pose', 10),
+            'check_trajectory': probe.create_publisher(MultiDOFJointTrajectory,
+                                                       f'/{kind}/check_trajectory', 10)}
+        for pub in self.pubs.values():
+            assert ros.wait_for_subscribers(pub)
+
+    def home_target(self, **kw):
+        return pose_msg(self.mechanism.geometry.home_position, IDENTITY, **kw)
+
+    def expect_alive(self):
+        """Check that the next good target gives the correct commands."""
+        self.out.clear()
+        self.pubs['target'].publish(self.home_target(sec=99, nanosec=1))
+        assert self.ros.wait_for(lambda: messages(self.out, 'leg_lengths'))
+        msg = messages(self.out, 'leg_lengths')[0]
+        assert_allclose(msg.position, self.mechanism.home_actuators(), atol=1e-12)
+        assert (msg.header.stamp.sec, msg.header.stamp.nanosec) == (99, 1)
+        assert_ik_outputs_safe(self.node, self.out)
+
+
+@pytest.fixture(scope='module')
+def platforms():
+    with RosHarness() as ros:
+        yield {kind: Platform(ros, kind) for kind in CONFIGS}
+
+
+def _q(axis, angle):
+    return Rotation.from_euler(axis, angle).as_quat()
+
+
+def _zero_leg_target(m):
+    g = m.geometry
+    return pose_msg(g.base_joints[0] - g.platform_joints[0], IDENTITY)
+
+
+HUGE_TWIST = (1.7e308, -1.7e308, 1.7e308, 1.7e308, -1.7e308, 1.7e308)
+
+# id -> (mechanisms, [(publisher, message factory of the mechanism)], field).
+CASES = {
+    'position_nan_x': (('hexapod', 'prs3'), [('target', lambda m: pose_msg(
+        [NAN, 0, 0.5], IDENTITY))], 'target_pose.pose.position'),
+    'position_inf_y': (('hexapod',), [('target', lambda m: pose_msg(
+        [0, INF, 0.5], IDENTITY))], 'target_pose.pose.position'),
+    'position_minus_inf_z': (('hexapod', 'prs3'), [('target', lambda m: pose_msg(
+        [0, 0, -INF], IDENTITY))], 'target_pose.pose.position'),
+    'orientation_nan': (('hexapod', 'prs3'), [('target', lambda m: pose_msg(
+        [0, 0, 0.5], [0, NAN, 0, 1]))], 'target_pose.pose.orientation'),
+    'orientation_inf': (('hexapod',), [('target', lambda m: pose_msg(
+        [0, 0, 0.5], [INF, 0, 0, 1]))], 'target_pose.pose.orientation'),
+    'quaternion_zero': (('hexapod', 'prs3'), [('target', lambda m: pose_msg(
+        [0, 0, 0.5], [0, 0, 0, 0]))], 'target_pose.pose.orientation'),
+    'quaternion_non_unit': (('hexapod', 'prs3'), [('target', lambda m: pose_msg(
+        [0, 0, 0.5], [0, 0, 0, 1.2]))], 'target_pose.pose.orientation'),
+    'quaternion_huge': (('hexapod',), [('target', lambda m: pose_msg(
+        [0, 0, 0.5], [1e300, 0, 0, 1e300]))], 'target_pose.pose.orientation'),
+    'frame_wrong': (('hexapod', 'prs3'), [('target', lambda m: pose_msg(
+        m.geometry.home_position, IDENTITY, frame='world'))], 'target_pose.header.frame_id'),
+    'outside_workspace_high': (('hexapod', 'prs3'), [('target', lambda m: pose_msg(
+        [0, 0, 0.8], IDENTITY))], 'limits'),
+    'outside_workspace_tilt': (('hexapod', 'prs3'), [('target', lambda m: pose_msg(
+        m.geometry.home_position, _q('x', 1.2)))], 'limits'),
+    'outside_workspace_huge': (('hexapod', 'prs3'), [('target', lambda m: pose_msg(
+        [1e300, -1e300, 1e300], IDENTITY))], 'limits'),
+    'singular_pose': (('hexapod',), [('target', lambda m: pose_msg(
+        m.geometry.home_position, _q('z', math.pi / 2)))], 'limits'),
+    'zero_length_leg_with_twist': (('hexapod',), [
+        ('twist', lambda m: twist_msg([0, 0, 0.1, 0, 0, 0])),
+        ('target', _zero_leg_target)], 'limits'),
+    'twist_nan': (('hexapod', 'prs3'), [('twist', lambda m: twist_msg(
+        [0, NAN, 0, 0, 0, 0]))], 'target_twist.twist'),
+    'twist_inf': (('hexapod',), [('twist', lambda m: twist_msg(
+        [0, 0, 0, INF, 0, 0]))], 'target_twist.twist'),
+    'twist_frame_wrong': (('hexapod', 'prs3'), [('twist', lambda m: twist_msg(
+        [0, 0, 0.1, 0, 0, 0], frame='platform'))], 'target_twist.header.frame_id'),
+    'twist_overflowing_rates': (('hexapod', 'prs3'), [
+        ('twist', lambda m: twist_msg(HUGE_TWIST)),
+        ('target', lambda m: pose_msg(m.geometry.home_position, IDENTITY))],
+        'target_twist.twist'),
+}
+
+PARAMS = [pytest.param(kind, case, id=f'{kind}-{case}')
+          for case, (kinds, _, _) in CASES.items() for kind in kinds]
+
+
+@pytest.mark.parametrize('kind, case', PARAMS)
+def test_bad_message_is_refused_diagnosed_and_survived(platforms, kind, case):
+    platform = platforms[kind]
+    _, steps, field = CASES[case]
+    platform.out.clear()
+    for pub, make in steps:
+        platform.pubs[pub].publish(make(platform.mechanism))
+        platform.ros.spin_for(0.02)
+    assert platform.ros.wait_for(lambda: field in warned_fields(platform.out), timeout=3.0)
+    assert not messages(platform.out, 'leg_lengths')
+    assert not messages(platform.out, 'leg_length_commands')
+    assert not messages(platform.out, 'reachable_pose')
+    if field == 'limits':
+        last = [v for v in map(values, (s for a in messages(platform.out, '/diagnostics')
+                                        for s in a.status))
+                if v.get('last_rejection_field') == 'limits'][-1]
+        assert any(k.startswith('violation.') for k in last), last
+    if any(pub == 'twist' for pub, _ in steps):
+        platform.ros.spin_for(0.15)      # let the twist time out (twist_timeout 0.1 s)
+    platform.expect_alive()
+
+
+@pytest.mark.parametrize('kind', sorted(CONFIGS))
+@pytest.mark.parametrize('stamps', [[(5, 0), (4, 0)], [(5, 0), (5, 0)], [(0, 0), (0, 0)]],
+                         ids=['backwards', 'repeated', 'unset'])
+def test_target_stamps_backwards_or_repeated_are_answered(platforms, kind, stamps):
+    # The inverse kinematics has no state across targets: every target gets its own answer.
+    platform = platforms[kind]
+    platform.out.clear()
+    for sec, nanosec in stamps:
+        platform.pubs['target'].publish(platform.home_target(sec=sec, nanosec=nanosec))
+    assert platform.ros.wait_for(lambda: len(messages(platform.out, 'leg_lengths')) == 2)
+    got = [(m.header.stamp.sec, m.header.stamp.nanosec)
+           for m in messages(platform.out, 'leg_lengths')]
+    assert got == stamps
+    for msg in messages(platform.out, 'leg_lengths'):
+        assert_allclose(msg.position, platform.mechanism.home_actuators(), atol=1e-12)
+    assert_ik_outputs_safe(platform.node, platform.out)
+
+
+def test_non_unit_quaternion_within_tolerance_is_normalised(platforms):
+    platform = platforms['hexapod']
+    platform.out.clear()
+    platform.pubs['target'].publish(pose_msg(HEX.home_position, [0, 0, 0, 1.0005]))
+    assert platform.ros.wait_for(lambda: messages(platform.out, 'leg_lengths'))
+    assert_allclose(messages(platform.out, 'leg_lengths')[0].position,
+                    platform.mechanism.home_actuators(), atol=1e-12)
+
+
+def _answers(platform):
+    return [a.status[0] for a in messages(platform.out, 'reachability')]
+
+
+QUERY_CASES = {
+    'check_pose_nan': ('check_pose', lambda m: pose_msg([NAN, 0, 0.5], IDENTITY),
+                       'check_pose[0].position'),
+    'check_pose_zero_quaternion': ('check_pose', lambda m: pose_msg([0, 0, 0.5], [0] * 4),
+                                   'check_pose[0].orientation'),
+    'check_pose_frame_wrong': ('check_pose', lambda m: pose_msg(
+        [0, 0, 0.5], IDENTITY, frame='world'), 'check_pose.header.frame_id'),
+    'check_trajectory_empty': ('check_trajectory', lambda m: MultiDOFJointTrajectory(),
+                               'check_trajectory.points'),
+    'check_trajectory_no_transforms': ('check_trajectory', lambda m: _without_transforms(m),
+                                       'check_trajectory.points[1].transforms'),
+    'check_trajectory_inf': ('check_trajectory', lambda m: trajectory_msg(
+        [m.geometry.home_position, [0, INF, 0.5]], [IDENTITY] * 2),
+        'check_trajectory[1].position'),
+}
+
+
+def _without_transforms(m):
+    msg = trajectory_msg([m.geometry.home_position] * 3, [IDENTITY] * 3)
+    msg.points[1].transforms = []
+    return msg
+
+
+@pytest.mark.parametrize('kind', sorted(CONFIGS))
+@pytest.mark.parametrize('case', sorted(QUERY_CASES))
+def test_bad_reachability_query_is_an_invalid_query_naming_the_field(platforms, kind, case):
+    platform = platforms[kind]
+    topic, make, field = QUERY_CASES[case]
+    platform.out.clear()
+    platform.pubs[topic].publish(make(platform.mechanism))
+    assert platform.ros.wait_for(lambda: _answers(platform))
+    status = _answers(platform)[0]
+    assert status.level == DiagnosticStatus.ERROR and 'invalid query' in status.message
+    assert values(status)['invalid_field'] == field
+    assert not messages(platform.out, 'leg_lengths')
+    platform.expect_alive()
+
+
+@pytest.mark.parametrize('kind', sorted(CONFIGS))
+def test_huge_trajectory_query_answers_within_seconds(platforms, kind):
+    platform = platforms[kind]
+    rng = np.random.default_rng(3)
+    n = 20_000
+    home = platform.mechanism.geometry.home_position
+    P = home + rng.normal(0.0, 0.002, (n, 3))
+    Q = Rotation.from_rotvec(np.c_[rng.normal(0.0, 0.01, (n, 2)), np.zeros(n)]).as_quat()
+    msg = trajectory_msg(P, Q)
+    platform.out.clear()
+    t0 = time.monotonic()
+    platform.pubs['check_trajectory'].publish(msg)
+    assert platform.ros.wait_for(lambda: _answers(platform), timeout=20.0)
+    elapsed = time.monotonic() - t0
+    assert elapsed < 10.0, elapsed
+    status = _answers(platform)[0]
+    assert values(status)['poses'] == str(n)
+    # The executor is free again: the next target is answered at once.
+    platform.expect_alive()
