@@ -230,7 +230,7 @@ class FKNode(Node):
     def _publish_twist(self, result, rates, stamp) -> None:
         cond = self.mechanism.condition_number(result.position, result.quaternion)
         try:
-            if not cond <= fk_params.TWIST_CONDITION_LIMIT:
+            if not cond <= fk_params.CONDITION_WARNING:
                 raise np.linalg.LinAlgError(f'condition number {cond:.3g}')
             twist = self.mechanism.twist_from_rates(result.position, result.quaternion, rates)
         except np.linalg.LinAlgError as err:

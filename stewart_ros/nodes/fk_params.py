@@ -46,9 +46,6 @@ PARAMETERS = (
 #: Accepted values of ``fk_method``.
 FK_METHODS = ('auto', 'closed_form', 'newton')
 
-#: Condition numbers above this make the diagnostics warn (near a singular pose).
+#: Condition numbers above this make the diagnostics warn (near a singular pose), and no twist
+#: is estimated from leg rates there (the pose, and so the Jacobian, is not accurate enough).
 CONDITION_WARNING = 1e4
-
-#: Above this condition number no twist is estimated from leg rates (its relative error is
-#: about the condition number times the machine epsilon).
-TWIST_CONDITION_LIMIT = 1e10
