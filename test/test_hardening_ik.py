@@ -190,6 +190,9 @@ QUERY_CASES = {
                                'check_trajectory.points'),
     'check_trajectory_no_transforms': ('check_trajectory', lambda m: _without_transforms(m),
                                        'check_trajectory.points[1].transforms'),
+    'check_trajectory_time_backwards': ('check_trajectory', lambda m: trajectory_msg(
+        [m.geometry.home_position] * 3, [IDENTITY] * 3, dt=-0.1),
+        'check_trajectory.points[1].time_from_start'),
     'check_trajectory_inf': ('check_trajectory', lambda m: trajectory_msg(
         [m.geometry.home_position, [0, INF, 0.5]], [IDENTITY] * 2),
         'check_trajectory[1].position'),

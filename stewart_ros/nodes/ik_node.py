@@ -175,6 +175,12 @@ class IKNode(Node):
     def _on_check_trajectory(self, msg: MultiDOFJointTrajectory) -> None:
         def poses():
             arrays = trajectory_arrays(msg.points, 'check_trajectory.points')
+            late = np.flatnonzero(np.diff(arrays.times) <= 0.0)
+            if late.size:
+                k = int(late[0]) + 1
+                raise MessageError(f'check_trajectory.points[{k}].time_from_start',
+                                   f'{arrays.times[k]:.9g} s is not later than the previous '
+                                   'point')
             return list(zip(arrays.positions, arrays.quaternions)), arrays.times
         self._answer_query(msg.header, 'check_trajectory', poses)
 
