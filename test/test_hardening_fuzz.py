@@ -293,3 +293,58 @@ def test_fuzz_read_trajectory_raises_only_trajectory_file_error(tmp_path_factory
     np.testing.assert_allclose(np.linalg.norm(table.quaternions, axis=1), 1.0, atol=1e-12)
     for extra in (table.twists, table.accelerations, table.wrenches):
         assert extra is None or (extra.shape == (n, 6) and np.all(np.isfinite(extra)))
+
+
+@pytest.fixture(scope='module')
+def viewers():
+    """Return a marker_node and a sim_node of the hexapod and of the 3-PRS, built once."""
+    from stewart_ros.nodes.marker_node import MarkerNode
+    from stewart_ros.nodes.sim_node import SimNode
+    context = Context()
+    rclpy.init(context=context)
+    built = {}
+    try:
+        for kind in ('hexapod', 'prs3'):
+            for cls in (MarkerNode, SimNode):
+                node = cls(context=context, namespace=f'{cls.__name__.lower()}_{kind}',
+                           parameter_overrides=overrides(CONFIGS[kind], marker_rate=1000.0)
+                           if cls is MarkerNode else overrides(CONFIGS[kind]))
+                built[cls.__name__, kind] = (node, capture(node))
+        yield built
+    finally:
+        for node, _ in built.values():
+            node.destroy_node()
+        rclpy.shutdown(context=context)
+
+
+@pytest.mark.parametrize('kind', ['hexapod', 'prs3'])
+def test_fuzz_marker_and_sim_callbacks(viewers, kind):
+    from std_msgs.msg import Float64MultiArray
+    markers, marker_out = viewers['MarkerNode', kind]
+    sim, sim_out = viewers['SimNode', kind]
+    m = sim.mechanism
+
+    @settings(FUZZ, max_examples=100)
+    @given(st.one_of(st.lists(ANY, min_size=3, max_size=3), st.lists(SMALL, min_size=3,
+                                                                     max_size=3)),
+           st.lists(ANY, min_size=4, max_size=4),
+           st.lists(st.one_of(ANY, st.floats(-1.0, 1.0)), max_size=7))
+    def run(p, q, command):
+        marker_out.clear()
+        sim_out.clear()
+        if p[2] == p[2] and abs(p[2]) < 0.1:
+            p = [p[0], p[1], p[2] + float(m.geometry.home_position[2])]
+        markers._last_ns = None          # every example drawn, not one per millisecond
+        markers._on_pose(pose_msg(p, q))
+        for array in messages(marker_out, 'markers'):
+            for marker in array.markers:
+                assert all(math.isfinite(v) for pt in marker.points for v in (pt.x, pt.y,
+                                                                               pt.z))
+                assert all(0.0 <= c.r <= 1.0 and 0.0 <= c.g <= 1.0 for c in marker.colors)
+        sim._on_command(Float64MultiArray(data=command))
+        sim._step()
+        for state in messages(sim_out, 'joint_states'):
+            assert np.all(np.isfinite(state.position)) and np.all(np.isfinite(state.velocity))
+            assert np.all(np.asarray(state.position) >= m.actuator_min - 1e-9)
+            assert np.all(np.asarray(state.position) <= m.actuator_max + 1e-9)
+    run()

@@ -76,7 +76,7 @@ class MarkerNode(Node):
             return
         p, o = msg.pose.position, msg.pose.orientation
         values = (p.x, p.y, p.z, o.x, o.y, o.z, o.w)
-        norm = math.sqrt(o.x ** 2 + o.y ** 2 + o.z ** 2 + o.w ** 2)
+        norm = math.hypot(o.x, o.y, o.z, o.w)   # a float ** 2 may raise OverflowError
         if not all(math.isfinite(v) for v in values) or abs(norm - 1.0) > 1e-3:
             self.get_logger().warning('estimated_pose: not a finite pose with a unit '
                                       'quaternion; not drawn', throttle_duration_sec=1.0)
