@@ -338,8 +338,8 @@ def test_fuzz_marker_and_sim_callbacks(viewers, kind):
         markers._on_pose(pose_msg(p, q))
         for array in messages(marker_out, 'markers'):
             for marker in array.markers:
-                assert all(math.isfinite(v) for pt in marker.points for v in (pt.x, pt.y,
-                                                                               pt.z))
+                xyz = [v for pt in marker.points for v in (pt.x, pt.y, pt.z)]
+                assert all(math.isfinite(v) for v in xyz)
                 assert all(0.0 <= c.r <= 1.0 and 0.0 <= c.g <= 1.0 for c in marker.colors)
         sim._on_command(Float64MultiArray(data=command))
         sim._step()
