@@ -68,6 +68,10 @@ class StewartMechanism:
         g = self.geometry
         return ik.leg_lengths(g, g.home_position, quaternion_to_matrix(g.home_quaternion))
 
+    def within_limits(self, positions, quaternions) -> np.ndarray:
+        """Reachability of N poses (unit quaternions) in one vectorised pass, shape (N,)."""
+        return ik.batch_solve(self.geometry, positions, quaternions)[1]
+
     def condition_number(self, position, quaternion) -> float:
         """Condition number of the Jacobian at a pose (rotations scaled, unit-free)."""
         g = self.geometry
@@ -109,6 +113,13 @@ class Prs3Mechanism:
         rates = None if solution.rates is None else solution.rates.tolist()
         return IKAnswer(solution.sliders.tolist(), rates, violations,
                         (solution.position, solution.quaternion))
+
+    def within_limits(self, positions, quaternions) -> np.ndarray:
+        """Reachability of N poses from their heights and tilts, shape (N,)."""
+        from stewart_ros.core import prs3
+        x = np.array([prs3.coordinates_from_pose(p, q)
+                      for p, q in zip(positions, quaternions)]).reshape(-1, 3)
+        return prs3.batch_solve(self.geometry, x)[1]
 
     def home_actuators(self) -> np.ndarray:
         """Return the slider positions at the home pose, m."""

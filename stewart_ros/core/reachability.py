@@ -53,12 +53,18 @@ def check_poses(mechanism, positions, quaternions, times=None) -> Reachability:
     """
     positions = np.asarray(positions, dtype=float).reshape(-1, 3)
     quaternions = np.asarray(quaternions, dtype=float).reshape(-1, 4)
-    within = np.array([not mechanism.ik(*p, *q).violations
-                       for p, q in zip(positions.tolist(), quaternions.tolist())], dtype=bool)
-    failed = np.flatnonzero(~within)
-    if failed.size == 0:
+    # One vectorised pass, then the exact single-pose check (the nodes' own) on the poses
+    # it flags, so that a pose on a bound to the last bit is judged as the IK node judges.
+    within = np.asarray(mechanism.within_limits(positions, quaternions), dtype=bool).copy()
+    first, violations = None, ()
+    for k in np.flatnonzero(~within):
+        found = mechanism.ik(*positions[k].tolist(), *quaternions[k].tolist()).violations
+        if found:
+            first, violations = int(k), found
+            break
+        within[k] = True
+    if first is None:
         return Reachability(True, within, None, None, (), 0)
-    k = int(failed[0])
-    violations = mechanism.ik(*positions[k].tolist(), *quaternions[k].tolist()).violations
-    return Reachability(False, within, k, None if times is None else float(times[k]),
-                        violations, int(failed.size))
+    failed = int(np.count_nonzero(~within))
+    return Reachability(False, within, first, None if times is None else float(times[first]),
+                        violations, failed)

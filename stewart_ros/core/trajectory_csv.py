@@ -72,6 +72,8 @@ def read_trajectory(path, *, quaternion_tolerance: float = 1e-3) -> TrajectoryTa
             table = [row for row in csv.reader(f) if row and not row[0].startswith('#')]
     except OSError as err:
         raise TrajectoryFileError(f'{path}: cannot read: {err.strerror}') from err
+    except UnicodeDecodeError as err:
+        raise TrajectoryFileError(f'{path}: not UTF-8 text (byte {err.start})') from err
     if not table:
         raise TrajectoryFileError(f'{path}: empty file')
     header = [h.strip() for h in table[0]]
