@@ -2,10 +2,10 @@
 # SPDX-License-Identifier: Apache-2.0
 """The dynamics node in-process (hexapod, 3-PRS): forces match the core, bad input is refused."""
 
-from builtin_interfaces.msg import Duration
 from conftest import CONFIG_DIR
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
-from geometry_msgs.msg import Transform, Twist, WrenchStamped
+from geometry_msgs.msg import WrenchStamped
+from messages import trajectory_msg
 import numpy as np
 from numpy.testing import assert_allclose
 import pytest
@@ -22,43 +22,13 @@ from stewart_ros.core.dynamics_base import make_trajectory
 from stewart_ros.core.mass_properties import mass_properties_from_parameters
 from stewart_ros.nodes.common import StartupError
 from stewart_ros.nodes.dynamics_node import DynamicsNode
-from trajectory_msgs.msg import JointTrajectory, MultiDOFJointTrajectory, \
-    MultiDOFJointTrajectoryPoint
+from trajectory_msgs.msg import JointTrajectory, MultiDOFJointTrajectory
 
 HEXAPOD_FILE = CONFIG_DIR / 'hexapod.yaml'
 HEXAPOD = geometry_from_file(HEXAPOD_FILE)
 MASS = mass_properties_from_parameters(load_params_file(HEXAPOD_FILE), HEXAPOD)
 PRS3_FILE = CONFIG_DIR / 'prs3_li_xu2005.yaml'
 PRS3 = prs3.prs3_geometry_from_file(PRS3_FILE)
-
-
-def _twist(values):
-    t = Twist()
-    t.linear.x, t.linear.y, t.linear.z, t.angular.x, t.angular.y, t.angular.z = map(
-        float, values)
-    return t
-
-
-def trajectory_msg(P, Q, XI=None, XID=None, dt=0.01, frame='base'):
-    """Build a MultiDOFJointTrajectory of the given samples (velocities optional)."""
-    msg = MultiDOFJointTrajectory()
-    msg.header.frame_id = frame
-    msg.header.stamp.sec, msg.header.stamp.nanosec = 7, 500
-    msg.joint_names = ['platform']
-    for k in range(len(P)):
-        pt = MultiDOFJointTrajectoryPoint()
-        tr = Transform()
-        tr.translation.x, tr.translation.y, tr.translation.z = map(float, P[k])
-        tr.rotation.x, tr.rotation.y, tr.rotation.z, tr.rotation.w = map(float, Q[k])
-        pt.transforms = [tr]
-        if XI is not None:
-            pt.velocities = [_twist(XI[k])]
-        if XID is not None:
-            pt.accelerations = [_twist(XID[k])]
-        ns = int(round(k * dt * 1e9))
-        pt.time_from_start = Duration(sec=ns // 10**9, nanosec=ns % 10**9)
-        msg.points.append(pt)
-    return msg
 
 
 def samples(n, seed=4):

@@ -7,6 +7,7 @@ import math
 from conftest import CONFIG_DIR
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseArray, PoseStamped, TwistStamped
+from messages import joint_state
 import numpy as np
 from numpy.testing import assert_allclose
 import pytest
@@ -25,15 +26,6 @@ GENG_FILE = CONFIG_DIR / 'geng1992_example.yaml'
 HEXAPOD_FILE = CONFIG_DIR / 'hexapod.yaml'
 GENG = geometry_from_file(GENG_FILE)
 HEXAPOD = geometry_from_file(HEXAPOD_FILE)
-
-
-def joint_state(names, positions, velocities=(), sec=7, nanosec=0):
-    msg = JointState()
-    msg.header.stamp.sec, msg.header.stamp.nanosec = sec, nanosec
-    msg.name = list(names)
-    msg.position = [float(v) for v in positions]
-    msg.velocity = [float(v) for v in velocities]
-    return msg
 
 
 def pose_of(msg):
