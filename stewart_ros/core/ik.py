@@ -187,7 +187,9 @@ class FastIK:
                 px = vx + wy * raz - wz * ray
                 py = vy + wz * rax - wx * raz
                 pz = vz + wx * ray - wy * rax
-                rates.append((sx * px + sy * py + sz * pz) / length)
+                # A zero-length leg has no direction (and violates its stroke anyway).
+                rates.append((sx * px + sy * py + sz * pz) / length if length > 0.0
+                             else math.nan)
         violations = () if ok else self._violations(x, y, z, qx, qy, qz, qw)
         return lengths, rates, violations
 

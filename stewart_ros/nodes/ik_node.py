@@ -134,12 +134,7 @@ class IKNode(Node):
         if twist is not None and (self.get_clock().now().nanoseconds - self._twist_time_ns
                                   > self._twist_timeout_ns):
             twist = None
-        try:
-            answer = self._solve(x, y, z, *q, twist)
-        except ZeroDivisionError:
-            # A leg of zero length (platform joint on its base joint) has no rate; the
-            # limits reject such a pose without the twist.
-            answer = self._solve(x, y, z, *q, None)
+        answer = self._solve(x, y, z, *q, twist)
         if answer.violations:
             self._last_violations = answer.violations
             self._reject('limits', 'target unreachable: ' + '; '.join(
