@@ -157,9 +157,16 @@ class Prs3FKBackend:
             raise FKInputError(f'slider positions must be numbers, got {sliders!r}') from err
         if d.shape != (3,):
             raise FKInputError(f'expected 3 slider positions, got {d.size}')
+        g = self.geometry
+        # No pose puts a slider farther than this from its rail point (and beyond it the
+        # solver's arithmetic would overflow).
+        bound = 10.0 * (g.base_radius + g.platform_radius + g.leg_length)
         for i, value in enumerate(d):
             if not math.isfinite(value):
                 raise FKInputError(f'leg {i + 1}: slider position {value} is not finite')
+            if abs(value) > bound:
+                raise FKInputError(f'leg {i + 1}: slider position {value:g} m is beyond any '
+                                   f'pose (|d| > {bound:g} m)')
         return d
 
     @staticmethod
