@@ -23,7 +23,7 @@ CONFIGS = {'geng': CONFIG_DIR / 'geng1992_example.yaml', 'hexapod': CONFIG_DIR /
            'prs3': CONFIG_DIR / 'prs3_li_xu2005.yaml'}
 NAN, INF = math.nan, math.inf
 #: Statuses of lengths that no pose can have (closed form, Newton or the overflow guard).
-NO_POSE = ('no_real_solution', 'no_solution_in_delta', 'joint_states.position')
+NO_POSE = ('no_real_solution', 'no_solution_in_delta', 'invalid_input', 'joint_states.position')
 
 
 class Platform:
