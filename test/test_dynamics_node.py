@@ -2,6 +2,8 @@
 # SPDX-License-Identifier: Apache-2.0
 """The dynamics node in-process (hexapod, 3-PRS): forces match the core, bad input is refused."""
 
+import contextlib
+
 from conftest import CONFIG_DIR
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from geometry_msgs.msg import WrenchStamped
@@ -39,22 +41,31 @@ def samples(n, seed=4):
     return P, Q, rng.normal(0.0, 0.2, (n, 6)), rng.normal(0.0, 3.0, (n, 6))
 
 
-@pytest.fixture
-def ros(request):
+@contextlib.contextmanager
+def dynamics_harness(config, request, *, wrench: bool):
     """Harness with a dynamics node (extra parameters by indirect parametrisation)."""
     extra = dict(diagnostics_period=0.2, **getattr(request, 'param', {}))
     with RosHarness() as harness:
-        harness.node = harness.add(DynamicsNode, HEXAPOD_FILE, **extra)
+        harness.node = harness.add(DynamicsNode, config, **extra)
         harness.trajectory = harness.probe.create_publisher(MultiDOFJointTrajectory,
                                                             'desired_trajectory', 10)
-        harness.wrench = harness.probe.create_publisher(WrenchStamped, 'external_wrench', 10)
         harness.forces = harness.collect(JointState, 'leg_forces')
         harness.commands = harness.collect(Float64MultiArray, 'leg_force_commands')
         harness.legs = harness.collect(JointTrajectory, 'leg_trajectory')
         harness.diagnostics = harness.collect(DiagnosticArray, '/diagnostics')
         assert harness.wait_for_subscribers(harness.trajectory)
-        assert harness.wait_for_subscribers(harness.wrench)
+        if wrench:
+            harness.wrench = harness.probe.create_publisher(WrenchStamped, 'external_wrench',
+                                                            10)
+            assert harness.wait_for_subscribers(harness.wrench)
         assert harness.wait_for(lambda: harness.node.count_subscribers('leg_forces') >= 1)
+        yield harness
+
+
+@pytest.fixture
+def ros(request):
+    """Harness with a hexapod dynamics node."""
+    with dynamics_harness(HEXAPOD_FILE, request, wrench=True) as harness:
         yield harness
 
 
@@ -197,18 +208,8 @@ def prs3_samples(n, seed=6, geometry=PRS3):
 
 @pytest.fixture
 def prs3_ros(request):
-    """Harness with a 3-PRS dynamics node (extra parameters by indirect parametrisation)."""
-    extra = dict(diagnostics_period=0.2, **getattr(request, 'param', {}))
-    with RosHarness() as harness:
-        harness.node = harness.add(DynamicsNode, PRS3_FILE, **extra)
-        harness.trajectory = harness.probe.create_publisher(MultiDOFJointTrajectory,
-                                                            'desired_trajectory', 10)
-        harness.forces = harness.collect(JointState, 'leg_forces')
-        harness.commands = harness.collect(Float64MultiArray, 'leg_force_commands')
-        harness.legs = harness.collect(JointTrajectory, 'leg_trajectory')
-        harness.diagnostics = harness.collect(DiagnosticArray, '/diagnostics')
-        assert harness.wait_for_subscribers(harness.trajectory)
-        assert harness.wait_for(lambda: harness.node.count_subscribers('leg_forces') >= 1)
+    """Harness with a 3-PRS dynamics node (no external wrench topic)."""
+    with dynamics_harness(PRS3_FILE, request, wrench=False) as harness:
         yield harness
 
 
