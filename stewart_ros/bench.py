@@ -23,6 +23,8 @@ SUITES = {
     'dynamics': None,
     'prs3': None,
     'nodes': 'hexapod.yaml',
+    'soak': 'hexapod.yaml',
+    'rate': 'hexapod.yaml',
 }
 
 

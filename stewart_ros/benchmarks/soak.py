@@ -1,0 +1,198 @@
+# Copyright 2026 stewart_ros contributors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Soak at 1 kHz: each node alone, then ik_node -> fk_node and dynamics_node together.
+
+Every node runs in the process of the probe feeding it, on the events executor of
+``stewart_bringup`` (see :mod:`stewart_ros.benchmarks.load`: inputs paced by the wall
+clock, answers matched by stamp). Per node: ``ik_node`` (target poses), ``fk_node`` on the
+hexapod (Newton) and on the 6-3 example of Geng et al. (closed form, every mode each cycle)
+fed the IK lengths of the same motion, and ``dynamics_node`` (one-point setpoints: pose,
+twist, acceleration). ``fk_node``'s ``joint_states`` subscription is sensor data (best
+effort, depth 5) by default; here it is overridden to reliable with depth 10 (the other
+nodes' ``qos_depth``) through ``qos_overrides./joint_states.subscription.*``, so that
+every loss counts. Then
+the three together: targets into ``ik_node``, whose ``leg_lengths`` are remapped onto
+``joint_states`` and feed ``fk_node``, and setpoints of the same samples into
+``dynamics_node``; when that fails at 1 kHz, the highest rate the three sustain without
+loss is searched for (:func:`stewart_ros.benchmarks.load.max_rate`).
+
+Figures and targets per stream:
+
+* **rate**: answers per second between the first and the last answer; target 99.9 % of
+  the offered 1000 Hz (a node that keeps up answers at the offered rate, within the
+  jitter of the first and last latency over the window).
+* **lost**: inputs never answered (after a drain); target 0 on reliable QoS.
+* **backlog**: inputs not yet answered when the last one went out; target at most 10
+  (10 ms of stream: what is in flight within a latency, not a growing queue); and the
+  **lag of the latest stamp** (the last input's latency).
+* **latency** median and p99 (arrival of the answer minus sending of the input; the two
+  ends of a chain for ``fk_node`` behind ``ik_node``).
+* **RSS growth**: VmRSS after the last input minus VmRSS after the warm-up (10 s, 1 s with
+  ``--quick``), and per minute. Target: at most 1024 kB over the run. A leak retaining
+  even 16 bytes per message (one float in a growing list costs 8–32) grows by 1.9 MB over
+  the full 120 s at 1 kHz, so the bound catches per-message leaks of the full run, while
+  leaving room for the one-off growth of allocator arenas and DDS pools, which is of the
+  order of a few hundred kB here; with ``--quick`` (3 s) it only catches large leaks.
+"""
+
+import math
+
+import numpy as np
+
+from stewart_ros.benchmarks.load import (max_rate, motion_stream, passes, PERIOD_SAMPLES,
+                                         Session)
+from stewart_ros.benchmarks.timing import Row
+from stewart_ros.core.config import load_params_file
+from stewart_ros.parameters import parameter_overrides
+
+#: Offered rate, Hz.
+RATE = 1000.0
+#: Largest accepted RSS growth over a run, kB (see the module docstring).
+RSS_LIMIT_KB = 1024.0
+#: Largest accepted backlog when the last input goes out, inputs.
+BACKLOG_LIMIT = 10
+#: Fraction of the offered rate a node that keeps up delivers.
+RATE_FRACTION = 0.999
+#: fk_node's joint_states subscription made reliable, depth 10 (the other nodes' default),
+#: through the standard QoS parameters.
+FK_RELIABLE = {'qos_overrides./joint_states.subscription.reliability': 'reliable',
+               'qos_overrides./joint_states.subscription.depth': 10}
+
+
+def ik_factory(config, **extra):
+    """``factory(context)`` of an ik_node configured by ``config`` (plus ``extra``)."""
+    from stewart_ros.nodes.ik_node import IKNode
+    params = dict(load_params_file(config), **extra.pop('params', {}))
+    return lambda ctx: IKNode(context=ctx, parameter_overrides=parameter_overrides(params),
+                              **extra)
+
+
+def fk_factory(config, stream, **extra):
+    """``factory(context)`` of an fk_node starting at the stream's first pose, reliable."""
+    from stewart_ros.nodes.fk_node import FKNode
+    params = dict(load_params_file(config), fk_initial_pose=stream.initial_pose(0),
+                  **FK_RELIABLE)
+    params.update(extra.pop('params', {}))
+    return lambda ctx: FKNode(context=ctx, parameter_overrides=parameter_overrides(params),
+                              **extra)
+
+
+def dynamics_factory(config, **extra):
+    """``factory(context)`` of a dynamics_node configured by ``config``."""
+    from stewart_ros.nodes.dynamics_node import DynamicsNode
+    params = dict(load_params_file(config), **extra.pop('params', {}))
+    return lambda ctx: DynamicsNode(context=ctx,
+                                    parameter_overrides=parameter_overrides(params), **extra)
+
+
+def node_cases(folder, count: int) -> list:
+    """
+    ``(label, factory, inputs, outputs)`` of each node fed alone, with its stream ready.
+
+    ``inputs`` and ``outputs`` are as :class:`stewart_ros.benchmarks.load.Load` takes them.
+    """
+    from geometry_msgs.msg import PoseStamped
+    from sensor_msgs.msg import JointState
+    from trajectory_msgs.msg import MultiDOFJointTrajectory
+    hexapod, geng = folder / 'hexapod.yaml', folder / 'geng1992_example.yaml'
+    s = motion_stream(hexapod, count)
+    s63 = motion_stream(geng, count)
+    return [
+        ('ik_node', ik_factory(hexapod),
+         [(PoseStamped, 'target_pose', s.target_pose)], [(JointState, 'leg_lengths')]),
+        ('fk_node (6-6 Newton)', fk_factory(hexapod, s),
+         [(JointState, 'joint_states', s.joint_state)], [(PoseStamped, 'estimated_pose')]),
+        ('fk_node (6-3 closed form)', fk_factory(geng, s63),
+         [(JointState, 'joint_states', s63.joint_state)], [(PoseStamped, 'estimated_pose')]),
+        ('dynamics_node', dynamics_factory(hexapod),
+         [(MultiDOFJointTrajectory, 'desired_trajectory', s.trajectory)],
+         [(JointState, 'leg_forces')]),
+    ]
+
+
+def together_case(config, count: int):
+    """
+    ``(factories, inputs, outputs)`` of ik_node -> fk_node and dynamics_node in one process.
+
+    ``ik_node``'s ``leg_lengths`` is remapped onto ``joint_states`` (both JointState, leg
+    names and lengths in m), which ``fk_node`` subscribes; the probe sends each target and
+    the setpoint of the same sample together.
+    """
+    from geometry_msgs.msg import PoseStamped
+    from sensor_msgs.msg import JointState
+    from trajectory_msgs.msg import MultiDOFJointTrajectory
+    s = motion_stream(config, count)
+    factories = [ik_factory(config, cli_args=['--ros-args', '-r', 'leg_lengths:=joint_states']),
+                 fk_factory(config, s), dynamics_factory(config)]
+    inputs = [(PoseStamped, 'target_pose', s.target_pose),
+              (MultiDOFJointTrajectory, 'desired_trajectory', s.trajectory)]
+    outputs = [(JointState, 'joint_states'), (PoseStamped, 'estimated_pose'),
+               (JointState, 'leg_forces')]
+    return factories, inputs, outputs
+
+
+#: Output topic -> what the answer measures, in the three-node run.
+TOGETHER_LABELS = {'joint_states': 'ik_node', 'estimated_pose': 'fk_node (after ik_node)',
+                   'leg_forces': 'dynamics_node'}
+
+
+def stream_rows(label, output, result, *, memory: bool = True) -> list:
+    """Rows of one output of a soak stream (rate, loss, backlog, lag, latency, memory)."""
+    lat = output.latencies
+    rows = [
+        Row(f'{label}: rate', output.rate, 'Hz', RATE_FRACTION * result.offered,
+            lower_is_better=False),
+        Row(f'{label}: lost', output.lost, 'msgs', 0),
+        Row(f'{label}: backlog at end', output.backlog, 'msgs', BACKLOG_LIMIT),
+        Row(f'{label}: lag of the latest stamp', output.latest_lag * 1e3, 'ms'),
+        Row(f'{label}: latency median', float(np.median(lat)) * 1e6 if lat.size else math.nan,
+            'us'),
+        Row(f'{label}: latency p99', float(np.percentile(lat, 99)) * 1e6 if lat.size
+            else math.nan, 'us'),
+    ]
+    if memory:
+        rows += [Row(f'{label}: RSS growth', result.rss_growth, 'kB', RSS_LIMIT_KB),
+                 Row(f'{label}: RSS growth per minute', result.rss_growth_per_minute,
+                     'kB/min')]
+    return rows
+
+
+def soak(factories, inputs, outputs, *, duration: float, warmup: float, rate: float = RATE):
+    """Offer ``duration`` s of inputs at ``rate`` to fresh nodes; return the StreamResult."""
+    with Session(factories) as session:
+        load = session.load(inputs, outputs)
+        if not load.wait_connected():
+            raise RuntimeError('the nodes under test were not discovered')
+        load.spin_for(0.2)
+        return load.offer(rate, int(rate * duration), warmup=int(rate * warmup))
+
+
+def run(config, quick: bool = False) -> list:
+    """Soak each node at 1 kHz, then the three together (rows as in the docstring)."""
+    duration, warmup = (3.0, 1.0) if quick else (120.0, 10.0)
+    count = int(RATE * duration) + 1
+    rows = []
+    for label, factory, inputs, outputs in node_cases(config.parent, count):
+        result = soak([factory], inputs, outputs, duration=duration, warmup=warmup)
+        (output,) = result.outputs.values()
+        rows += stream_rows(f'{label} @ {RATE:.0f} Hz', output, result)
+    factories, inputs, outputs = together_case(config, count)
+    result = soak(factories, inputs, outputs, duration=duration, warmup=warmup)
+    for topic, output in result.outputs.items():
+        rows += stream_rows(f'together @ {RATE:.0f} Hz, {TOGETHER_LABELS[topic]}', output,
+                            result, memory=False)
+    rows += [Row(f'together @ {RATE:.0f} Hz: RSS growth', result.rss_growth, 'kB',
+                 RSS_LIMIT_KB),
+             Row(f'together @ {RATE:.0f} Hz: RSS growth per minute',
+                 result.rss_growth_per_minute, 'kB/min')]
+    if not passes(result):
+        motion_stream(config, PERIOD_SAMPLES)      # the search may run past `count` inputs
+        with Session(factories) as session:
+            load = session.load(inputs, outputs)
+            load.wait_connected()
+            search = max_rate(load, start=125.0, step_s=1.0 if quick else 10.0,
+                              max_rate=RATE)
+        rows.append(Row('together: highest rate without loss', search.rate, 'Hz', RATE,
+                        lower_is_better=False))
+    return rows
