@@ -161,6 +161,18 @@ class LagrangeDynamics:
         """
         return self._fast.leg_forces(position, R, twist, acceleration, wrench)
 
+    def sample(self, position, R, twist=None, acceleration=None, wrench=None):
+        """
+        Leg forces of one sample inside the limits, on Python floats (the control-rate path).
+
+        :param position: 3 floats; :param R: the nine entries of R_BP, row-major;
+            :param twist, acceleration, wrench: 6 floats each or None (zero).
+        :returns: ``(forces array, lengths, rates, accelerations lists)``, or
+            ``(None, lengths, None, None)`` when a stroke or joint-angle limit is violated.
+        :raises DynamicsError: when the Jacobian is singular.
+        """
+        return self._fast.sample(position, R, twist, acceleration, wrench)
+
     def terms(self, position, R, twist=None, wrench=None) -> DynamicsTerms:
         """M, C, G, Q_ext and J at one state (the canonical form, for analysis and control)."""
         traj = single_sample(position, R, twist, None, wrench)

@@ -49,6 +49,14 @@ class FastForces:
         self._inertia = tuple(mass.platform_inertia.reshape(-1).tolist())
         self._tool = tuple(mass.tool_point.tolist())
         self._g = tuple(mass.gravity.tolist())
+        # Stroke and joint-angle limits of each leg, for :meth:`sample`.
+        self._limits = tuple(
+            (tuple(geometry.base_joint_axes[i].tolist()),
+             tuple(geometry.platform_joint_axes[i].tolist()),
+             float(geometry.leg_min_length[i]), float(geometry.leg_max_length[i]))
+            for i in range(6))
+        self._cos_base = math.cos(geometry.base_joint_max_angle)
+        self._cos_platform = math.cos(geometry.platform_joint_max_angle)
 
     def __call__(self, position, R, twist, acceleration, wrench):
         """
@@ -60,6 +68,22 @@ class FastForces:
         :param acceleration: (ax, ay, az, dwx, dwy, dwz), or None for zero.
         :param wrench: external (Fx, Fy, Fz, Mx, My, Mz) at the tool point in B, or None.
         """
+        return self._evaluate(position, R, twist, acceleration, wrench, False)
+
+    def sample(self, position, R, twist, acceleration, wrench):
+        """
+        Like calling the instance, but inside the limits only.
+
+        The stroke and joint-angle limits are checked in the same pass as the legs'
+        kinematics, as :func:`stewart_ros.core.ik.batch_solve` does (cosines of the joint
+        angles against the cosines of the cone half-angles; a zero-length leg is outside).
+
+        :returns: ``(forces, lengths, rates, accelerations)``, forces an array; when a leg
+            is outside a limit ``(None, lengths, None, None)`` (nothing else computed).
+        """
+        return self._evaluate(position, R, twist, acceleration, wrench, True)
+
+    def _evaluate(self, position, R, twist, acceleration, wrench, limits):
         px, py, pz = position
         r0, r1, r2, r3, r4, r5, r6, r7, r8 = R
         vx, vy, vz, wx, wy, wz = twist if twist is not None else (0.0,) * 6
@@ -72,12 +96,26 @@ class FastForces:
         fx = fy = fz = mx = my = mz = 0.0
         cols, lengths, rates, accs = [], [], [], []
         heavy = self._heavy
-        for (ax, ay, az), (bx, by, bz), m, eta, inertia_0, kappa in self._legs:
+        within = True
+        cos_base, cos_platform = self._cos_base, self._cos_platform
+        for ((ax, ay, az), (bx, by, bz), m, eta, inertia_0, kappa), limit in zip(
+                self._legs, self._limits):
             rx = r0 * ax + r1 * ay + r2 * az
             ry = r3 * ax + r4 * ay + r5 * az
             rz = r6 * ax + r7 * ay + r8 * az
             sx, sy, sz = px + rx - bx, py + ry - by, pz + rz - bz
             length = math.sqrt(sx * sx + sy * sy + sz * sz)
+            if limits:
+                (ux, uy, uz), (cx, cy, cz), lo, hi = limit
+                if not (lo <= length <= hi and length > 0.0
+                        and (sx * ux + sy * uy + sz * uz) / length >= cos_base
+                        and -(sx * (r0 * cx + r1 * cy + r2 * cz)
+                              + sy * (r3 * cx + r4 * cy + r5 * cz)
+                              + sz * (r6 * cx + r7 * cy + r8 * cz)) / length >= cos_platform):
+                    within = False
+                if not within:
+                    lengths.append(length)
+                    continue
             inv = 1.0 / length
             nx, ny, nz = sx * inv, sy * inv, sz * inv
             qx = vx + wy * rz - wz * ry
@@ -108,6 +146,8 @@ class FastForces:
                 mx += ry * hz - rz * hy
                 my += rz * hx - rx * hz
                 mz += rx * hy - ry * hx
+        if not within:
+            return None, lengths, None, None
         # Platform, Newton-Euler about the origin.
         big_m = self._mass
         cx, cy, cz = self._com

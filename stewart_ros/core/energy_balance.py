@@ -98,6 +98,10 @@ class EnergyBalanceDynamics:
         """Rod forces of one sample; arrays of shape (6,). Arguments as in LagrangeDynamics."""
         return self._fast.leg_forces(position, R, twist, acceleration, wrench)
 
+    def sample(self, position, R, twist=None, acceleration=None, wrench=None):
+        """Rod forces of one sample inside the limits; as :meth:`LagrangeDynamics.sample`."""
+        return self._fast.sample(position, R, twist, acceleration, wrench)
+
 
 def static_forces(geometry: StewartGeometry, mass: MassProperties, position, R,
                   wrench=None) -> FloatArray:
