@@ -28,6 +28,7 @@ default:
 
 from dataclasses import dataclass
 import math
+from typing import NamedTuple
 
 import numpy as np
 
@@ -38,6 +39,7 @@ from stewart_ros.core.dynamics_base import (DynamicsError, LegForces, make_traje
                                             Trajectory)
 from stewart_ros.core.mass_properties import mass_properties_from_parameters
 from stewart_ros.core.mechanism import PRS3, STEWART
+from stewart_ros.core.pose import quaternion_to_matrix_tuple
 from stewart_ros.core.shapes import FloatArray
 
 #: ``dynamics_model`` values that take the mechanism's default model.
@@ -116,6 +118,29 @@ class ActuatorDynamics:
         return np.einsum('ni,ni->n', self.forces, self.rates)
 
 
+class ActuatorSample(NamedTuple):
+    """
+    Actuator motion and forces of one sample (k actuators), as Python lists.
+
+    The single-sample counterpart of :class:`ActuatorDynamics` (its row 0), from
+    :meth:`MechanismDynamics.compute_one`.
+
+    :ivar positions: leg lengths or slider positions, k values, m.
+    :ivar rates: their rates, m/s (NaN when unreachable).
+    :ivar accelerations: their accelerations, m/s^2 (NaN when unreachable).
+    :ivar forces: actuator forces, N (NaN when unreachable).
+    :ivar reachable: every actuator and joint inside its limits.
+    :ivar violations: the violated limits (empty when reachable).
+    """
+
+    positions: list
+    rates: list
+    accelerations: list
+    forces: list
+    reachable: bool
+    violations: tuple
+
+
 def resolve_model(mechanism_name: str, name) -> str:
     """
     Return the model ``dynamics_model`` names for a mechanism (its default when empty/auto).
@@ -177,8 +202,10 @@ class MechanismDynamics:
             self._model = make_dynamics_model(self.model, self.geometry, mass)
             limit = mass.leg_force_limit if force_limit is None else force_limit
         else:
+            from stewart_ros.core.prs3.fast_dynamics import Prs3FastDynamics
             self.mass = None
             self._model = None
+            self._fast = Prs3FastDynamics(self.geometry, self.model)
             limit = np.full(k, math.inf) if force_limit is None else force_limit
         self.force_limit = np.broadcast_to(np.asarray(limit, dtype=float), (k,)).copy()
 
@@ -210,6 +237,72 @@ class MechanismDynamics:
         if wrenches is not None and np.any(traj.wrenches):
             raise DynamicsError('wrenches: the 3-PRS models take no external wrench')
         return self._prs3(traj, q)
+
+    def compute_one(self, position, quaternion, twist=None, acceleration=None,
+                    wrench=None) -> ActuatorSample:
+        """
+        Actuator motion and forces of one sample, in pure Python (the control-rate path).
+
+        Equal to row 0 of :meth:`compute` on the same sample (the tests compare them): a
+        reachable, regular sample is evaluated on Python floats without numpy or scipy
+        (apart from one small LAPACK solve); any other (unreachable, singular, not finite,
+        an arithmetic exception) is handed to :meth:`compute`, which decides and names the
+        violated limits.
+
+        :param position: platform origin in B, 3 floats, m.
+        :param quaternion: x, y, z, w, 4 floats; normalised here (norm within 1e-3, as in
+            :meth:`compute`).
+        :param twist: 6 floats or None (zero); :param acceleration: 6 floats or None.
+        :param wrench: hexapod only: external ``(F, M)`` at the tool point in B, 6 floats,
+            or None.
+        :raises DynamicsError: as :meth:`compute`.
+        """
+        ok = len(position) == 3 and len(quaternion) == 4
+        values = tuple(position) + tuple(quaternion)
+        for extra, width in ((twist, 6), (acceleration, 6), (wrench, 6)):
+            if extra is not None:
+                ok = ok and len(extra) == width
+                values += tuple(extra)
+        out = None
+        if ok and all(math.isfinite(v) for v in values):
+            qx, qy, qz, qw = quaternion
+            norm = math.sqrt(qx * qx + qy * qy + qz * qz + qw * qw)
+            if abs(norm - 1.0) <= 1e-3:
+                R = quaternion_to_matrix_tuple(qx / norm, qy / norm, qz / norm, qw / norm)
+                out = self._one(position, R, twist, acceleration, wrench)
+        if out is not None:
+            return out
+        row = self.compute(*(None if a is None else np.asarray(a, dtype=float)[None, :]
+                             for a in (position, quaternion, twist, acceleration, wrench)))
+        return ActuatorSample(row.positions[0].tolist(), row.rates[0].tolist(),
+                              row.accelerations[0].tolist(), row.forces[0].tolist(),
+                              bool(row.reachable[0]), row.violations[0])
+
+    def _one(self, position, R, twist, acceleration, wrench) -> ActuatorSample | None:
+        """Pure-Python evaluation of a regular, reachable sample, else None."""
+        zero = (0.0,) * 6
+        if self.mechanism.name == STEWART:
+            try:
+                forces, lengths, rates, accelerations = self._model.sample(
+                    position, R, twist, acceleration, wrench)
+            except (ArithmeticError, ValueError):        # DynamicsError: singular
+                return None
+            if forces is None:
+                return None
+            forces = forces.tolist()
+        else:
+            if wrench is not None and any(wrench):
+                return None
+            got = self._fast.sample(position, R, zero if twist is None else twist,
+                                    zero if acceleration is None else acceleration)
+            if got is None:
+                return None
+            lengths, rates, accelerations, forces = got
+        for values in (lengths, rates, accelerations, forces):
+            for v in values:
+                if not math.isfinite(v):
+                    return None
+        return ActuatorSample(lengths, rates, accelerations, forces, True, ())
 
     def _violations(self, positions, quaternions, reachable) -> tuple:
         out = []
