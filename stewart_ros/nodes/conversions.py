@@ -68,6 +68,30 @@ def trajectory_arrays(points, field: str = 'points') -> TrajectoryArrays:
     return TrajectoryArrays(times, P, Q, XI, XID, tuple(no_vel), tuple(no_acc))
 
 
+def point_values(point):
+    """
+    One MultiDOFJointTrajectory point as tuples of floats (the one-point hot path).
+
+    The same fields as :func:`trajectory_arrays` reads, without building arrays.
+
+    :returns: ``(position (3,), quaternion (4,) as given, twist (6,) or None, acceleration
+        (6,) or None)``, None for a missing velocity or acceleration; or None when the
+        point has no transforms.
+    """
+    if not point.transforms:
+        return None
+    tf = point.transforms[0]
+    tr, rot = tf.translation, tf.rotation
+    out = [(tr.x, tr.y, tr.z), (rot.x, rot.y, rot.z, rot.w)]
+    for values in (point.velocities, point.accelerations):
+        if values:
+            lin, ang = values[0].linear, values[0].angular
+            out.append((lin.x, lin.y, lin.z, ang.x, ang.y, ang.z))
+        else:
+            out.append(None)
+    return tuple(out)
+
+
 def pose_arrays(pose: Pose):
     """Return ``(position (3,), quaternion (4,))`` of a geometry_msgs/Pose, as given."""
     p, o = pose.position, pose.orientation

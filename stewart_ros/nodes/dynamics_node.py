@@ -30,8 +30,14 @@ actuator values that are not finite (velocities or accelerations too large) publ
 nothing; forces above the limit (``leg_force_limit`` of the hexapod,
 ``actuator_force_limit`` of the 3-PRS, none by default) are published and reported on
 ``/diagnostics`` with the actuator and the time of the point.
+
+A one-point trajectory (a setpoint stream) takes a path on Python floats
+(:meth:`~stewart_ros.core.mechanism_dynamics.MechanismDynamics.compute_one`, prebuilt
+output messages) that accepts exactly what the general path accepts and publishes the same;
+whatever it would not accept goes to the general path, which refuses it and diagnoses why.
 """
 
+from array import array
 import math
 
 from geometry_msgs.msg import WrenchStamped
@@ -43,15 +49,17 @@ from std_msgs.msg import Float64MultiArray
 
 from stewart_ros.core.dynamics_base import DynamicsError
 from stewart_ros.core.mechanism_dynamics import dynamics_from_parameters
-from stewart_ros.core.pose import quaternion_to_matrix
+from stewart_ros.core.pose import quaternion_to_matrix, quaternion_to_matrix_tuple
 from stewart_ros.nodes import dynamics_params
 from stewart_ros.nodes.common import (command_qos, declare_mechanism, declare_parameters,
                                       DiagnosticsReporter, exit_with, OK, overridable, run,
                                       StartupError, WARN)
-from stewart_ros.nodes.conversions import MessageError, trajectory_arrays
+from stewart_ros.nodes.conversions import MessageError, point_values, trajectory_arrays
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint, MultiDOFJointTrajectory
 
 _COMMON = {s.name for s in dynamics_params.COMMON_PARAMETERS}
+_ZERO_FILLED = ('desired_trajectory.points[0].velocities',
+                'desired_trajectory.points[0].accelerations')
 
 
 class DynamicsNode(Node):
@@ -69,6 +77,7 @@ class DynamicsNode(Node):
             self.dynamics = dynamics_from_parameters(self._model_values, self.mechanism)
         except ValueError as err:
             raise StartupError(f'invalid parameter {err}') from err
+        self._force_limit = tuple(self.dynamics.force_limit.tolist())
         self._quaternion_tolerance = p['quaternion_tolerance']
         self._wrench_timeout_ns = int(p['wrench_timeout'] * 1e9)
         self._throttle = p['warn_throttle_period']
@@ -78,6 +87,9 @@ class DynamicsNode(Node):
         self._platform_frame = self.geometry.platform_frame
         depth = p['qos_depth']
         qos = command_qos(depth)
+        # Prebuilt outputs of the one-point path (publishing serialises them at once).
+        self._state = JointState(name=self._names)
+        self._command = Float64MultiArray()
         self._forces_pub = self.create_publisher(JointState, 'leg_forces', qos,
                                                  qos_overriding_options=overridable())
         self._commands_pub = self.create_publisher(Float64MultiArray, 'leg_force_commands', qos,
@@ -96,7 +108,7 @@ class DynamicsNode(Node):
         self._reported = (0, 0)
         self._last_rejection = None
         self._last_excess = {}
-        self._peak = None
+        self._peak_forces = None
         self._defaulted = []
         self._last_immediate_ns = None
         self._diag_timer = self.create_timer(p['diagnostics_period'],
@@ -115,6 +127,7 @@ class DynamicsNode(Node):
             except ValueError as err:
                 return SetParametersResult(successful=False, reason=str(err))
             self.dynamics = dynamics
+            self._force_limit = tuple(dynamics.force_limit.tolist())
             self._model_values = values
         for param in params:
             if param.name == 'quaternion_tolerance':
@@ -140,19 +153,40 @@ class DynamicsNode(Node):
             self._wrench = None
             return
         self._wrench = (np.array(values), frame == self._platform_frame,
-                        self.get_clock().now().nanoseconds)
+                        self.get_clock().now().nanoseconds, values)
 
-    def _wrenches(self, quaternions):
+    def _current_wrench(self):
+        """Return the wrench message in force, or None (none received, or too old)."""
         if self._wrench is None:
             return None
-        values, in_platform, stamp = self._wrench
-        age = self.get_clock().now().nanoseconds - stamp
+        age = self.get_clock().now().nanoseconds - self._wrench[2]
         if self._wrench_timeout_ns and age > self._wrench_timeout_ns:
             return None
+        return self._wrench
+
+    def _wrenches(self, quaternions):
+        wrench = self._current_wrench()
+        if wrench is None:
+            return None
+        values, in_platform, _, _ = wrench
         if not in_platform:
             return np.tile(values, (len(quaternions), 1))
         rotations = quaternion_to_matrix(quaternions)
         return np.concatenate((rotations @ values[:3], rotations @ values[3:]), axis=1)
+
+    def _wrench_one(self, quaternion):
+        """Return the wrench in force in B for one unit quaternion, 6 floats, or None."""
+        wrench = self._current_wrench()
+        if wrench is None:
+            return None
+        _, in_platform, _, values = wrench
+        if not in_platform:
+            return values
+        r0, r1, r2, r3, r4, r5, r6, r7, r8 = quaternion_to_matrix_tuple(*quaternion)
+        fx, fy, fz, mx, my, mz = values
+        return (r0 * fx + r1 * fy + r2 * fz, r3 * fx + r4 * fy + r5 * fz,
+                r6 * fx + r7 * fy + r8 * fz, r0 * mx + r1 * my + r2 * mz,
+                r3 * mx + r4 * my + r5 * mz, r6 * mx + r7 * my + r8 * mz)
 
     def _on_trajectory(self, msg: MultiDOFJointTrajectory) -> None:
         self._received += 1
@@ -161,9 +195,73 @@ class DynamicsNode(Node):
             self._reject('desired_trajectory.header.frame_id', f'trajectory frame "{frame}" '
                          f'is not the base frame "{self._base_frame}"')
             return
-        if not msg.points:
+        points = msg.points
+        if not points:
             self._reject('desired_trajectory.points', 'the trajectory has no points')
             return
+        if len(points) == 1 and self._single_point(msg, points[0]):
+            self._accepted += 1
+            return
+        self._trajectory(msg)
+
+    def _single_point(self, msg, point) -> bool:
+        """
+        Answer a one-point trajectory on Python floats; False leaves it to the general path.
+
+        Every check of :meth:`_trajectory` is made here too (finite values, a quaternion
+        norm within the tolerance, the limits, finite actuator values) and only a point
+        that passes them all is answered here, with the same outputs and diagnostics. A
+        point that fails one goes to the general path, so that its refusal and the
+        diagnostic naming the field are the general path's own.
+        """
+        values = point_values(point)
+        if values is None:
+            return False
+        isfinite = math.isfinite
+        for group in values:
+            if group is not None:
+                for v in group:
+                    if not isfinite(v):
+                        return False
+        position, (qx, qy, qz, qw), twist, acceleration = values
+        norm = math.sqrt(qx * qx + qy * qy + qz * qz + qw * qw)
+        if abs(norm - 1.0) > self._quaternion_tolerance:
+            return False
+        quaternion = (qx / norm, qy / norm, qz / norm, qw / norm)
+        try:
+            out = self.dynamics.compute_one(position, quaternion, twist, acceleration,
+                                            self._wrench_one(quaternion))
+        except DynamicsError:
+            return False
+        if not out.reachable:
+            return False
+        positions, rates, accelerations, forces = out[:4]
+        for group in (positions, rates, accelerations, forces):
+            for v in group:
+                if not isfinite(v):
+                    return False
+        zero_filled = [name for name, missing in zip(_ZERO_FILLED, (twist, acceleration))
+                       if missing is None]
+        self._defaulted = zero_filled
+        state = self._state
+        state.header.stamp = msg.header.stamp
+        state.position = array('d', positions)
+        state.velocity = array('d', rates)
+        state.effort = array('d', forces)
+        self._forces_pub.publish(state)
+        command = self._command
+        command.data = array('d', forces)
+        self._commands_pub.publish(command)
+        self._peak_forces = forces
+        for f, limit in zip(forces, self._force_limit):
+            if abs(f) > limit:
+                t = point.time_from_start
+                self._check_limits(np.array([forces]), np.array([t.sec + 1e-9 * t.nanosec]))
+                break
+        return True
+
+    def _trajectory(self, msg) -> None:
+        """Answer a trajectory of any length through arrays (the general path)."""
         try:
             arrays = trajectory_arrays(msg.points, 'desired_trajectory.points')
         except MessageError as err:
@@ -220,7 +318,7 @@ class DynamicsNode(Node):
                                                    arrays.missing_accelerations))
                            for k in missing[-1:]]
         self._publish(msg, out)
-        self._check_limits(out, times)
+        self._check_limits(out.forces, times)
         self._accepted += 1
 
     def _publish(self, msg, out) -> None:
@@ -245,15 +343,15 @@ class DynamicsNode(Node):
                                      time_from_start=pt.time_from_start)
                 for k, pt in enumerate(msg.points)]
             self._trajectory_pub.publish(traj)
-        peak = np.abs(out.forces).max(axis=0)
-        leg = int(np.argmax(peak))
-        self._peak = (self._names[leg], float(peak[leg]))
+        self._peak_forces = out.forces
 
-    def _check_limits(self, out, times) -> None:
-        excess = out.over_limit
+    def _check_limits(self, forces, times) -> None:
+        """Diagnose forces (N, k) above the actuator limits at the points' times (N,)."""
+        limit = self.dynamics.force_limit
+        with np.errstate(invalid='ignore'):
+            excess = np.abs(forces) > limit
         if not excess.any():
             return
-        forces, limit = out.forces, out.force_limit
         self._over_limit += 1
         self._last_excess = {}
         for i in np.flatnonzero(excess.any(axis=0)):
@@ -284,8 +382,13 @@ class DynamicsNode(Node):
                   'trajectories_accepted': self._accepted,
                   'trajectories_rejected': self._rejected,
                   'trajectories_over_force_limit': self._over_limit}
-        if self._peak is not None:
-            values.update(last_peak_force_leg=self._peak[0], last_peak_force=self._peak[1])
+        if self._peak_forces is not None:
+            # The peak of the last answered trajectory, worked out only when reported.
+            peak = np.abs(np.asarray(self._peak_forces, dtype=float)).reshape(
+                -1, len(self._names)).max(axis=0)
+            leg = int(np.argmax(peak))
+            values.update(last_peak_force_leg=self._names[leg],
+                          last_peak_force=float(peak[leg]))
         if self._last_rejection is not None:
             values.update(last_rejection_field=self._last_rejection[0],
                           last_rejection=self._last_rejection[1])
