@@ -188,3 +188,89 @@ def test_prs3_energy_balance_along_a_smooth_path():
     change = (kinetic[-1] + potential[-1]) - (kinetic[0] + potential[0])
     assert abs(change) > 0.1
     assert work == pytest.approx(change, rel=1e-5)
+
+
+def spread_samples(mechanism, n, seed):
+    """Random samples around home, wide enough that some violate a limit."""
+    rng = np.random.default_rng(seed)
+    g = mechanism.geometry
+    if mechanism.name == 'stewart':
+        P = g.home_position + rng.normal(0.0, 0.04, (n, 3))
+        Q = Rotation.from_rotvec(rng.normal(0.0, 0.1, (n, 3))).as_quat()
+        W = rng.normal(0.0, 30.0, (n, 6))
+    else:
+        x = np.array(g.home) + rng.normal(0.0, [0.1, 0.3, 0.3], (n, 3))
+        P, Q = prs3.constrained_poses(g, x)
+        W = None
+    return P, Q, rng.normal(0.0, 0.5, (n, 6)), rng.normal(0.0, 5.0, (n, 6)), W
+
+
+ALL_MODELS = [pytest.param(params, model, id=model) for params, name in
+              ((HEXAPOD, 'stewart'), (PRS3, '3prs')) for model in MODELS[name]]
+
+
+@pytest.mark.parametrize('params, model', ALL_MODELS)
+def test_one_sample_path_equals_the_vectorised_path(params, model, monkeypatch):
+    # compute() over N samples runs the vectorised models (N x 6 x 3 arrays, batched
+    # solves); compute_one() evaluates one sample on Python floats. Neither uses the other
+    # for a reachable sample (compute is disabled while compute_one answers those).
+    mechanism, dyn = build(params, dynamics_model=model)
+    P, Q, XI, XID, W = spread_samples(mechanism, 80, seed=12)
+    general = dyn.compute(P, Q, XI, XID, W)
+    reachable = general.reachable
+    assert 20 < reachable.sum() < 80            # both kinds are exercised
+
+    def args(k):
+        return (P[k].tolist(), Q[k].tolist(), XI[k].tolist(), XID[k].tolist(),
+                None if W is None else W[k].tolist())
+    with monkeypatch.context() as patch:
+        patch.setattr(dyn, 'compute', lambda *a, **kw: pytest.fail('general path used'))
+        fast = {k: dyn.compute_one(*args(k)) for k in np.flatnonzero(reachable)}
+    for k in range(80):
+        one = fast[k] if reachable[k] else dyn.compute_one(*args(k))
+        assert one.reachable == reachable[k]
+        assert list(map(str, one.violations)) == list(map(str, general.violations[k]))
+        assert_allclose(one.forces, general.forces[k], rtol=1e-14, atol=1e-12)
+        for got, want in ((one.positions, general.positions), (one.rates, general.rates),
+                          (one.accelerations, general.accelerations)):
+            assert_allclose(got, want[k], rtol=1e-14, atol=1e-13)
+        assert all(isinstance(v, float) for v in one.forces + one.positions)
+
+
+@pytest.mark.parametrize('params', [HEXAPOD, PRS3], ids=['hexapod', 'prs3'])
+def test_one_sample_path_refuses_what_compute_refuses(params):
+    mechanism, dyn = build(params)
+    P, Q, XI, XID, _ = spread_samples(mechanism, 1, seed=3)
+    p, q, xi, xid = P[0].tolist(), Q[0].tolist(), XI[0].tolist(), XID[0].tolist()
+    bad = [(
+        [p[0], np.nan, p[2]], q, xi, xid, None), (p, q, xi, [np.inf] + xid[1:], None),
+        (p, [2.0 * v for v in q], xi, xid, None), (p, [0.0] * 4, xi, xid, None),
+        (p, q, xi[:5], xid, None)]
+    for sample in bad:
+        with pytest.raises(DynamicsError) as general:
+            dyn.compute(*(None if a is None else np.asarray(a, float)[None] for a in sample))
+        with pytest.raises(DynamicsError) as one:
+            dyn.compute_one(*sample)
+        assert str(one.value) == str(general.value)
+    if mechanism.name == '3prs':
+        with pytest.raises(DynamicsError, match='no external wrench'):
+            dyn.compute_one(p, q, xi, xid, [0.0, 0.0, 1.0, 0.0, 0.0, 0.0])
+    # Rates so large that the forces overflow are not finite in either path.
+    huge = [1e155] * 6
+    with np.errstate(over='ignore', invalid='ignore'):
+        one = dyn.compute_one(p, q, huge, xid)
+        general = dyn.compute(*(np.asarray(a, float)[None] for a in (p, q, huge, xid)))
+    assert not np.all(np.isfinite(one.forces + one.rates + one.accelerations))
+    assert_allclose(one.forces, general.forces[0], rtol=1e-14)
+
+
+def test_prs3_turned_over_is_unreachable_not_an_exception():
+    # Half a turn about a horizontal axis has no parasitic yaw (0/0) and no per-pose IK
+    # answer; the sample is refused as outside the limits.
+    mechanism, dyn = build(PRS3)
+    P, Q, _, _, _ = spread_samples(mechanism, 1, seed=1)
+    with np.errstate(all='ignore'):
+        out = dyn.compute(np.r_[P, P], np.r_[Q, [[0.0, 1.0, 0.0, 0.0]]])
+        one = dyn.compute_one(P[0].tolist(), [1.0, 0.0, 0.0, 0.0])
+    assert out.reachable.tolist() == [True, False] and out.violations[1]
+    assert not one.reachable and one.violations and np.isnan(one.forces).all()

@@ -310,8 +310,11 @@ class MechanismDynamics:
             if ok:
                 out.append(())
                 continue
-            found = tuple(self.mechanism.ik(*positions[k].tolist(),
-                                            *quaternions[k].tolist()).violations)
+            try:
+                found = tuple(self.mechanism.ik(*positions[k].tolist(),
+                                                *quaternions[k].tolist()).violations)
+            except ArithmeticError:      # no per-pose answer at all (a 3-PRS turned over)
+                found = ()
             out.append(found or (_Unreachable(),))
         return tuple(out)
 
