@@ -24,8 +24,8 @@ from sensor_msgs.msg import JointState
 
 from stewart_ros.core.trajectory_csv import (ACCELERATION, POSE, read_trajectory,
                                              TrajectoryFileError, TWIST, WRENCH)
-from stewart_ros.nodes.conversions import (MessageError, pose_arrays, pose_message,
-                                           pose_stamped, trajectory_arrays)
+from stewart_ros.nodes.conversions import (MessageError, point_values, pose_arrays,
+                                           pose_message, pose_stamped, trajectory_arrays)
 from stewart_ros.nodes.dynamics_node import DynamicsNode
 from stewart_ros.nodes.fk_node import FKNode
 from stewart_ros.nodes.ik_node import IKNode
@@ -220,6 +220,26 @@ def test_fuzz_dynamics_callbacks(nodes, kind):
         assert_dynamics_outputs_safe(node, out)
         node._publish_diagnostics()
     run()
+
+
+@FUZZ
+@given(trajectories([0.0, 0.0, 0.5]))
+def test_fuzz_point_values_read_what_trajectory_arrays_read(msg):
+    for pt in msg.points:
+        values = point_values(pt)
+        if values is None:
+            with pytest.raises(MessageError):
+                trajectory_arrays([pt])
+            continue
+        arrays = trajectory_arrays([pt])
+        expected = (arrays.positions[0], arrays.quaternions[0],
+                    None if arrays.missing_velocities else arrays.twists[0],
+                    None if arrays.missing_accelerations else arrays.accelerations[0])
+        for got, want in zip(values, expected):
+            assert (got is None) == (want is None)
+            if got is not None:
+                np.testing.assert_array_equal(got, want)
+                assert all(type(v) is float for v in got)
 
 
 @FUZZ
