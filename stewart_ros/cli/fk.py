@@ -60,7 +60,7 @@ def run(args) -> int:
     if not (args.delta > 0.0):
         return fail(f'--delta: {args.delta} m is not positive')
     data = {'mechanism': mechanism.name, 'leg_names': list(geometry.leg_names),
-            'lengths': lengths.tolist()}
+            'lengths': [float(v) for v in lengths]}
     ok = True
     if mechanism.name != STEWART:
         try:

@@ -17,9 +17,10 @@ import math
 import numpy as np
 
 from stewart_ros.core import ik
-from stewart_ros.core.fk_closed_form import check_lengths, ClosedFormFK, FKInputError, FKStatus
+from stewart_ros.core.fk_closed_form import (check_lengths_list, ClosedFormFK, FKInputError,
+                                             FKStatus)
 from stewart_ros.core.fk_newton import NewtonFK
-from stewart_ros.core.pose import quaternion_to_matrix, quaternion_to_matrix_tuple
+from stewart_ros.core.pose import quaternion_to_matrix_tuple
 
 CLOSED_FORM = 'closed_form'
 NEWTON = 'newton'
@@ -29,22 +30,31 @@ AUTO = 'auto'
 @dataclass(frozen=True)
 class Candidates:
     """
-    Candidate poses of one measurement.
+    Candidate poses of one measurement, one entry per candidate, in plain Python floats.
 
-    :ivar positions: shape (n, 3), m.
-    :ivar quaternions: shape (n, 4), x, y, z, w.
-    :ivar rotations: shape (n, 3, 3).
-    :ivar residuals: largest actuator error of each, m, shape (n,).
+    Plain sequences rather than arrays: a tracking cycle has one to a few dozen candidates,
+    where numpy's per-call overhead would cost more than the arithmetic done on them.
+
+    :ivar positions: ``(x, y, z)`` of each, m.
+    :ivar quaternions: ``(x, y, z, w)`` of each.
+    :ivar rotations: the nine row-major entries of each rotation matrix.
+    :ivar residuals: largest actuator error of each, m.
     :ivar branches: per-candidate assembly-mode data (or None entries).
     :ivar iterations: Newton iterations spent (0 for a closed form).
     """
 
-    positions: np.ndarray
-    quaternions: np.ndarray
-    rotations: np.ndarray
-    residuals: np.ndarray
+    positions: list
+    quaternions: list
+    rotations: list
+    residuals: list
     branches: tuple
     iterations: int = 0
+
+    def arrays(self):
+        """Return positions (n, 3), quaternions (n, 4) and rotations (n, 3, 3) as arrays."""
+        return (np.array(self.positions, dtype=float).reshape(-1, 3),
+                np.array(self.quaternions, dtype=float).reshape(-1, 4),
+                np.array(self.rotations, dtype=float).reshape(-1, 3, 3))
 
 
 class NoCandidates(Exception):
@@ -67,6 +77,11 @@ class StewartFKBackend:
     #: What :meth:`admissible` requires, for messages.
     admissibility = 'within the limits with the platform above the base'
 
+    @property
+    def all_modes(self) -> bool:
+        """Tell whether a cycle returns every mode (closed form) rather than Newton's answer."""
+        return self._closed is not None
+
     def __init__(self, geometry, *, method: str = AUTO, newton_tolerance: float = 1e-10,
                  newton_max_iterations: int = 20):
         if method not in (AUTO, CLOSED_FORM, NEWTON):
@@ -83,15 +98,16 @@ class StewartFKBackend:
         self._newton = NewtonFK(geometry)
         self._options = {'tolerance': newton_tolerance, 'max_iterations': newton_max_iterations}
 
-    def check(self, lengths) -> np.ndarray:
+    def check(self, lengths) -> list:
         """Validate six leg lengths (finite, positive); raise FKInputError naming the leg."""
-        return check_lengths(lengths)
+        return check_lengths_list(lengths)
 
     def _all_modes(self, L) -> Candidates:
-        cf = self._closed.solve(L)
+        cf = self._closed.solve_checked(L)
         if cf.status is not FKStatus.OK:
             raise NoCandidates(cf.reason, real=False)
-        return Candidates(cf.positions, cf.quaternions, cf.rotations, cf.residuals,
+        return Candidates(cf.positions.tolist(), cf.quaternions.tolist(),
+                          cf.rotations.reshape(-1, 9).tolist(), cf.residuals.tolist(),
                           (None,) * cf.num_modes)
 
     def _newton_from(self, L, position, quaternion, where: str) -> Candidates:
@@ -100,9 +116,9 @@ class StewartFKBackend:
             raise NoCandidates(f'Newton from {where}: {nr.status.value} after '
                                f'{nr.iterations} iterations (residual {nr.residual:.3g} m)')
         # Pure-Python conversion: scipy's costs more than the Newton update itself.
-        R = np.array(quaternion_to_matrix_tuple(*nr.quaternion)).reshape(1, 3, 3)
-        return Candidates(np.array([nr.position]), np.array([nr.quaternion]), R,
-                          np.array([nr.residual]), (None,), nr.iterations)
+        return Candidates([nr.position], [nr.quaternion],
+                          [quaternion_to_matrix_tuple(*nr.quaternion)], [nr.residual], (None,),
+                          nr.iterations)
 
     def cycle(self, L, position, quaternion, branch) -> Candidates:
         """Candidates of a tracking cycle from the previous pose."""
@@ -138,6 +154,8 @@ class Prs3FKBackend:
     """
 
     method = NEWTON
+    #: Cycles run Newton from the previous pose (every mode only at start-up).
+    all_modes = False
     #: What :meth:`admissible` requires, for messages.
     admissibility = 'on the physical branch with the assembled leg roots above the base'
 
@@ -171,10 +189,10 @@ class Prs3FKBackend:
 
     @staticmethod
     def _candidates(modes, iterations, residuals) -> Candidates:
-        q = np.array([m.quaternion for m in modes]).reshape(-1, 4)
-        return Candidates(np.array([m.position for m in modes]).reshape(-1, 3), q,
-                          quaternion_to_matrix(q).reshape(-1, 3, 3),
-                          np.asarray(residuals, dtype=float), tuple(m.roots for m in modes),
+        q = [tuple(map(float, m.quaternion)) for m in modes]
+        return Candidates([tuple(map(float, m.position)) for m in modes], q,
+                          [quaternion_to_matrix_tuple(*x) for x in q],
+                          [float(r) for r in residuals], tuple(m.roots for m in modes),
                           iterations)
 
     def cycle(self, d, position, quaternion, branch) -> Candidates:

@@ -100,6 +100,21 @@ def check_lengths(lengths) -> LegLengths:
     return L
 
 
+def check_lengths_list(lengths) -> list:
+    """
+    Six finite, positive leg lengths as a list of Python floats (the tracking hot path).
+
+    :raises FKInputError: naming the offending leg (the message of :func:`check_lengths`).
+    """
+    try:
+        values = [float(x) for x in lengths]
+    except (TypeError, ValueError):
+        return check_lengths(lengths).tolist()
+    if len(values) == 6 and min(values) > 0.0 and math.isfinite(sum(values)):
+        return values
+    return check_lengths(values).tolist()
+
+
 def _empty(status: FKStatus, reason: str, polynomial=()) -> ClosedFormResult:
     return ClosedFormResult(status, np.empty((0, 3)), np.empty((0, 4)), np.empty((0, 3, 3)),
                             np.empty(0), np.asarray(polynomial, dtype=float), reason)
@@ -145,14 +160,12 @@ class ClosedFormFK:
             (int(c[k]), int(d[k]), tuple(tuple(f) for f in self._side_frames[k].tolist()),
              self._frame_dots[k].tolist(), float(self._sides[k])) for k in range(3))
 
-    def solve(self, lengths, *, imag_tolerance: float = 1e-2, polish_steps: int = 6,
-              side_tolerance: float = 1e-9, length_tolerance: float = 1e-7,
-              duplicate_tolerance: float = 1e-7,
-              branch_tolerance: float = 1e-2) -> ClosedFormResult:
+    def solve(self, lengths, **tolerances) -> ClosedFormResult:
         """
         Every real assembly mode for six leg lengths.
 
         :param lengths: six leg lengths, m, in leg order.
+        :param tolerances: keyword arguments of :meth:`solve_checked`, which defaults to:
         :param imag_tolerance: largest ``|Im u| / (1 + |u|)`` of a root taken as real (nearly
             double real roots split into complex pairs; the verification decides).
         :param polish_steps: largest number of Newton steps on the three side constraints
@@ -166,8 +179,13 @@ class ClosedFormFK:
             the cube root of the rounding error).
         :raises FKInputError: for lengths that are not six finite positive numbers.
         """
-        L = check_lengths(lengths)
-        lengths_list = L.tolist()
+        return self.solve_checked(check_lengths_list(lengths), **tolerances)
+
+    def solve_checked(self, lengths_list: list, *, imag_tolerance: float = 1e-2,
+                      polish_steps: int = 6, side_tolerance: float = 1e-9,
+                      length_tolerance: float = 1e-7, duplicate_tolerance: float = 1e-7,
+                      branch_tolerance: float = 1e-2) -> ClosedFormResult:
+        """Return :meth:`solve` for lengths already validated (six positive Python floats)."""
         # Per-pair circles and per-side coefficients in pure Python: three circles and three
         # sides, where numpy's per-call overhead would cost more than the arithmetic.
         centers, radii = [], []

@@ -26,7 +26,7 @@ import numpy as np
 from scipy.linalg import lapack
 
 from stewart_ros.core.geometry import StewartGeometry
-from stewart_ros.core.pose import quaternion_to_matrix_tuple
+from stewart_ros.core.pose import quaternion_to_matrix_tuple, rotate_by_vector
 from stewart_ros.core.shapes import LegLengths
 
 
@@ -179,7 +179,7 @@ class NewtonFK:
             dx, dy, dz = -step[0], -step[1], -step[2]
             wx, wy, wz = -step[3] / c, -step[4] / c, -step[5] / c
             for _ in range(max_halvings + 1):
-                cand = (x + dx, y + dy, z + dz) + _rotate(wx, wy, wz, qx, qy, qz, qw)
+                cand = (x + dx, y + dy, z + dz) + rotate_by_vector(wx, wy, wz, qx, qy, qz, qw)
                 f_new, legs_new = self._evaluate(lengths, cand[0], cand[1], cand[2],
                                                  quaternion_to_matrix_tuple(*cand[3:]))
                 err_new = _max_abs(f_new)
@@ -199,22 +199,6 @@ def _max_abs(values) -> float:
     """Return the largest absolute value, inf when any value is not finite."""
     big = max(map(abs, values))
     return big if math.isfinite(sum(values)) else math.inf
-
-
-def _rotate(wx, wy, wz, qx, qy, qz, qw):
-    """Quaternion of ``exp([w]x) R(q)``: the left product with the rotation vector w (rad)."""
-    angle = math.sqrt(wx * wx + wy * wy + wz * wz)
-    if angle < 1e-8:
-        s, cw = 0.5, 1.0 - angle * angle / 8.0       # sin(a/2)/a and cos(a/2), series
-    else:
-        s, cw = math.sin(0.5 * angle) / angle, math.cos(0.5 * angle)
-    px, py, pz = s * wx, s * wy, s * wz
-    rx = cw * qx + px * qw + py * qz - pz * qy
-    ry = cw * qy - px * qz + py * qw + pz * qx
-    rz = cw * qz + px * qy - py * qx + pz * qw
-    rw = cw * qw - px * qx - py * qy - pz * qz
-    n = math.sqrt(rx * rx + ry * ry + rz * rz + rw * rw)
-    return rx / n, ry / n, rz / n, rw / n
 
 
 def solve_newton(geometry: StewartGeometry, lengths, position, quaternion,

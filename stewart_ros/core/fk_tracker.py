@@ -20,6 +20,11 @@ reset, when the velocity is unknown), and ``accel = max_linear_acceleration +
 max_angular_acceleration * length``, the most the speed can grow meanwhile (a platform
 starting from rest), never beyond the speed cap.
 
+Newton's seed is the previous pose advanced over the cycle at the velocity of the last
+two accepted poses (at rest after a reset), which saves one iteration per cycle in steady
+motion; should Newton fail from there, the previous pose itself is tried. Either way the
+answer must lie inside delta of the previous pose.
+
 Start-up without a previous pose (after construction without ``initial_pose``, or
 :meth:`FKTracker.reset` without a pose): the backend's candidates (every mode where it has
 them) are filtered by its admissibility rule (hexapod: stroke and joint limits and every
@@ -41,7 +46,8 @@ import numpy as np
 from stewart_ros.core.fk_backends import (AUTO, CLOSED_FORM, make_backend, NEWTON,
                                           NoCandidates)
 from stewart_ros.core.fk_closed_form import FKInputError
-from stewart_ros.core.pose import quaternion_to_matrix, validate_pose
+from stewart_ros.core.pose import (quaternion_to_matrix, rotate_by_vector,
+                                   rotation_vector_between, validate_pose)
 
 __all__ = ['AUTO', 'CLOSED_FORM', 'FKTracker', 'NEWTON', 'TrackResult', 'TrackStatus',
            'pose_distance']
@@ -185,14 +191,15 @@ class FKTracker:
 
         :raises stewart_ros.core.pose.PoseError: for an invalid pose.
         """
-        if position is None:
-            self._p = self._q = self._R = self._joints = None
-        else:
+        # The pose is kept in plain floats: position (3), quaternion (4), rotation rows (9).
+        self._pose = self._R_list = self._joints = None
+        if position is not None:
             p, q = validate_pose(position, quaternion)
-            self._set_pose(p, q, quaternion_to_matrix(q))
-            self._joints = self._p + self._points @ self._R.T
+            self._set_pose(p.tolist(), q.tolist(), quaternion_to_matrix(q).reshape(9).tolist())
+            self._joints = self._joint_positions()
         self._branch = branch
         self._joint_rate = np.zeros_like(self._points)
+        self._rate = None               # twist (v, w) of the last two accepted poses
         self._speed = self._speed_cap
         self._since = 0.0
         self.consecutive_failures = 0
@@ -200,12 +207,14 @@ class FKTracker:
     @property
     def acquired(self) -> bool:
         """Tell whether the tracker holds a pose."""
-        return self._p is not None
+        return self._pose is not None
 
     @property
     def pose(self):
-        """Return the tracked ``(position, quaternion)`` (copies), or None if not acquired."""
-        return None if self._p is None else (self._p.copy(), self._q.copy())
+        """Return the tracked ``(position, quaternion)`` as new arrays, or None if not acquired."""
+        if self._pose is None:
+            return None
+        return np.array(self._pose[:3]), np.array(self._pose[3:])
 
     # -- one cycle --------------------------------------------------------------------
 
@@ -237,64 +246,89 @@ class FKTracker:
                 raise FKInputError('twist has non-finite values')
         except (FKInputError, TypeError, ValueError) as err:
             return TrackResult(TrackStatus.INVALID_INPUT, None, None, method, reason=str(err))
-        if self._p is None:
+        if self._pose is None:
             return self._acquire(L)
         delta = self.delta(dt, twist)
         try:
-            c = self.backend.cycle(L, self._p, self._q, self._branch)
+            c = self._candidates(L, dt)
         except NoCandidates as err:
             status = TrackStatus.NO_SOLUTION_IN_DELTA if err.real else \
                 TrackStatus.NO_REAL_SOLUTION
             return self._fail(status, delta, dt, err.reason)
-        positions, quats, rots, res, its = (c.positions, c.quaternions, c.rotations,
-                                            c.residuals, c.iterations)
-        # Plain floats: these few candidates cost more in numpy calls than in arithmetic.
-        p0, R0 = self._p_list, self._R_list
-        d = [_distance(p0, R0, p, R, self._length)
-             for p, R in zip(positions.tolist(), rots.reshape(-1, 9).tolist())]
-        inside = np.array([k for k, x in enumerate(d) if x <= delta], dtype=int)
-        if inside.size == 0:
-            best = int(np.argmin(d))
+        p0, R0, length = self._pose, self._R_list, self._length
+        d = [_distance(p0, R0, p, R, length) for p, R in zip(c.positions, c.rotations)]
+        inside = [k for k, x in enumerate(d) if x <= delta]
+        positions = np.array(c.positions)
+        quaternions = np.array(c.quaternions)
+        if not inside:
+            best = d.index(min(d))
             return self._fail(TrackStatus.NO_SOLUTION_IN_DELTA, delta, dt,
                               f'nearest solution is {d[best]:.4g} m away, outside delta = '
-                              f'{delta:.4g} m: not accepted', distance=float(d[best]),
+                              f'{delta:.4g} m: not accepted', distance=d[best],
                               next_distance=_second(d, best), candidate_positions=positions,
-                              candidate_quaternions=quats, iterations=its)
+                              candidate_quaternions=quaternions, iterations=c.iterations)
         status, reason = TrackStatus.OK, ''
-        best = int(inside[0])
-        if inside.size > 1:
+        best = inside[0]
+        if len(inside) > 1:
             # Several inside delta (modes about to merge): take the one that continues the
             # motion, judged on the platform joints extrapolated at constant velocity.
             predicted = self._joints + self._joint_rate * (self._since + dt)
-            joints = positions[inside, None, :] + np.einsum('kij,nj->kni', rots[inside],
-                                                            self._points)
+            k = np.array(inside)
+            rotations = np.array(c.rotations).reshape(-1, 3, 3)[k]
+            joints = positions[k, None, :] + np.einsum('kij,nj->kni', rotations, self._points)
             miss = np.abs(joints - predicted).max(axis=(1, 2))
-            best = int(inside[np.argmin(miss)])
+            best = inside[int(np.argmin(miss))]
             status = TrackStatus.AMBIGUOUS
-            reason = (f'{inside.size} solutions inside delta = {delta:.4g} m; chosen at '
+            reason = (f'{len(inside)} solutions inside delta = {delta:.4g} m; chosen at '
                       f'{d[best]:.4g} m (nearest to the extrapolated motion), next at '
                       f'{_second(d, best):.4g} m')
-        self._accept(positions[best], quats[best], rots[best], dt, float(d[best]),
+        self._accept(c.positions[best], c.quaternions[best], c.rotations[best], dt, d[best],
                      c.branches[best])
-        return TrackResult(status, positions[best].copy(), quats[best].copy(), self.method,
-                           delta=delta, distance=float(d[best]),
+        return TrackResult(status, positions[best].copy(), quaternions[best].copy(),
+                           self.method, delta=delta, distance=d[best],
                            next_distance=_second(d, best), chosen=best,
-                           candidate_positions=positions, candidate_quaternions=quats,
-                           residual=float(res[best]), iterations=its, reason=reason)
+                           candidate_positions=positions, candidate_quaternions=quaternions,
+                           residual=float(c.residuals[best]), iterations=c.iterations,
+                           reason=reason)
+
+    def _candidates(self, L, dt):
+        """Candidates of the backend, seeded by the predicted pose (or the previous one)."""
+        x, y, z, qx, qy, qz, qw = self._pose
+        if self._rate is None or self.backend.all_modes:
+            return self.backend.cycle(L, (x, y, z), (qx, qy, qz, qw), self._branch)
+        T = self._since + dt
+        vx, vy, vz, wx, wy, wz = self._rate
+        try:
+            return self.backend.cycle(L, (x + vx * T, y + vy * T, z + vz * T),
+                                      rotate_by_vector(wx * T, wy * T, wz * T, qx, qy, qz, qw),
+                                      self._branch)
+        except NoCandidates:
+            return self.backend.cycle(L, (x, y, z), (qx, qy, qz, qw), self._branch)
 
     def _set_pose(self, p, q, R) -> None:
-        self._p, self._q, self._R = p, q, R
-        self._p_list, self._R_list = p.tolist(), R.reshape(9).tolist()
+        """Keep the pose from its position (3), quaternion (4) and rotation rows (9)."""
+        self._pose = tuple(p) + tuple(q)
+        self._R_list = tuple(R)
+
+    def _joint_positions(self) -> np.ndarray:
+        """Platform joints of the tracked pose in the base frame, shape (n, 3)."""
+        return np.array(self._pose[:3]) + self._points @ np.reshape(self._R_list, (3, 3)).T
 
     def _accept(self, p, q, R, dt, distance, branch) -> None:
         elapsed = self._since + dt
         self._speed = distance / elapsed
-        self._set_pose(np.array(p), np.array(q), np.array(R))
+        previous = self._pose
+        self._set_pose(p, q, R)
+        new = self._pose
+        w = rotation_vector_between(previous[3:], new[3:])
+        self._rate = ((new[0] - previous[0]) / elapsed, (new[1] - previous[1]) / elapsed,
+                      (new[2] - previous[2]) / elapsed, w[0] / elapsed, w[1] / elapsed,
+                      w[2] / elapsed)
         self._branch = branch
-        if self.method == CLOSED_FORM:
+        if self.backend.all_modes:
             # Only a backend with several candidates per cycle needs the motion of the
             # platform joints (to resolve AMBIGUOUS).
-            joints = self._p + self._points @ self._R.T
+            joints = self._joint_positions()
             self._joint_rate = (joints - self._joints) / elapsed
             self._joints = joints
         self._since = 0.0
@@ -315,7 +349,8 @@ class FKTracker:
             status = TrackStatus.NOT_ACQUIRED if err.real else TrackStatus.NO_REAL_SOLUTION
             reason = err.reason + ('; not guessing a pose' if err.real else '')
             return TrackResult(status, None, None, self.method, reason=reason)
-        positions, quats, rots, res = c.positions, c.quaternions, c.rotations, c.residuals
+        positions, quats, rots = c.arrays()
+        res = c.residuals
         d = np.array([pose_distance(g.home_position, self._home_R, p, R, self._length)
                       for p, R in zip(positions, rots)])
         ok = np.array([self.backend.admissible(p, R, b)

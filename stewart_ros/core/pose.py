@@ -85,6 +85,50 @@ def quaternion_to_matrix_tuple(qx: float, qy: float, qz: float, qw: float):
             2.0 * (xz - wy), 2.0 * (yz + wx), 1.0 - 2.0 * (xx + yy))
 
 
+def rotate_by_vector(wx: float, wy: float, wz: float, qx: float, qy: float, qz: float,
+                     qw: float) -> tuple:
+    """
+    Quaternion of ``exp([w]x) R(q)``: ``q`` turned by the rotation vector ``w`` (rad, in B).
+
+    Pure Python (the Newton update and the tracker's prediction); the result is normalised.
+    """
+    angle = math.sqrt(wx * wx + wy * wy + wz * wz)
+    if angle < 1e-8:
+        s, cw = 0.5, 1.0 - angle * angle / 8.0       # sin(a/2)/a and cos(a/2), series
+    else:
+        s, cw = math.sin(0.5 * angle) / angle, math.cos(0.5 * angle)
+    px, py, pz = s * wx, s * wy, s * wz
+    rx = cw * qx + px * qw + py * qz - pz * qy
+    ry = cw * qy - px * qz + py * qw + pz * qx
+    rz = cw * qz + px * qy - py * qx + pz * qw
+    rw = cw * qw - px * qx - py * qy - pz * qz
+    n = math.sqrt(rx * rx + ry * ry + rz * rz + rw * rw)
+    return rx / n, ry / n, rz / n, rw / n
+
+
+def rotation_vector_between(q_from, q_to) -> tuple:
+    """
+    Rotation vector ``w`` (rad, in B) with ``R(q_to) = exp([w]x) R(q_from)``, in pure Python.
+
+    The inverse of :func:`rotate_by_vector`; the shorter of the two rotations (angle <= pi).
+    """
+    ax, ay, az, aw = q_from
+    bx, by, bz, bw = q_to
+    # q_to * conj(q_from)
+    x = bx * aw - bw * ax - by * az + bz * ay
+    y = by * aw - bw * ay - bz * ax + bx * az
+    z = bz * aw - bw * az - bx * ay + by * ax
+    w = bw * aw + bx * ax + by * ay + bz * az
+    if w < 0.0:
+        x, y, z, w = -x, -y, -z, -w
+    s = math.sqrt(x * x + y * y + z * z)
+    if s < 1e-12:
+        k = 2.0 / w if w > 0.0 else 0.0                 # angle / s -> 2 / w
+    else:
+        k = 2.0 * math.atan2(s, w) / s
+    return k * x, k * y, k * z
+
+
 def unit_quaternion_or_none(qx: float, qy: float, qz: float, qw: float, *,
                             norm_tolerance: float = QUATERNION_NORM_TOLERANCE):
     """Normalised (qx, qy, qz, qw) in pure Python, or None when not finite or far from unit."""
