@@ -56,6 +56,11 @@ def triangle_frame(R, S, T):
 def matrix_to_quaternion(r) -> tuple:
     """Convert a row-major 3x3 rotation to a unit quaternion (x, y, z, w), w >= 0 (Shepperd)."""
     (m00, m01, m02), (m10, m11, m12), (m20, m21, m22) = r
+    t = 1.0 + m00 + m11 + m22
+    if t >= 0.25:                                    # w is the largest component: direct
+        w = 0.5 * math.sqrt(t)
+        k = 0.25 / w
+        return (m21 - m12) * k, (m02 - m20) * k, (m10 - m01) * k, w
     d = (1.0 + m00 - m11 - m22, 1.0 - m00 + m11 - m22, 1.0 - m00 - m11 + m22,
          1.0 + m00 + m11 + m22)
     a, b, c = m21 - m12, m02 - m20, m10 - m01
@@ -66,6 +71,16 @@ def matrix_to_quaternion(r) -> tuple:
     if q[3] < 0.0:
         n = -n
     return q[0] / n, q[1] / n, q[2] / n, q[3] / n
+
+
+def _near_any(flat, seen, tolerance) -> bool:
+    """Tell whether the 9 coordinates ``flat`` are all within ``tolerance`` of one in ``seen``."""
+    for other in seen:
+        # The first coordinate rejects almost every distinct mode at once.
+        if (abs(flat[0] - other[0]) <= tolerance
+                and max(map(abs, map(float.__sub__, flat, other))) <= tolerance):
+            return True
+    return False
 
 
 class ModeRecovery:
@@ -95,9 +110,9 @@ class ModeRecovery:
         """
         Verify, merge and sort the modes of the root angles ``thetas`` (rad).
 
-        A polished candidate whose three points all lie within ``duplicate_tolerance`` of an
-        accepted mode's (roots in a cluster lead to the same modes) is merged before its pose
-        is formed.
+        A candidate whose three points all lie within ``duplicate_tolerance`` of an accepted
+        mode's is merged with it: before polishing (the roots of a cluster, which a double
+        root splits into, lead to the same modes) and again after, before its pose is formed.
 
         :returns: list of 17-tuples ``position (3), quaternion (4), rotation rows (9),
             residual``, highest platform origin first, then by x and y.
@@ -110,18 +125,14 @@ class ModeRecovery:
         for theta in dict.fromkeys(map(float, thetas)):    # equal roots: once
             for angles, trig, points in self._branches(theta, ctr, mu, mv,
                                                        branch_tolerance):
+                if _near_any(points[0] + points[1] + points[2], seen, duplicate_tolerance):
+                    continue
                 (R, S, T), err = self._polish(angles, ctr, mu, mv, polish_steps,
                                               (trig, points))
                 if err > side_tolerance:
                     continue
                 flat = R + S + T
-                for other in seen:
-                    # The first coordinate rejects almost every distinct mode at once.
-                    if (abs(flat[0] - other[0]) <= duplicate_tolerance
-                            and max(map(abs, map(float.__sub__, flat, other)))
-                            <= duplicate_tolerance):
-                        break
-                else:
+                if not _near_any(flat, seen, duplicate_tolerance):
                     mode = self._pose(R, S, T, lengths)
                     if mode[16] <= length_tolerance:
                         found.append(mode)

@@ -272,8 +272,9 @@ def root_angles(poly: FloatArray, *, imag_tolerance: float = 1e-2) -> FloatArray
         companion = _companion(n)
         c0 = coeffs[lead]
         companion[0] = [-c / c0 for c in coeffs[lead + 1:]]
-        # LAPACK dgeev directly: numpy.roots adds about 40 % overhead around it.
-        wr, wi = lapack.dgeev(companion, compute_vl=0, compute_vr=0, overwrite_a=1)[:2]
+        # LAPACK dgeev directly: numpy.roots adds about 40 % overhead around it. The
+        # transpose has the same eigenvalues and is already in Fortran order (no copy).
+        wr, wi = lapack.dgeev(companion.T, compute_vl=0, compute_vr=0, overwrite_a=1)[:2]
         wr, wi = wr.tolist(), wi.tolist()
         # One root of each conjugate pair: both have the same real part.
         kept = [(x, y) for x, y in zip(wr, wi)
