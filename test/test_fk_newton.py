@@ -16,7 +16,8 @@ from stewart_ros.core.fk_closed_form import ClosedFormFK
 from stewart_ros.core.fk_newton import _solve6, NewtonFK, NewtonStatus, solve_newton
 from stewart_ros.core.fk_tracker import pose_distance
 from stewart_ros.core.geometry import make_stewart_geometry
-from stewart_ros.core.pose import quaternion_to_matrix
+from stewart_ros.core.pose import (quaternion_to_matrix, rotate_by_vector,
+                                   rotation_vector_between)
 
 HEXAPOD = geometry_from_file(CONFIG_DIR / 'hexapod.yaml')
 
@@ -186,3 +187,14 @@ def test_reported_residual_is_the_ik_error_of_the_returned_pose(seed):
                                  quaternion_to_matrix(result.quaternion))
         assert result.residual == pytest.approx(np.abs(reached - lengths).max(), abs=1e-15)
         assert result.residual <= tolerance
+
+
+@pytest.mark.parametrize('angle', [0.0, 1e-10, 1e-4, 0.5, 3.0, math.pi - 1e-9])
+def test_rotation_vector_helpers_match_scipy(rng, angle):
+    axis = rng.normal(size=3)
+    w = angle * axis / np.linalg.norm(axis)
+    q = Rotation.from_rotvec(rng.normal(size=3)).as_quat()
+    turned = rotate_by_vector(*w, *q)
+    expected = (Rotation.from_rotvec(w) * Rotation.from_quat(q)).as_quat()
+    assert abs(abs(np.dot(turned, expected)) - 1.0) < 1e-14
+    assert_allclose(rotation_vector_between(q, turned), w, atol=1e-12)

@@ -12,8 +12,10 @@ from scipy.spatial.transform import Rotation, Slerp
 
 from stewart_ros.core import ik
 from stewart_ros.core.config import geometry_from_file
-from stewart_ros.core.fk_closed_form import ClosedFormFK
+from stewart_ros.core.fk_closed_form import (check_lengths, check_lengths_list, ClosedFormFK,
+                                             FKInputError)
 from stewart_ros.core.fk_tracker import FKTracker, pose_distance, TrackStatus
+from stewart_ros.core.motion import demo_motion
 from stewart_ros.core.pose import quaternion_to_matrix
 
 GENG = geometry_from_file(CONFIG_DIR / 'geng1992_example.yaml')
@@ -232,3 +234,55 @@ def test_platform_starting_from_rest_stays_tracked():
         result = tracker.update(ik.leg_lengths(g, p, R), dt)
         assert result.status is TrackStatus.OK, (k, result.reason)
         assert abs(result.position[2] - z) < 1e-9
+
+
+def test_prediction_saves_an_iteration_and_keeps_the_pose_exact():
+    """
+    At 1 kHz on a smooth motion Newton starts from the predicted pose: one iteration.
+
+    The same stream from the previous pose (a tracker reset to it every cycle, so it has
+    no velocity) takes two; both land on the commanded pose.
+    """
+    g = HEXAPOD
+    motion = demo_motion(g.home_position)
+    samples = [motion.sample(k * 1e-3) for k in range(300)]
+    predicted = FKTracker(g, initial_pose=(samples[0].position, samples[0].quaternion))
+    plain = FKTracker(g, initial_pose=(samples[0].position, samples[0].quaternion))
+    its_predicted, its_plain = [], []
+    for previous, s in zip(samples, samples[1:]):
+        L = lengths_of(g, s.position, s.quaternion)
+        a = predicted.update(L, 1e-3)
+        plain.reset(*plain.pose)
+        b = plain.update(L, 1e-3)
+        for r in (a, b):
+            assert r.status is TrackStatus.OK, r.reason
+            assert joint_error(g, r.position, r.quaternion, s.position, s.quaternion) < 1e-9
+        its_predicted.append(a.iterations)
+        its_plain.append(b.iterations)
+    assert max(its_predicted[2:]) == 1 and min(its_plain) == 2
+
+
+def test_sudden_reversal_is_tracked_from_the_prediction_or_the_previous_pose():
+    """A motion that reverses at once (infinite jerk) is still tracked without a jump."""
+    g = HEXAPOD
+    p0 = g.home_position
+    tracker = FKTracker(g, initial_pose=(p0, g.home_quaternion), delta_floor=1e-3,
+                        max_linear_speed=1.0)
+    q = g.home_quaternion
+    for k in list(range(20)) + list(range(20, -20, -1)):
+        p = p0 + [1e-3 * k, 0.0, 5e-4 * k]
+        result = tracker.update(lengths_of(g, p, q), 0.01)
+        assert result.status is TrackStatus.OK, result.reason
+        assert joint_error(g, result.position, result.quaternion, p, q) < 1e-9
+
+
+@pytest.mark.parametrize('lengths', [[0.6] * 5, [0.6] * 5 + [math.nan], [0.6] * 5 + [-0.1],
+                                     [0.6] * 5 + [math.inf], ['a'] * 6, [0.6] * 7])
+def test_list_validation_names_what_the_array_validation_names(lengths):
+    with pytest.raises(FKInputError) as fast:
+        check_lengths_list(lengths)
+    with pytest.raises(FKInputError) as reference:
+        check_lengths(lengths)
+    assert str(fast.value) == str(reference.value)
+    for good in (np.full(6, 0.6), [[0.6] * 6], (0.6,) * 6):
+        assert check_lengths_list(good) == [0.6] * 6
