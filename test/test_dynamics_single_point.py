@@ -64,8 +64,8 @@ def random_points(node, n, seed):
         # Inputs within the quaternion tolerance but not exactly unit.
         Q *= 1.0 + rng.uniform(-5e-4, 5e-4, (n, 1))
     else:
-        P, Q = prs3.constrained_poses(g, np.array(g.home) + rng.normal(0.0, [0.1, 0.3, 0.3],
-                                                                        (n, 3)))
+        x = np.array(g.home) + rng.normal(0.0, [0.1, 0.3, 0.3], (n, 3))
+        P, Q = prs3.constrained_poses(g, x)
     return P, Q, rng.normal(0.0, 0.5, (n, 6)), rng.normal(0.0, 5.0, (n, 6))
 
 
@@ -121,7 +121,7 @@ def test_one_point_path_equals_the_general_path(make_node, kind, model, monkeypa
 
 @pytest.mark.parametrize('frame', ['', 'base', 'platform'])
 def test_one_point_path_applies_the_wrench_like_the_general_path(make_node, frame,
-                                                                  monkeypatch):
+                                                                 monkeypatch):
     node, out = make_node('stewart', wrench_timeout=0.0)
     wrench = WrenchStamped()
     wrench.header.frame_id = frame
