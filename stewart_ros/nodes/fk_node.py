@@ -29,7 +29,7 @@ start-up rule.
 import math
 import time
 
-from geometry_msgs.msg import PoseArray, PoseStamped, TwistStamped
+from geometry_msgs.msg import Pose, PoseArray, PoseStamped, TwistStamped
 import numpy as np
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.node import Node
@@ -43,11 +43,18 @@ from stewart_ros.nodes import fk_params
 from stewart_ros.nodes.common import (command_qos, declare_mechanism, declare_parameters,
                                       DiagnosticsReporter, ERROR, exit_with, OK, overridable,
                                       run, STALE, StartupError, WARN)
-from stewart_ros.nodes.conversions import MessageError, pose_message, pose_stamped
+from stewart_ros.nodes.conversions import MessageError
 
 _LEVELS = {TrackStatus.OK: OK, TrackStatus.AMBIGUOUS: WARN,
            TrackStatus.NO_SOLUTION_IN_DELTA: WARN, TrackStatus.NOT_ACQUIRED: WARN,
            TrackStatus.INVALID_INPUT: WARN, TrackStatus.NO_REAL_SOLUTION: ERROR}
+
+
+def _write_pose(pose, position, quaternion) -> None:
+    """Write a position (m) and a quaternion (x, y, z, w) into a geometry_msgs/Pose."""
+    p, o = pose.position, pose.orientation
+    p.x, p.y, p.z = position
+    o.x, o.y, o.z, o.w = quaternion
 
 
 class FKNode(Node):
@@ -89,6 +96,13 @@ class FKNode(Node):
         self._reported_rejected = 0
         self._warnings = self._reported_warnings = 0
         self._last_immediate_ns = None
+        # Outgoing messages are filled in place (publishing serialises them): building
+        # fresh ones costs more than the forward kinematics of a Newton cycle.
+        self._pose_msg = PoseStamped()
+        self._pose_msg.header.frame_id = self._base_frame
+        self._solutions_msg = PoseArray()
+        self._solutions_msg.header.frame_id = self._base_frame
+        self._pose_pool = []
         self._diag_timer = self.create_timer(p['diagnostics_period'],
                                              self._publish_diagnostics)
         self.add_on_set_parameters_callback(self._on_set_parameters)
@@ -205,19 +219,18 @@ class FKNode(Node):
         self._solve_us = (time.perf_counter() - t0) * 1e6
         self._last = result
         stamp = msg.header.stamp
+        if result.accepted:                 # the estimate first: it is what control waits for
+            out = self._pose_msg
+            out.header.stamp = stamp
+            _write_pose(out.pose, result.position.tolist(), result.quaternion.tolist())
+            self._pose_pub.publish(out)
         if result.num_modes and (result.method == 'closed_form' or result.acquired):
-            out = PoseArray()
-            out.header.stamp, out.header.frame_id = stamp, self._base_frame
-            out.poses = [pose_message(p, q) for p, q in zip(result.candidate_positions,
-                                                            result.candidate_quaternions)]
-            self._solutions_pub.publish(out)
+            self._publish_solutions(result, stamp)
         if not result.accepted:
             self._twist = None
             self._reject(result.status.value, result.reason)
             return
         self._accepted += 1
-        self._pose_pub.publish(pose_stamped(result.position, result.quaternion, stamp,
-                                            self._base_frame))
         self._twist = None
         if rates is not None:
             self._publish_twist(result, rates, stamp)
@@ -226,6 +239,18 @@ class FKNode(Node):
         if result.status is not TrackStatus.OK:
             self._reject(result.status.value, result.reason,
                          counted=result.status is not TrackStatus.AMBIGUOUS)
+
+    def _publish_solutions(self, result, stamp) -> None:
+        positions = result.candidate_positions.tolist()
+        pool = self._pose_pool
+        while len(pool) < len(positions):
+            pool.append(Pose())
+        for pose, p, q in zip(pool, positions, result.candidate_quaternions.tolist()):
+            _write_pose(pose, p, q)
+        out = self._solutions_msg
+        out.header.stamp = stamp
+        out.poses = pool[:len(positions)]
+        self._solutions_pub.publish(out)
 
     def _publish_twist(self, result, rates, stamp) -> None:
         cond = self.mechanism.condition_number(result.position, result.quaternion)
