@@ -5,13 +5,16 @@ Forward-kinematics benchmarks, each next to a scipy.optimize.fsolve baseline.
 
 * All-modes closed form (6-3, the paper's example) against fsolve started from several
   seeds spread over the workspace (the obvious way to look for several modes).
-* Tracked Newton update (6-6 hexapod, previous pose one control cycle away) against fsolve
-  from the previous pose.
-* One cycle of the tracker with each method, and a reference figure of the machine (six
-  leg lengths in pure Python), so figures from different machines can be compared.
+* Tracked Newton update: one cycle of the tracker on the demo motion sampled at 1 kHz
+  (6-6 hexapod; Newton from the pose predicted by the last two), against fsolve from the
+  previous pose; and the bare Newton solve from the previous pose (no prediction).
+* One tracker cycle with the closed form on the same motion, and a reference figure of the
+  machine (six leg lengths in pure Python), so figures from different machines compare.
 * The floor of the closed form: the eigenvalues of the 16x16 companion matrix alone (one
   LAPACK call, which every all-modes solve makes).
 """
+
+import time
 
 import numpy as np
 from scipy.linalg import lapack
@@ -24,6 +27,7 @@ from stewart_ros.core.fk_closed_form import ClosedFormFK
 from stewart_ros.core.fk_newton import NewtonFK
 from stewart_ros.core.fk_tracker import FKTracker
 from stewart_ros.core.geometry import make_stewart_geometry
+from stewart_ros.core.motion import demo_motion
 from stewart_ros.core.pose import quaternion_to_matrix
 
 
@@ -83,25 +87,21 @@ def run(quick: bool = False) -> list:
     p_prev = p - [1e-4, 0.0, 0.0]
     q_prev = (Rotation.from_rotvec([0.0, 0.0, -2e-4]) * Rotation.from_quat(q)).as_quat()
     p_prev_l, q_prev_l = p_prev.tolist(), q_prev.tolist()
-    t_nt = time_per_call(lambda: newton.solve(L66, p_prev_l, q_prev_l), repeat=repeat,
-                         min_time=min_time)
+    t_nt = time_per_call(lambda: newton.solve(L66, p_prev_l, q_prev_l, tolerance=1e-10),
+                         repeat=repeat, min_time=min_time)
     w_prev = Rotation.from_quat(q_prev).as_rotvec()
     L66a = np.array(L66)
     t_fp = time_per_call(lambda: fsolve_fk(hexapod, L66a, p_prev, w_prev), repeat=repeat,
                          min_time=min_time)
-    its = newton.solve(L66, p_prev_l, q_prev_l).iterations
-    rows.append(Row(f'FK Newton tracked update ({its} iterations, 6-6)', t_nt * 1e6, 'us',
-                    30.0, 'fsolve from previous', t_fp * 1e6))
-
-    for geometry, lengths, label in ((geng, L63, 'closed form'),
-                                     (hexapod, L66, 'Newton')):
-        tracker = FKTracker(geometry, delta_floor=1.0)
-        tracker.update(lengths, 1e-3)
-
-        def cycle(tracker=tracker, lengths=lengths):
-            tracker.update(lengths, 1e-3)
-        rows.append(Row(f'FK tracker cycle ({label})', time_per_call(
-            cycle, repeat=repeat, min_time=min_time) * 1e6, 'us'))
+    its = newton.solve(L66, p_prev_l, q_prev_l, tolerance=1e-10).iterations
+    per_update, tracked_its = _tracker_per_update(hexapod, repeat)
+    rows.append(Row(f'FK Newton tracked update (tracker at 1 kHz, {tracked_its:.2f} '
+                    'iterations, 6-6)', per_update * 1e6, 'us', 30.0, 'fsolve from previous',
+                    t_fp * 1e6))
+    rows.append(Row(f'FK Newton solve from the previous pose ({its} iterations, 6-6)',
+                    t_nt * 1e6, 'us'))
+    per_update, _ = _tracker_per_update(geng, repeat)
+    rows.append(Row('FK tracker cycle (closed form, 6-3 at 1 kHz)', per_update * 1e6, 'us'))
 
     fast = ik.FastIK(hexapod)
     x, y, z = p.tolist()
@@ -111,6 +111,30 @@ def run(quick: bool = False) -> list:
         min_time=min_time) * 1e6, 'us'))
     rows.append(_random_geometry_row(rng, repeat, min_time))
     return rows
+
+
+def _tracker_per_update(geometry, repeat: int, count: int = 400):
+    """
+    Time per cycle of the tracker on the demo motion sampled at 1 kHz, and mean iterations.
+
+    The best of ``repeat`` passes over the same ``count`` measurements, each pass starting
+    from the first pose (so every pass does the same work).
+    """
+    motion = demo_motion(geometry.home_position)
+    samples = [motion.sample(k * 1e-3) for k in range(count + 1)]
+    lengths = [ik.leg_lengths(geometry, s.position, quaternion_to_matrix(s.quaternion))
+               .tolist() for s in samples]
+    tracker = FKTracker(geometry)
+    best, iterations = float('inf'), 0.0
+    for _ in range(repeat):
+        tracker.reset(samples[0].position, samples[0].quaternion)
+        t0 = time.perf_counter()
+        results = [tracker.update(L, 1e-3) for L in lengths[1:]]
+        best = min(best, (time.perf_counter() - t0) / count)
+        if any(not r.accepted for r in results):
+            raise RuntimeError('tracker lost the demo motion')
+        iterations = sum(r.iterations for r in results[2:]) / (count - 2)
+    return best, iterations
 
 
 def _random_geometry_row(rng, repeat, min_time) -> Row:
