@@ -106,9 +106,10 @@ class StewartFKBackend:
         cf = self._closed.solve_checked(L)
         if cf.status is not FKStatus.OK:
             raise NoCandidates(cf.reason, real=False)
-        return Candidates(cf.positions.tolist(), cf.quaternions.tolist(),
-                          cf.rotations.reshape(-1, 9).tolist(), cf.residuals.tolist(),
-                          (None,) * cf.num_modes)
+        rows = cf.rows
+        return Candidates([m[0:3] for m in rows], [m[3:7] for m in rows],
+                          [m[7:16] for m in rows], [m[16] for m in rows],
+                          (None,) * len(rows))
 
     def _newton_from(self, L, position, quaternion, where: str) -> Candidates:
         nr = self._newton.solve(L, position, quaternion, **self._options)

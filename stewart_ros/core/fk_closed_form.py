@@ -23,6 +23,7 @@ near pi through ``theta = 2 atan(u)``, which is well conditioned there.
 
 from dataclasses import dataclass
 import enum
+from functools import cached_property
 import math
 
 import numpy as np
@@ -52,29 +53,49 @@ class ClosedFormResult:
     All real assembly modes for one set of leg lengths.
 
     Modes are sorted by height of the platform origin (highest first), then by x and y.
+    The arrays are formed on first use from ``rows`` (the tracker reads the rows).
 
     :ivar status: see :class:`FKStatus`.
-    :ivar positions: platform origins in the base frame, shape (n, 3), m.
-    :ivar quaternions: orientations, x, y, z, w with w >= 0, shape (n, 4).
-    :ivar rotations: rotation matrices R_BP, shape (n, 3, 3).
-    :ivar residuals: largest leg length error of each mode, shape (n,), m.
+    :ivar rows: one tuple of 17 floats per mode: position (3), quaternion (4), rotation
+        rows (9), residual.
     :ivar polynomial: the 17 coefficients of the eliminant in ``u_r``, constant first
         (empty when no polynomial was formed).
     :ivar reason: human-readable explanation when there is no mode.
     """
 
     status: FKStatus
-    positions: FloatArray
-    quaternions: FloatArray
-    rotations: FloatArray
-    residuals: FloatArray
+    rows: tuple
     polynomial: FloatArray
     reason: str = ''
+
+    @cached_property
+    def _table(self) -> FloatArray:
+        return np.array(self.rows, dtype=float).reshape(-1, 17)
+
+    @property
+    def positions(self) -> FloatArray:
+        """Platform origins in the base frame, shape (n, 3), m."""
+        return self._table[:, 0:3]
+
+    @property
+    def quaternions(self) -> FloatArray:
+        """Orientations, x, y, z, w with w >= 0, shape (n, 4)."""
+        return self._table[:, 3:7]
+
+    @property
+    def rotations(self) -> FloatArray:
+        """Rotation matrices R_BP, shape (n, 3, 3)."""
+        return self._table[:, 7:16].reshape(-1, 3, 3)
+
+    @property
+    def residuals(self) -> FloatArray:
+        """Largest leg length error of each mode, shape (n,), m."""
+        return self._table[:, 16]
 
     @property
     def num_modes(self) -> int:
         """Count the real assembly modes found."""
-        return int(self.positions.shape[0])
+        return len(self.rows)
 
 
 def check_lengths(lengths) -> LegLengths:
@@ -116,8 +137,7 @@ def check_lengths_list(lengths) -> list:
 
 
 def _empty(status: FKStatus, reason: str, polynomial=()) -> ClosedFormResult:
-    return ClosedFormResult(status, np.empty((0, 3)), np.empty((0, 4)), np.empty((0, 3, 3)),
-                            np.empty(0), np.asarray(polynomial, dtype=float), reason)
+    return ClosedFormResult(status, (), np.asarray(polynomial, dtype=float), reason)
 
 
 class ClosedFormFK:
@@ -225,9 +245,7 @@ class ClosedFormFK:
             return _empty(FKStatus.NO_REAL_SOLUTION, 'no real root of the eliminant closes '
                           'the platform triangle with all six lengths: no real assembly mode',
                           poly)
-        table = np.array(modes)                 # one row per mode: p, q, R, residual
-        return ClosedFormResult(FKStatus.OK, table[:, 0:3], table[:, 3:7],
-                                table[:, 7:16].reshape(-1, 3, 3), table[:, 16], poly)
+        return ClosedFormResult(FKStatus.OK, tuple(modes), poly)
 
 
 def solve_closed_form(geometry: StewartGeometry, lengths, **tolerances) -> ClosedFormResult:

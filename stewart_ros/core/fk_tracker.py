@@ -119,7 +119,10 @@ def _second(d, best: int) -> float:
 
 def _distance(p_a, R_a, p_b, R_b, length_scale: float) -> float:
     # Positions as 3 floats, rotations as 9 row-major floats: trace(R_a^T R_b) = sum R_a R_b.
-    c = 0.5 * (sum(x * y for x, y in zip(R_a, R_b)) - 1.0)
+    a0, a1, a2, a3, a4, a5, a6, a7, a8 = R_a
+    b0, b1, b2, b3, b4, b5, b6, b7, b8 = R_b
+    c = 0.5 * (a0 * b0 + a1 * b1 + a2 * b2 + a3 * b3 + a4 * b4 + a5 * b5 + a6 * b6 + a7 * b7
+               + a8 * b8 - 1.0)
     angle = math.acos(min(1.0, max(-1.0, c)))
     dx, dy, dz = p_a[0] - p_b[0], p_a[1] - p_b[1], p_a[2] - p_b[2]
     return math.sqrt(dx * dx + dy * dy + dz * dz) + angle * length_scale
@@ -192,13 +195,13 @@ class FKTracker:
         :raises stewart_ros.core.pose.PoseError: for an invalid pose.
         """
         # The pose is kept in plain floats: position (3), quaternion (4), rotation rows (9).
-        self._pose = self._R_list = self._joints = None
+        self._pose = self._R_list = None
         if position is not None:
             p, q = validate_pose(position, quaternion)
             self._set_pose(p.tolist(), q.tolist(), quaternion_to_matrix(q).reshape(9).tolist())
-            self._joints = self._joint_positions()
         self._branch = branch
-        self._joint_rate = np.zeros_like(self._points)
+        # The accepted pose before the last, and the time between the two (for AMBIGUOUS).
+        self._before, self._elapsed = None, math.inf
         self._rate = None               # twist (v, w) of the last two accepted poses
         self._speed = self._speed_cap
         self._since = 0.0
@@ -272,7 +275,11 @@ class FKTracker:
         if len(inside) > 1:
             # Several inside delta (modes about to merge): take the one that continues the
             # motion, judged on the platform joints extrapolated at constant velocity.
-            predicted = self._joints + self._joint_rate * (self._since + dt)
+            joints = self._joint_positions(self._pose, self._R_list)
+            predicted = joints
+            if self._before is not None:
+                rate = (joints - self._joint_positions(*self._before)) / self._elapsed
+                predicted = joints + rate * (self._since + dt)
             k = np.array(inside)
             rotations = np.array(c.rotations).reshape(-1, 3, 3)[k]
             joints = positions[k, None, :] + np.einsum('kij,nj->kni', rotations, self._points)
@@ -310,14 +317,14 @@ class FKTracker:
         self._pose = tuple(p) + tuple(q)
         self._R_list = tuple(R)
 
-    def _joint_positions(self) -> np.ndarray:
-        """Platform joints of the tracked pose in the base frame, shape (n, 3)."""
-        return np.array(self._pose[:3]) + self._points @ np.reshape(self._R_list, (3, 3)).T
+    def _joint_positions(self, pose, R) -> np.ndarray:
+        """Platform joints of a pose (7 floats, rotation rows) in the base frame, (n, 3)."""
+        return np.array(pose[:3]) + self._points @ np.reshape(R, (3, 3)).T
 
     def _accept(self, p, q, R, dt, distance, branch) -> None:
         elapsed = self._since + dt
         self._speed = distance / elapsed
-        previous = self._pose
+        previous, previous_R = self._pose, self._R_list
         self._set_pose(p, q, R)
         new = self._pose
         w = rotation_vector_between(previous[3:], new[3:])
@@ -325,12 +332,7 @@ class FKTracker:
                       (new[2] - previous[2]) / elapsed, w[0] / elapsed, w[1] / elapsed,
                       w[2] / elapsed)
         self._branch = branch
-        if self.backend.all_modes:
-            # Only a backend with several candidates per cycle needs the motion of the
-            # platform joints (to resolve AMBIGUOUS).
-            joints = self._joint_positions()
-            self._joint_rate = (joints - self._joints) / elapsed
-            self._joints = joints
+        self._before, self._elapsed = (previous, previous_R), elapsed
         self._since = 0.0
         self.consecutive_failures = 0
 
