@@ -14,9 +14,9 @@ from stewart_ros.core import ik
 from stewart_ros.core.config import geometry_from_file
 from stewart_ros.core.fk_closed_form import (ClosedFormFK, FKInputError, FKStatus,
                                              solve_closed_form)
-from stewart_ros.core.fk_modes import matrix_to_quaternion
 from stewart_ros.core.fk_polynomial import _newton_on_polynomial, pair_circle, side_coefficients
 from stewart_ros.core.geometry import make_stewart_geometry
+from stewart_ros.core.pose import matrix_to_quaternion_tuple
 
 GENG = geometry_from_file(CONFIG_DIR / 'geng1992_example.yaml')
 HEXAPOD = geometry_from_file(CONFIG_DIR / 'hexapod.yaml')
@@ -278,7 +278,7 @@ def test_vectorised_quaternions_match_scipy():
     R[0] = np.diag([1.0, -1.0, -1.0])        # w = 0 cases: each diagonal branch
     R[1] = np.diag([-1.0, 1.0, -1.0])
     R[2] = np.diag([-1.0, -1.0, 1.0])
-    q = np.array([matrix_to_quaternion(tuple(map(tuple, r))) for r in R])
+    q = np.array([matrix_to_quaternion_tuple(tuple(map(tuple, r))) for r in R])
     assert_allclose(Rotation.from_quat(q).as_matrix(), R, atol=1e-14)
     assert np.all(q[:, 3] >= 0.0)
 

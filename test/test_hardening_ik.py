@@ -105,6 +105,8 @@ CASES = {
         m.geometry.home_position, _q('x', 1.2)))], 'limits'),
     'outside_workspace_huge': (('hexapod', 'prs3'), [('target', lambda m: pose_msg(
         [1e300, -1e300, 1e300], IDENTITY))], 'limits'),
+    'turned_over': (('hexapod', 'prs3'), [('target', lambda m: pose_msg(
+        m.geometry.home_position, [1.0, 0.0, 0.0, 0.0]))], 'limits'),
     'singular_pose': (('hexapod',), [('target', lambda m: pose_msg(
         m.geometry.home_position, _q('z', math.pi / 2)))], 'limits'),
     'zero_length_leg_with_twist': (('hexapod',), [

@@ -391,3 +391,12 @@ def test_papers_zyz_helix_solution_traces_a_different_phase():
         s = solve_ik(g, 0.46, *coordinates_from_pose((0.0, 0.0, 0.46), q)[1:])
         assert_allclose(s.position[:2], [r * math.cos(eta * t[k]), r * math.sin(eta * t[k])],
                         atol=1e-15)
+
+
+@pytest.mark.parametrize('psi, theta', [(math.pi, 0.0), (0.0, math.pi), (math.pi, math.pi),
+                                        (math.pi - 1e-9, 0.3)])
+def test_turned_over_platform_gets_its_quaternion_not_a_division_by_zero(psi, theta):
+    """Half turns (w = 0): the IK still returns the pose, which matches its rotation."""
+    result = solve_ik(geometry_with(), 0.2, psi, theta)
+    assert abs(np.linalg.norm(result.quaternion) - 1.0) < 1e-12
+    assert_allclose(Rotation.from_quat(result.quaternion).as_matrix(), result.R, atol=1e-12)

@@ -18,6 +18,8 @@ compare the quaternions with scipy's).
 
 import math
 
+from stewart_ros.core.pose import matrix_to_quaternion_tuple
+
 #: Candidates whose largest relative side error exceeds this are polished.
 POLISH_THRESHOLD = 1e-13
 
@@ -51,26 +53,6 @@ def triangle_frame(R, S, T):
     e3 = _unit(_cross(e1, _sub(T, R)))
     e2 = _cross(e3, e1)
     return ((e1[0], e2[0], e3[0]), (e1[1], e2[1], e3[1]), (e1[2], e2[2], e3[2]))
-
-
-def matrix_to_quaternion(r) -> tuple:
-    """Convert a row-major 3x3 rotation to a unit quaternion (x, y, z, w), w >= 0 (Shepperd)."""
-    (m00, m01, m02), (m10, m11, m12), (m20, m21, m22) = r
-    t = 1.0 + m00 + m11 + m22
-    if t >= 0.25:                                    # w is the largest component: direct
-        w = 0.5 * math.sqrt(t)
-        k = 0.25 / w
-        return (m21 - m12) * k, (m02 - m20) * k, (m10 - m01) * k, w
-    d = (1.0 + m00 - m11 - m22, 1.0 - m00 + m11 - m22, 1.0 - m00 - m11 + m22,
-         1.0 + m00 + m11 + m22)
-    a, b, c = m21 - m12, m02 - m20, m10 - m01
-    e, f, g = m01 + m10, m02 + m20, m12 + m21
-    k = max(range(4), key=d.__getitem__)
-    q = ((d[0], e, f, a), (e, d[1], g, b), (f, g, d[2], c), (a, b, c, d[3]))[k]
-    n = math.sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3])
-    if q[3] < 0.0:
-        n = -n
-    return q[0] / n, q[1] / n, q[2] / n, q[3] / n
 
 
 def _near_any(flat, seen, tolerance) -> bool:
@@ -270,5 +252,5 @@ class ModeRecovery:
             if error > residual:
                 residual = error
         rot = ((m00, m01, m02), (m10, m11, m12), (m20, m21, m22))
-        return ((px, py, pz) + matrix_to_quaternion(rot)
+        return ((px, py, pz) + matrix_to_quaternion_tuple(rot)
                 + (m00, m01, m02, m10, m11, m12, m20, m21, m22, residual))

@@ -85,6 +85,31 @@ def quaternion_to_matrix_tuple(qx: float, qy: float, qz: float, qw: float):
             2.0 * (xz - wy), 2.0 * (yz + wx), 1.0 - 2.0 * (xx + yy))
 
 
+def matrix_to_quaternion_tuple(r) -> tuple:
+    """
+    Convert a 3x3 rotation (three row tuples) to a unit quaternion (x, y, z, w), w >= 0.
+
+    Pure Python (Shepperd's method: from the largest of the four squared components, so
+    half turns are handled); the hot paths' counterpart of :func:`matrix_to_quaternion`.
+    """
+    (m00, m01, m02), (m10, m11, m12), (m20, m21, m22) = r
+    t = 1.0 + m00 + m11 + m22
+    if t >= 0.25:                                    # w is the largest component: direct
+        w = 0.5 * math.sqrt(t)
+        k = 0.25 / w
+        return (m21 - m12) * k, (m02 - m20) * k, (m10 - m01) * k, w
+    d = (1.0 + m00 - m11 - m22, 1.0 - m00 + m11 - m22, 1.0 - m00 - m11 + m22,
+         1.0 + m00 + m11 + m22)
+    a, b, c = m21 - m12, m02 - m20, m10 - m01
+    e, f, g = m01 + m10, m02 + m20, m12 + m21
+    k = max(range(4), key=d.__getitem__)
+    q = ((d[0], e, f, a), (e, d[1], g, b), (f, g, d[2], c), (a, b, c, d[3]))[k]
+    n = math.sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3])
+    if q[3] < 0.0:
+        n = -n
+    return q[0] / n, q[1] / n, q[2] / n, q[3] / n
+
+
 def rotate_by_vector(wx: float, wy: float, wz: float, qx: float, qy: float, qz: float,
                      qw: float) -> tuple:
     """

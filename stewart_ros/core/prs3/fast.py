@@ -11,6 +11,8 @@ the Newton forward kinematics.
 import functools
 import math
 
+from stewart_ros.core.pose import matrix_to_quaternion_tuple
+
 from stewart_ros.core.prs3.motion import DEFAULT_ROOTS
 
 
@@ -118,10 +120,16 @@ class Prs3FastKinematics:
         r10, r11, r12 = cp * sf, cp * cf, -sp
         r20, r21, r22 = -st * cf + ct * sp * sf, st * sf + ct * sp * cf, cp * ct
         position = (0.5 * b * (r00 - r11), -b * r10, z)
-        # Quaternion of a rotation by less than a half turn (|yaw| < pi/2 keeps w > 0).
-        w = 0.5 * math.sqrt(max(0.0, 1.0 + r00 + r11 + r22))
-        quaternion = ((r21 - r12) / (4.0 * w), (r02 - r20) / (4.0 * w),
-                      (r10 - r01) / (4.0 * w), w)
+        # Directly from w while the rotation is far from a half turn, else Shepperd's method
+        # (a platform turned over, which the limits then refuse).
+        t = 1.0 + r00 + r11 + r22
+        if t >= 0.25:
+            w = 0.5 * math.sqrt(t)
+            quaternion = ((r21 - r12) / (4.0 * w), (r02 - r20) / (4.0 * w),
+                          (r10 - r01) / (4.0 * w), w)
+        else:
+            quaternion = matrix_to_quaternion_tuple(((r00, r01, r02), (r10, r11, r12),
+                                                     (r20, r21, r22)))
         sliders, angles, joints = [], [], []
         for ((ex, ey, _), (ax, ay, _), (dx, dy, dz)), root in zip(self._legs, roots):
             bx = position[0] + b * (r00 * ex + r01 * ey)
