@@ -13,7 +13,8 @@ from scipy.spatial.transform import Rotation
 from stewart_ros.core import ik
 from stewart_ros.core.config import geometry_from_file
 from stewart_ros.core.fk_closed_form import ClosedFormFK
-from stewart_ros.core.fk_newton import _solve6, NewtonFK, NewtonStatus, solve_newton
+from stewart_ros.core.fk_newton import (_solve6, CHORD_FACTOR, NewtonFK, NewtonStatus,
+                                        solve_newton)
 from stewart_ros.core.fk_tracker import pose_distance
 from stewart_ros.core.geometry import make_stewart_geometry
 from stewart_ros.core.pose import (quaternion_to_matrix, rotate_by_vector,
@@ -198,3 +199,37 @@ def test_rotation_vector_helpers_match_scipy(rng, angle):
     expected = (Rotation.from_rotvec(w) * Rotation.from_quat(q)).as_quat()
     assert abs(abs(np.dot(turned, expected)) - 1.0) < 1e-14
     assert_allclose(rotation_vector_between(q, turned), w, atol=1e-12)
+
+
+def test_chord_step_reuses_the_last_factorisation_and_never_costs_the_answer(rng):
+    """
+    Tracking: a seed within CHORD_FACTOR tolerances converges without a new Jacobian.
+
+    A stale inverse (the last factorisation far from the new pose) only costs the chord
+    evaluation: Newton goes on from there and still converges to the exact pose.
+    """
+    fk = NewtonFK(HEXAPOD)
+    p, q = random_pose(rng, HEXAPOD.home_position, spread=0.02, angle=0.05)
+    lengths = ik.leg_lengths(HEXAPOD, p, quaternion_to_matrix(q))
+    first = fk.solve(lengths, p + [1e-4, 0.0, 0.0], q, tolerance=1e-10, reuse_jacobian=True)
+    assert first.converged and first.factorizations >= 1
+    # The next cycle: the platform 1e-5 m further, the seed 1e-8 m off.
+    p2 = p + [1e-5, 0.0, 0.0]
+    lengths2 = ik.leg_lengths(HEXAPOD, p2, quaternion_to_matrix(q))
+    chord = fk.solve(lengths2, p2 + [1e-8, 0.0, 0.0], q, tolerance=1e-10, reuse_jacobian=True)
+    assert chord.converged and chord.factorizations == 0 and chord.iterations == 1
+    assert joint_error(HEXAPOD, np.array(chord.position), np.array(chord.quaternion),
+                       p2, q) < 1e-9
+    # Far away: the kept inverse is of no use, the answer is still exact.
+    p3, q3 = random_pose(rng, HEXAPOD.home_position, spread=0.03, angle=0.2)
+    lengths3 = ik.leg_lengths(HEXAPOD, p3, quaternion_to_matrix(q3))
+    exact = fk.solve(lengths3, p3, q3, tolerance=1e-10)
+    assert exact.iterations == 0
+    seed_error = np.abs(np.array(NewtonFK(HEXAPOD).residuals(
+        lengths3.tolist(), *(p3 + [2e-8, 0.0, 0.0]), *q3)[0])).max()
+    assert 1e-10 < seed_error <= CHORD_FACTOR * 1e-10
+    stale = fk.solve(lengths3, p3 + [2e-8, 0.0, 0.0], q3, tolerance=1e-10,
+                     reuse_jacobian=True)
+    assert stale.converged and stale.residual <= 1e-10 and stale.factorizations >= 1
+    assert joint_error(HEXAPOD, np.array(stale.position), np.array(stale.quaternion),
+                       p3, q3) < 1e-9

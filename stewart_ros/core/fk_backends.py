@@ -111,8 +111,10 @@ class StewartFKBackend:
                           [m[7:16] for m in rows], [m[16] for m in rows],
                           (None,) * len(rows))
 
-    def _newton_from(self, L, position, quaternion, where: str) -> Candidates:
-        nr = self._newton.solve(L, position, quaternion, **self._options)
+    def _newton_from(self, L, position, quaternion, where: str, *,
+                     reuse_jacobian: bool = False) -> Candidates:
+        nr = self._newton.solve(L, position, quaternion, reuse_jacobian=reuse_jacobian,
+                                **self._options)
         if not nr.converged:
             raise NoCandidates(f'Newton from {where}: {nr.status.value} after '
                                f'{nr.iterations} iterations (residual {nr.residual:.3g} m)')
@@ -122,10 +124,11 @@ class StewartFKBackend:
                           nr.iterations)
 
     def cycle(self, L, position, quaternion, branch) -> Candidates:
-        """Candidates of a tracking cycle from the previous pose."""
+        """Candidates of a tracking cycle from the previous (or predicted) pose."""
         if self._closed is not None:
             return self._all_modes(L)
-        return self._newton_from(L, position, quaternion, 'the previous pose')
+        return self._newton_from(L, position, quaternion, 'the previous pose',
+                                 reuse_jacobian=True)
 
     def acquisition(self, L):
         """Return ``(candidates, description)`` for the start-up rule."""

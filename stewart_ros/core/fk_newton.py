@@ -16,6 +16,10 @@ overhead would cost more than the arithmetic) and the 6x6 system goes to LAPACK 
 The rows are formed only when another step is needed, so the evaluation that proves
 convergence costs one inverse kinematics and nothing more. The rows are those of
 :func:`stewart_ros.core.ik.jacobian`, which the tests check.
+
+In tracking, where each cycle's seed is within a few nanometres of its answer, a chord step
+with the inverse of a Jacobian factorised a few cycles earlier replaces the Newton step
+(``reuse_jacobian``): one matrix-vector product instead of a Jacobian and a factorisation.
 """
 
 from dataclasses import dataclass
@@ -28,6 +32,11 @@ from scipy.linalg import lapack
 from stewart_ros.core.geometry import StewartGeometry
 from stewart_ros.core.pose import quaternion_to_matrix_tuple, rotate_by_vector
 from stewart_ros.core.shapes import LegLengths
+
+
+#: A chord step is tried when the seed's leg error is within this many tolerances: there
+#: one step with an inverse Jacobian a few cycles old (contraction about 1e-3) converges.
+CHORD_FACTOR = 1000.0
 
 
 class NewtonStatus(enum.Enum):
@@ -48,7 +57,9 @@ class NewtonResult:
     :ivar position: platform origin in the base frame, m (the last iterate).
     :ivar quaternion: orientation x, y, z, w (unit, w >= 0).
     :ivar residual: largest leg length error at that pose, m.
-    :ivar iterations: number of Jacobian solves performed.
+    :ivar iterations: number of steps taken (Newton and chord steps).
+    :ivar factorizations: number of Jacobians formed and factorised (a chord step reuses
+        the inverse of an earlier one).
     """
 
     status: NewtonStatus
@@ -56,11 +67,21 @@ class NewtonResult:
     quaternion: tuple
     residual: float
     iterations: int
+    factorizations: int = 0
 
     @property
     def converged(self) -> bool:
         """Tell whether the status is CONVERGED."""
         return self.status is NewtonStatus.CONVERGED
+
+
+_IDENTITY6 = np.eye(6)
+
+
+def _inverse6(flat: list) -> tuple:
+    """Rows of the inverse of the 6x6 matrix with entries ``flat`` (row by row)."""
+    return tuple(map(tuple, lapack.dgesv(np.array(flat).reshape(6, 6), _IDENTITY6)[2]
+                     .tolist()))
 
 
 def _solve6(flat: list, b: list, tiny: float):
@@ -93,6 +114,8 @@ class NewtonFK:
         self._legs = tuple((tuple(geometry.platform_joints[i].tolist()),
                             tuple(geometry.base_joints[i].tolist())) for i in range(6))
         self._length_scale = geometry.characteristic_length
+        # The last factorised Jacobian (36 entries) and its inverse, formed on first use.
+        self._last_jacobian = self._inverse = None
 
     def residuals(self, lengths, x, y, z, qx, qy, qz, qw):
         """
@@ -138,9 +161,17 @@ class NewtonFK:
 
     def solve(self, lengths: LegLengths, position, quaternion, *, tolerance: float = 1e-12,
               max_iterations: int = 20, max_halvings: int = 8,
-              singular_tolerance: float = 1e-10) -> NewtonResult:
+              singular_tolerance: float = 1e-10, reuse_jacobian: bool = False) -> NewtonResult:
         """
         Pose whose leg lengths are ``lengths``, iterating from the seed pose.
+
+        With ``reuse_jacobian`` (tracking: one solve per control cycle, each seeded close to
+        its answer) a seed whose largest leg error is within ``CHORD_FACTOR * tolerance``
+        first takes a chord step: the inverse of the Jacobian of this solver's last
+        factorisation (formed once, on first use), not a new Jacobian. The step is kept only
+        if it lowers the error; the Newton iteration then goes on as usual (a factorisation
+        replaces the kept Jacobian), so a stale inverse costs one evaluation, never the
+        answer.
 
         :param lengths: six leg lengths, m (finite, positive; validate before the hot path).
         :param position: seed platform origin in the base frame, m.
@@ -150,6 +181,7 @@ class NewtonFK:
         :param max_halvings: largest number of step halvings per iteration (damping).
         :param singular_tolerance: smallest accepted pivot of the scaled Jacobian (its
             entries are of order 1).
+        :param reuse_jacobian: allow the chord step (see above).
         """
         lengths = list(map(float, lengths))
         x, y, z = map(float, position)
@@ -161,7 +193,23 @@ class NewtonFK:
         err = _max_abs(f)
         c = self._length_scale
         status = NewtonStatus.MAX_ITERATIONS
-        iterations = 0
+        iterations = factorizations = 0
+        if (reuse_jacobian and self._last_jacobian is not None and tolerance < err
+                <= CHORD_FACTOR * tolerance):
+            inverse = self._inverse
+            if inverse is None:
+                inverse = self._inverse = _inverse6(self._last_jacobian)
+            f0, f1, f2, f3, f4, f5 = f
+            step = [r0 * f0 + r1 * f1 + r2 * f2 + r3 * f3 + r4 * f4 + r5 * f5
+                    for r0, r1, r2, r3, r4, r5 in inverse]
+            cand = (x - step[0], y - step[1], z - step[2]) + rotate_by_vector(
+                -step[3] / c, -step[4] / c, -step[5] / c, qx, qy, qz, qw)
+            f_new, legs_new = self._evaluate(lengths, cand[0], cand[1], cand[2],
+                                             quaternion_to_matrix_tuple(*cand[3:]))
+            err_new = _max_abs(f_new)
+            iterations = 1
+            if err_new < err:
+                (x, y, z, qx, qy, qz, qw), f, legs, err = cand, f_new, legs_new, err_new
         while True:
             if not math.isfinite(err):
                 status = NewtonStatus.DIVERGED
@@ -171,11 +219,15 @@ class NewtonFK:
                 break
             if iterations >= max_iterations:
                 break
-            step = _solve6(self._jacobian(legs), f, singular_tolerance)   # J step = f
+            jacobian = self._jacobian(legs)
+            step = _solve6(jacobian, f, singular_tolerance)    # J step = f
             iterations += 1
+            factorizations += 1
             if step is None:
                 status = NewtonStatus.SINGULAR_JACOBIAN
                 break
+            if reuse_jacobian:
+                self._last_jacobian, self._inverse = jacobian, None
             dx, dy, dz = -step[0], -step[1], -step[2]
             wx, wy, wz = -step[3] / c, -step[4] / c, -step[5] / c
             for _ in range(max_halvings + 1):
@@ -192,7 +244,8 @@ class NewtonFK:
             (x, y, z, qx, qy, qz, qw), f, legs, err = cand, f_new, legs_new, err_new
         if qw < 0.0:
             qx, qy, qz, qw = -qx, -qy, -qz, -qw
-        return NewtonResult(status, (x, y, z), (qx, qy, qz, qw), err, iterations)
+        return NewtonResult(status, (x, y, z), (qx, qy, qz, qw), err, iterations,
+                            factorizations)
 
 
 def _max_abs(values) -> float:

@@ -20,10 +20,11 @@ reset, when the velocity is unknown), and ``accel = max_linear_acceleration +
 max_angular_acceleration * length``, the most the speed can grow meanwhile (a platform
 starting from rest), never beyond the speed cap.
 
-Newton's seed is the previous pose advanced over the cycle at the velocity of the last
-two accepted poses (at rest after a reset), which saves one iteration per cycle in steady
-motion; should Newton fail from there, the previous pose itself is tried. Either way the
-answer must lie inside delta of the previous pose.
+Newton's seed is the previous pose extrapolated over the cycle at the velocity and
+acceleration of the last three accepted poses (fewer after a reset: constant velocity, or
+the pose itself), which in steady motion leaves Newton at most one step; should Newton fail
+from there, the previous pose itself is tried. Either way the answer must lie inside delta
+of the previous pose.
 
 Start-up without a previous pose (after construction without ``initial_pose``, or
 :meth:`FKTracker.reset` without a pose): the backend's candidates (every mode where it has
@@ -203,6 +204,7 @@ class FKTracker:
         # The accepted pose before the last, and the time between the two (for AMBIGUOUS).
         self._before, self._elapsed = None, math.inf
         self._rate = None               # twist (v, w) of the last two accepted poses
+        self._rate_change = None        # its rate of change over the last three
         self._speed = self._speed_cap
         self._since = 0.0
         self.consecutive_failures = 0
@@ -304,10 +306,15 @@ class FKTracker:
         if self._rate is None or self.backend.all_modes:
             return self.backend.cycle(L, (x, y, z), (qx, qy, qz, qw), self._branch)
         T = self._since + dt
-        vx, vy, vz, wx, wy, wz = self._rate
+        if self._rate_change is None:
+            d = [v * T for v in self._rate]
+        else:
+            # The rate is the mean over the last interval, the velocity at its midpoint.
+            h = 0.5 * self._elapsed
+            d = [(v + a * h) * T + 0.5 * a * T * T for v, a in zip(self._rate, self._rate_change)]
         try:
-            return self.backend.cycle(L, (x + vx * T, y + vy * T, z + vz * T),
-                                      rotate_by_vector(wx * T, wy * T, wz * T, qx, qy, qz, qw),
+            return self.backend.cycle(L, (x + d[0], y + d[1], z + d[2]),
+                                      rotate_by_vector(d[3], d[4], d[5], qx, qy, qz, qw),
                                       self._branch)
         except NoCandidates:
             return self.backend.cycle(L, (x, y, z), (qx, qy, qz, qw), self._branch)
@@ -328,9 +335,13 @@ class FKTracker:
         self._set_pose(p, q, R)
         new = self._pose
         w = rotation_vector_between(previous[3:], new[3:])
-        self._rate = ((new[0] - previous[0]) / elapsed, (new[1] - previous[1]) / elapsed,
-                      (new[2] - previous[2]) / elapsed, w[0] / elapsed, w[1] / elapsed,
-                      w[2] / elapsed)
+        rate = ((new[0] - previous[0]) / elapsed, (new[1] - previous[1]) / elapsed,
+                (new[2] - previous[2]) / elapsed, w[0] / elapsed, w[1] / elapsed,
+                w[2] / elapsed)
+        if self._rate is not None:
+            k = 2.0 / (elapsed + self._elapsed)
+            self._rate_change = tuple((a - b) * k for a, b in zip(rate, self._rate))
+        self._rate = rate
         self._branch = branch
         self._before, self._elapsed = (previous, previous_R), elapsed
         self._since = 0.0
