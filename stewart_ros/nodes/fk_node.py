@@ -11,7 +11,7 @@ pose is still estimated, and the diagnostics say why no twist came); a stamp tha
 later than the previous one is reported, and the cycle time then comes from the arrival
 times. Each measurement goes
 through :class:`stewart_ros.core.fk_tracker.FKTracker` (closed form with every real mode
-for a 6-3 platform, Newton from the previous pose otherwise; for a 3-PRS, Newton in its
+for a 6-3 platform, Newton from the predicted pose otherwise; for a 3-PRS, Newton in its
 three coordinates with every mode at start-up), which accepts only a solution inside the
 delta-neighbourhood of the previous pose. For a 3-PRS the positions are slider positions and
 the estimated pose is the full 6-DOF pose, parasitic motion included.
