@@ -94,14 +94,16 @@ def run(quick: bool = False) -> list:
     t_fp = time_per_call(lambda: fsolve_fk(hexapod, L66a, p_prev, w_prev), repeat=repeat,
                          min_time=min_time)
     its = newton.solve(L66, p_prev_l, q_prev_l, tolerance=1e-10).iterations
-    per_update, tracked_its = _tracker_per_update(hexapod, repeat)
-    rows.append(Row(f'FK Newton tracked update (tracker at 1 kHz, {tracked_its:.2f} '
-                    'iterations, 6-6)', per_update * 1e6, 'us', 30.0, 'fsolve from previous',
-                    t_fp * 1e6))
+    per_solve, steps, factorizations = _newton_replay(hexapod, repeat)
+    rows.append(Row(f'FK Newton tracked update (1 kHz, {steps:.2f} steps, {factorizations:.2f}'
+                    ' factorisations, 6-6)', per_solve * 1e6, 'us', 30.0,
+                    'fsolve from previous', t_fp * 1e6))
     rows.append(Row(f'FK Newton solve from the previous pose ({its} iterations, 6-6)',
                     t_nt * 1e6, 'us'))
-    per_update, _ = _tracker_per_update(geng, repeat)
-    rows.append(Row('FK tracker cycle (closed form, 6-3 at 1 kHz)', per_update * 1e6, 'us'))
+    rows.append(Row('FK tracker cycle (Newton, 6-6 at 1 kHz)',
+                    _tracker_per_update(hexapod, repeat) * 1e6, 'us'))
+    rows.append(Row('FK tracker cycle (closed form, 6-3 at 1 kHz)',
+                    _tracker_per_update(geng, repeat) * 1e6, 'us'))
 
     fast = ik.FastIK(hexapod)
     x, y, z = p.tolist()
@@ -113,19 +115,25 @@ def run(quick: bool = False) -> list:
     return rows
 
 
-def _tracker_per_update(geometry, repeat: int, count: int = 400):
-    """
-    Time per cycle of the tracker on the demo motion sampled at 1 kHz, and mean iterations.
-
-    The best of ``repeat`` passes over the same ``count`` measurements, each pass starting
-    from the first pose (so every pass does the same work).
-    """
+def _stream(geometry, count: int):
+    """The demo motion sampled at 1 kHz: ``count + 1`` samples and their leg lengths."""
     motion = demo_motion(geometry.home_position)
     samples = [motion.sample(k * 1e-3) for k in range(count + 1)]
     lengths = [ik.leg_lengths(geometry, s.position, quaternion_to_matrix(s.quaternion))
                .tolist() for s in samples]
+    return samples, lengths
+
+
+def _tracker_per_update(geometry, repeat: int, count: int = 400) -> float:
+    """
+    Time (s) per cycle of the tracker on the demo motion sampled at 1 kHz.
+
+    The best of ``repeat`` passes over the same ``count`` measurements, each pass starting
+    from the first pose (so every pass does the same work).
+    """
+    samples, lengths = _stream(geometry, count)
     tracker = FKTracker(geometry)
-    best, iterations = float('inf'), 0.0
+    best = float('inf')
     for _ in range(repeat):
         tracker.reset(samples[0].position, samples[0].quaternion)
         t0 = time.perf_counter()
@@ -133,8 +141,41 @@ def _tracker_per_update(geometry, repeat: int, count: int = 400):
         best = min(best, (time.perf_counter() - t0) / count)
         if any(not r.accepted for r in results):
             raise RuntimeError('tracker lost the demo motion')
-        iterations = sum(r.iterations for r in results[2:]) / (count - 2)
-    return best, iterations
+    return best
+
+
+def _newton_replay(geometry, repeat: int, count: int = 400):
+    """
+    Newton's share of tracking: the tracker's own solves, replayed in order.
+
+    The tracker runs the demo motion at 1 kHz once while its solver's calls (lengths,
+    predicted seed, options) are recorded; a fresh solver then repeats them in the same
+    order, so that the chord steps meet the Jacobians they met in tracking.
+
+    :returns: ``(seconds per solve, mean steps, mean factorisations)``.
+    """
+    samples, lengths = _stream(geometry, count)
+    tracker = FKTracker(geometry, initial_pose=(samples[0].position, samples[0].quaternion))
+    solver = tracker.backend._newton
+    calls = []
+    solve = solver.solve
+
+    def recording(*args, **kwargs):
+        calls.append((args, kwargs))
+        return solve(*args, **kwargs)
+    solver.solve = recording
+    for L in lengths[1:]:
+        if not tracker.update(L, 1e-3).accepted:
+            raise RuntimeError('tracker lost the demo motion')
+    best = float('inf')
+    for _ in range(repeat):
+        fresh = NewtonFK(geometry)
+        t0 = time.perf_counter()
+        results = [fresh.solve(*args, **kwargs) for args, kwargs in calls]
+        best = min(best, (time.perf_counter() - t0) / len(calls))
+    steady = results[2:]
+    return (best, sum(r.iterations for r in steady) / len(steady),
+            sum(r.factorizations for r in steady) / len(steady))
 
 
 def _random_geometry_row(rng, repeat, min_time) -> Row:

@@ -116,6 +116,7 @@ class NewtonFK:
         self._length_scale = geometry.characteristic_length
         # The last factorised Jacobian (36 entries) and its inverse, formed on first use.
         self._last_jacobian = self._inverse = None
+        self._chord_worked = False
 
     def residuals(self, lengths, x, y, z, qx, qy, qz, qw):
         """
@@ -148,6 +149,17 @@ class NewtonFK:
             f.append(length - target)
             legs.append((sx, sy, sz, length, rax, ray, raz))
         return f, legs
+
+    def _errors(self, lengths, x, y, z, r) -> list:
+        """Leg errors (m) alone, as :meth:`_evaluate` (a chord step needs no Jacobian rows)."""
+        r0, r1, r2, r3, r4, r5, r6, r7, r8 = r
+        f = []
+        for ((ax, ay, az), (bx, by, bz)), target in zip(self._legs, lengths):
+            sx = x + r0 * ax + r1 * ay + r2 * az - bx
+            sy = y + r3 * ax + r4 * ay + r5 * az - by
+            sz = z + r6 * ax + r7 * ay + r8 * az - bz
+            f.append(math.sqrt(sx * sx + sy * sy + sz * sz) - target)
+        return f
 
     def _jacobian(self, legs) -> list:
         """Return the 36 entries of the scaled Jacobian, row by row (see :meth:`residuals`)."""
@@ -188,12 +200,19 @@ class NewtonFK:
         qx, qy, qz, qw = map(float, quaternion)
         n = math.sqrt(qx * qx + qy * qy + qz * qz + qw * qw)
         qx, qy, qz, qw = qx / n, qy / n, qz / n, qw / n
-        f, legs = self._evaluate(lengths, x, y, z,
-                                 quaternion_to_matrix_tuple(qx, qy, qz, qw))
+        # When the last tracking solve got by with a chord step this one likely will too:
+        # its evaluations then skip the data of the Jacobian rows (formed later if needed).
+        lean = reuse_jacobian and self._chord_worked
+        r = quaternion_to_matrix_tuple(qx, qy, qz, qw)
+        if lean:
+            f, legs = self._errors(lengths, x, y, z, r), None
+        else:
+            f, legs = self._evaluate(lengths, x, y, z, r)
         err = _max_abs(f)
         c = self._length_scale
         status = NewtonStatus.MAX_ITERATIONS
         iterations = factorizations = 0
+        self._chord_worked = False
         if (reuse_jacobian and self._last_jacobian is not None and tolerance < err
                 <= CHORD_FACTOR * tolerance):
             inverse = self._inverse
@@ -204,12 +223,13 @@ class NewtonFK:
                     for r0, r1, r2, r3, r4, r5 in inverse]
             cand = (x - step[0], y - step[1], z - step[2]) + rotate_by_vector(
                 -step[3] / c, -step[4] / c, -step[5] / c, qx, qy, qz, qw)
-            f_new, legs_new = self._evaluate(lengths, cand[0], cand[1], cand[2],
-                                             quaternion_to_matrix_tuple(*cand[3:]))
+            f_new = self._errors(lengths, cand[0], cand[1], cand[2],
+                                 quaternion_to_matrix_tuple(*cand[3:]))
             err_new = _max_abs(f_new)
             iterations = 1
             if err_new < err:
-                (x, y, z, qx, qy, qz, qw), f, legs, err = cand, f_new, legs_new, err_new
+                (x, y, z, qx, qy, qz, qw), f, legs, err = cand, f_new, None, err_new
+                self._chord_worked = err <= tolerance
         while True:
             if not math.isfinite(err):
                 status = NewtonStatus.DIVERGED
@@ -219,6 +239,9 @@ class NewtonFK:
                 break
             if iterations >= max_iterations:
                 break
+            if legs is None:
+                f, legs = self._evaluate(lengths, x, y, z,
+                                         quaternion_to_matrix_tuple(qx, qy, qz, qw))
             jacobian = self._jacobian(legs)
             step = _solve6(jacobian, f, singular_tolerance)    # J step = f
             iterations += 1
