@@ -151,32 +151,39 @@ class FKNode(Node):
         :raises MessageError: naming the field of a message that gives no lengths.
         """
         n = len(self._names)
-        found = {}
-        for k, name in enumerate(msg.name):
-            i = self._index.get(name)
-            if i is not None:
-                if i in found:
-                    raise MessageError('joint_states.name', f'joint_states: leg {name} '
-                                       'named more than once')
-                found[i] = k
-        missing = [self._names[i] for i in range(n) if i not in found]
-        if missing:
-            raise MessageError('joint_states.name', f'joint_states: missing leg(s) '
-                               f'{", ".join(missing)}')
-        if len(msg.position) != len(msg.name):
-            raise MessageError('joint_states.position', f'joint_states: {len(msg.name)} '
-                               f'names but {len(msg.position)} positions')
-        lengths = [msg.position[found[i]] for i in range(n)]
+        names = msg.name
+        if names == self._names:
+            order = range(n)            # the legs alone, in leg order (the usual message)
+        else:
+            found = {}
+            for k, name in enumerate(names):
+                i = self._index.get(name)
+                if i is not None:
+                    if i in found:
+                        raise MessageError('joint_states.name', f'joint_states: leg {name} '
+                                           'named more than once')
+                    found[i] = k
+            missing = [self._names[i] for i in range(n) if i not in found]
+            if missing:
+                raise MessageError('joint_states.name', f'joint_states: missing leg(s) '
+                                   f'{", ".join(missing)}')
+            order = [found[i] for i in range(n)]
+        positions = msg.position
+        if len(positions) != len(names):
+            raise MessageError('joint_states.position', f'joint_states: {len(names)} '
+                               f'names but {len(positions)} positions')
+        lengths = [positions[k] for k in order]
         bad = [self._names[i] for i in range(n) if not math.isfinite(lengths[i])]
         if bad:
             raise MessageError('joint_states.position', f'joint_states: non-finite length '
                                f'of {", ".join(bad)}')
-        if not msg.velocity:
+        velocities = msg.velocity
+        if not velocities:
             return lengths, None, None
-        if len(msg.velocity) != len(msg.name):
-            return lengths, None, (f'joint_states: {len(msg.name)} names but '
-                                   f'{len(msg.velocity)} velocities; no twist')
-        rates = [msg.velocity[found[i]] for i in range(n)]
+        if len(velocities) != len(names):
+            return lengths, None, (f'joint_states: {len(names)} names but '
+                                   f'{len(velocities)} velocities; no twist')
+        rates = [velocities[k] for k in order]
         bad = [self._names[i] for i in range(n) if not math.isfinite(rates[i])]
         if bad:
             return lengths, None, (f'joint_states: non-finite velocity of {", ".join(bad)}; '
@@ -185,7 +192,7 @@ class FKNode(Node):
 
     def _period(self, msg: JointState) -> float:
         stamp_ns = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
-        now_ns = self.get_clock().now().nanoseconds
+        now_ns = time.monotonic_ns()    # arrivals on the steady clock (cheap, never jumps)
         dt = math.nan
         if self._last_stamp_ns is not None and stamp_ns > self._last_stamp_ns:
             dt = (stamp_ns - self._last_stamp_ns) * 1e-9
@@ -323,9 +330,8 @@ class FKNode(Node):
                 message = (f'{rejected_since} measurement(s) rejected and '
                            f'{warned_since - rejected_since} warning(s) since the last '
                            f'report, last: {self._last_rejection[0]}')
-        now = self.get_clock().now().nanoseconds
         if self._last_receive_ns is not None:
-            age = (now - self._last_receive_ns) * 1e-9
+            age = (time.monotonic_ns() - self._last_receive_ns) * 1e-9
             values['measurement_age'] = age
             if age > self._stale_timeout:
                 level, message = STALE, f'no joint_states for {age:.3g} s'

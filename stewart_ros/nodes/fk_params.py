@@ -24,7 +24,7 @@ PARAMETERS = (
     ParamSpec('fk_max_angular_acceleration', DOUBLE, 'Largest platform angular acceleration, '
               'rad/s^2.', 40.0, low=0.0, high=1e6, read_only=True),
     ParamSpec('fk_stale_timeout', DOUBLE, 'Diagnostics report STALE when no joint_states '
-              'arrived for this long, s.', 0.5, low=1e-3, high=3600.0),
+              'arrived for this long (steady clock, s).', 0.5, low=1e-3, high=3600.0),
     ParamSpec('fk_acquisition_margin', DOUBLE, 'At start-up, how much farther from home (m, '
               'pose metric) the second admissible mode must be for the nearest to be '
               'taken.', 0.01, low=0.0, high=100.0, read_only=True),
