@@ -19,7 +19,7 @@ import numpy as np
 from stewart_ros.core import ik
 from stewart_ros.core.fk_closed_form import (check_lengths_list, ClosedFormFK, FKInputError,
                                              FKStatus)
-from stewart_ros.core.fk_newton import NewtonFK
+from stewart_ros.core.fk_newton import NewtonFK, NewtonStatus
 from stewart_ros.core.pose import quaternion_to_matrix_tuple
 
 CLOSED_FORM = 'closed_form'
@@ -115,7 +115,7 @@ class StewartFKBackend:
                      reuse_jacobian: bool = False) -> Candidates:
         nr = self._newton.solve(L, position, quaternion, reuse_jacobian=reuse_jacobian,
                                 **self._options)
-        if not nr.converged:
+        if nr.status is not NewtonStatus.CONVERGED:
             raise NoCandidates(f'Newton from {where}: {nr.status.value} after '
                                f'{nr.iterations} iterations (residual {nr.residual:.3g} m)')
         # Pure-Python conversion: scipy's costs more than the Newton update itself.

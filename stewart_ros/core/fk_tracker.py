@@ -115,7 +115,9 @@ class TrackResult:
 
 def _second(d, best: int) -> float:
     """Smallest entry of ``d`` other than ``d[best]`` (inf when there is none)."""
-    return min((x for k, x in enumerate(d) if k != best), default=math.inf)
+    if len(d) == 1:
+        return math.inf
+    return min(x for k, x in enumerate(d) if k != best)
 
 
 def _distance(p_a, R_a, p_b, R_b, length_scale: float) -> float:
@@ -306,15 +308,17 @@ class FKTracker:
         if self._rate is None or self.backend.all_modes:
             return self.backend.cycle(L, (x, y, z), (qx, qy, qz, qw), self._branch)
         T = self._since + dt
-        if self._rate_change is None:
-            d = [v * T for v in self._rate]
-        else:
-            # The rate is the mean over the last interval, the velocity at its midpoint.
-            h = 0.5 * self._elapsed
-            d = [(v + a * h) * T + 0.5 * a * T * T for v, a in zip(self._rate, self._rate_change)]
+        vx, vy, vz, wx, wy, wz = self._rate
+        if self._rate_change is not None:
+            # The rate is the mean over the last interval, the velocity at its midpoint:
+            # displacement (v + a h) T + a T^2 / 2 = v T + a T (h + T / 2).
+            ax, ay, az, bx, by, bz = self._rate_change
+            k = 0.5 * (self._elapsed + T)
+            vx, vy, vz = vx + ax * k, vy + ay * k, vz + az * k
+            wx, wy, wz = wx + bx * k, wy + by * k, wz + bz * k
         try:
-            return self.backend.cycle(L, (x + d[0], y + d[1], z + d[2]),
-                                      rotate_by_vector(d[3], d[4], d[5], qx, qy, qz, qw),
+            return self.backend.cycle(L, (x + vx * T, y + vy * T, z + vz * T),
+                                      rotate_by_vector(wx * T, wy * T, wz * T, qx, qy, qz, qw),
                                       self._branch)
         except NoCandidates:
             return self.backend.cycle(L, (x, y, z), (qx, qy, qz, qw), self._branch)
@@ -340,7 +344,9 @@ class FKTracker:
                 w[2] / elapsed)
         if self._rate is not None:
             k = 2.0 / (elapsed + self._elapsed)
-            self._rate_change = tuple((a - b) * k for a, b in zip(rate, self._rate))
+            r0, r1, r2, r3, r4, r5 = self._rate
+            self._rate_change = ((rate[0] - r0) * k, (rate[1] - r1) * k, (rate[2] - r2) * k,
+                                 (rate[3] - r3) * k, (rate[4] - r4) * k, (rate[5] - r5) * k)
         self._rate = rate
         self._branch = branch
         self._before, self._elapsed = (previous, previous_R), elapsed
