@@ -16,6 +16,7 @@ Conventions every node follows:
 * Logging through the node logger only, throttled on the hot path.
 """
 
+import copy
 import sys
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
@@ -24,7 +25,7 @@ import rclpy
 from rclpy.exceptions import ParameterUninitializedException
 from rclpy.executors import ExternalShutdownException
 from rclpy.parameter import Parameter
-from rclpy.qos import QoSProfile, ReliabilityPolicy
+from rclpy.qos import qos_profile_sensor_data, QoSProfile, ReliabilityPolicy
 from rclpy.qos_overriding_options import QoSOverridingOptions
 
 from stewart_ros.core.config import (BOOL, ConfigError, DOUBLE, DOUBLE_ARRAY, INTEGER,
@@ -115,6 +116,18 @@ def declare_mechanism(node):
 def command_qos(depth: int) -> QoSProfile:
     """Reliable keep-last QoS for commands and setpoints."""
     return QoSProfile(depth=depth, reliability=ReliabilityPolicy.RELIABLE)
+
+
+def sensor_data_qos() -> QoSProfile:
+    """
+    Return a fresh copy of rclpy's sensor-data QoS (best effort, keep last 5).
+
+    rclpy applies ``qos_overrides.*`` parameters in place to the profile object that
+    ``create_subscription`` gets; the shared ``qos_profile_sensor_data`` given with
+    :func:`overridable` would carry one node's override into every later user of it in
+    the process.
+    """
+    return copy.copy(qos_profile_sensor_data)
 
 
 def overridable() -> QoSOverridingOptions:
