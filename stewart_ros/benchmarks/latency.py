@@ -25,11 +25,11 @@ STAMP_STEP_NS = 10_000_000
 class Relay(Node):
     """Subscribes ``relay_in`` and republishes a prepared output message on ``relay_out``."""
 
-    def __init__(self, in_type, out_type, make_output, **kwargs):
+    def __init__(self, in_type, out_type, make_output, depth: int = 10, **kwargs):
         super().__init__('relay', **kwargs)
         self._make_output = make_output
-        self._pub = self.create_publisher(out_type, 'relay_out', 10)
-        self.create_subscription(in_type, 'relay_in', self._on_input, 10)
+        self._pub = self.create_publisher(out_type, 'relay_out', depth)
+        self.create_subscription(in_type, 'relay_in', self._on_input, depth)
 
     def _on_input(self, msg) -> None:
         out = self._make_output()

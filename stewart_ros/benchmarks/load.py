@@ -18,7 +18,8 @@ frequencies are multiples of 0.05 Hz, so one period (20 s, :data:`PERIOD_SAMPLES
 wraps seamlessly and a stream of any length cycles through it.
 
 Per output the result counts received answers, **loss** (inputs never answered after a
-drain), the **backlog** (inputs sent but not yet answered when the last one went out), the
+drain), the **backlog** (inputs queued when the last one went out: answered only during the
+drain), the
 **lag of the latest stamp** (from sending the last input to its answer), latencies
 (arrival minus send time), the achieved rate, and the process's resident memory (VmRSS)
 after the warm-up, at the end of the stream and after the drain.
@@ -200,6 +201,7 @@ class Recorder:
         self.arrivals = np.full(capacity, np.nan)
         self.received = 0           # answers with an index inside [start, start + count)
         self.foreign = 0            # answers whose stamp is not one of this window's
+        self.hooks = []             # hook(k, msg) for each answer recorded
         self._start = 0
         self._count = 0
         probe.create_subscription(msg_type, topic, self._on_output, reliable(PROBE_DEPTH))
@@ -217,6 +219,8 @@ class Recorder:
         if 0 <= i < self._count and math.isnan(self.arrivals[i]):
             self.arrivals[i] = time.perf_counter()
             self.received += 1
+            for hook in self.hooks:
+                hook(self._start + i, msg)
         else:
             self.foreign += 1
 
@@ -229,7 +233,8 @@ class OutputResult:
     :ivar topic: the output topic.
     :ivar sent: inputs sent.
     :ivar received: answers received (after the drain).
-    :ivar backlog: inputs not yet answered when the last input went out.
+    :ivar backlog: inputs not yet answered when the last input went out but answered
+        during the drain (the queue at the end; lost inputs are not in it).
     :ivar latest_lag: time from sending the last input to its answer, s (nan: lost).
     :ivar latencies: answer arrival minus input send time of every answer, s.
     :ivar rate: answers per second between the first and the last answer, Hz.
@@ -304,6 +309,11 @@ class Load:
         self._recorders = [Recorder(probe, t, topic, capacity) for t, topic in outputs]
         self.next_index = 0
 
+    def watch(self, topic: str, hook) -> None:
+        """Call ``hook(k, msg)`` with each answer to input ``k`` recorded on ``topic``."""
+        (rec,) = [r for r in self._recorders if r.topic == topic]
+        rec.hooks.append(hook)
+
     def spin_for(self, seconds: float) -> None:
         """Spin the executor for ``seconds``."""
         deadline = time.perf_counter() + seconds
@@ -361,7 +371,7 @@ class Load:
                 spin_once(timeout_sec=wait if wait > 0.0 else 0.0)
         t_end = clock()
         rss_end = rss_kb()
-        backlogs = [count - rec.received for rec in self._recorders]
+        at_end = [rec.received for rec in self._recorders]
         received = [rec.received for rec in self._recorders]
         quiet_since = clock()
         while clock() - quiet_since < drain and any(
@@ -372,7 +382,7 @@ class Load:
                 received, quiet_since = now_received, clock()
         rss_drained = rss_kb()
         outputs = {}
-        for rec, backlog in zip(self._recorders, backlogs):
+        for rec, answered in zip(self._recorders, at_end):
             arrivals = rec.arrivals[:count]
             ok = ~np.isnan(arrivals)
             lat = (arrivals - sends)[ok]
@@ -380,7 +390,8 @@ class Load:
             got = np.flatnonzero(ok)
             span = arrivals[got].max() - arrivals[got].min() if got.size > 1 else 0.0
             outputs[rec.topic] = OutputResult(
-                topic=rec.topic, sent=count, received=rec.received, backlog=backlog,
+                topic=rec.topic, sent=count, received=rec.received,
+                backlog=rec.received - answered,
                 latest_lag=float(arrivals[-1] - sends[-1]),
                 latencies=lat_measured if lat_measured.size else lat,
                 rate=(got.size - 1) / span if span > 0 else math.nan, foreign=rec.foreign)
@@ -468,26 +479,29 @@ class RateSearch:
 
 def max_rate(load: Load, *, start: float = 250.0, factor: float = 1.5,
              max_rate: float = 20_000.0, step_s: float = 1.0, refine: int = 3,
-             settle_s: float = 0.2) -> RateSearch:
+             settle_s: float = 0.2, tries: int = 2) -> RateSearch:
     """
     Step the offered rate up by ``factor`` until a stream fails, then bisect ``refine`` times.
 
     Each step offers ``step_s`` seconds of inputs on the same nodes (stamps keep
-    increasing) and must pass :func:`passes`; between steps the executor spins
-    ``settle_s`` so that a failed step's leftovers do not count against the next.
+    increasing) and passes when one of ``tries`` streams passes :func:`passes` (a stall of
+    the shared machine can spoil one); between streams the executor spins ``settle_s`` so
+    that a failed stream's leftovers do not count against the next.
     """
     steps = []
     good, bad, limited = 0.0, math.inf, False
 
     def trial(rate):
         nonlocal limited
-        load.spin_for(settle_s)
-        result = load.offer(rate, max(20, int(rate * step_s)), drain=1.0)
-        ok = passes(result)
-        steps.append((rate, ok))
-        if not ok:
-            limited = result.sender_rate < 0.98 * rate
-        return ok
+        for _ in range(tries):
+            load.spin_for(settle_s)
+            result = load.offer(rate, max(20, int(rate * step_s)), drain=1.0)
+            if passes(result):
+                steps.append((rate, True))
+                return True
+        steps.append((rate, False))
+        limited = result.sender_rate < 0.98 * rate
+        return False
 
     rate = start
     while rate <= max_rate:

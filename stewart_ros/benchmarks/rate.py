@@ -4,8 +4,9 @@
 Highest rate each node sustains without loss on reliable QoS, next to a bare relay.
 
 For each node of the soak (``ik_node``, ``fk_node`` with Newton and with the closed form,
-``dynamics_node``; ``fk_node``'s ``joint_states`` made reliable) and for a relay with the
-same input and output types in the same executor, the offered rate steps up from 250 Hz
+``dynamics_node``; ``fk_node``'s ``joint_states`` made reliable; every topic under test
+100 deep, as in the soak) and for a relay with the same input and output types and depth
+in the same executor, the offered rate steps up from 250 Hz
 by 1.5x until a stream fails, then is bisected three times
 (:func:`stewart_ros.benchmarks.load.max_rate`). A stream passes when nothing is lost, the
 sender kept the offered rate and at most 10 ms of stream is unanswered when it ends. The
@@ -16,7 +17,7 @@ offer more, the relay's figure is a lower bound). Target: 1000 Hz.
 
 from stewart_ros.benchmarks.latency import Relay
 from stewart_ros.benchmarks.load import max_rate, PERIOD_SAMPLES, Session
-from stewart_ros.benchmarks.soak import node_cases
+from stewart_ros.benchmarks.soak import DEPTH, node_cases
 from stewart_ros.benchmarks.timing import Row
 
 #: Target of every node, Hz.
@@ -30,7 +31,7 @@ def search(factory, inputs, outputs, quick: bool):
     relay_output = out_type()
 
     def relay(ctx):
-        return Relay(in_type, out_type, lambda: relay_output, context=ctx)
+        return Relay(in_type, out_type, lambda: relay_output, depth=DEPTH, context=ctx)
 
     step_s = 0.5 if quick else 2.0
     with Session([factory, relay]) as session:

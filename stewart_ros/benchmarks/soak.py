@@ -9,9 +9,12 @@ clock, answers matched by stamp). Per node: ``ik_node`` (target poses), ``fk_nod
 hexapod (Newton) and on the 6-3 example of Geng et al. (closed form, every mode each cycle)
 fed the IK lengths of the same motion, and ``dynamics_node`` (one-point setpoints: pose,
 twist, acceleration). ``fk_node``'s ``joint_states`` subscription is sensor data (best
-effort, depth 5) by default; here it is overridden to reliable with depth 10 (the other
-nodes' ``qos_depth``) through ``qos_overrides./joint_states.subscription.*``, so that
-every loss counts. Then
+effort, depth 5) by default; here it is overridden to reliable through
+``qos_overrides./joint_states.subscription.*``, so that every loss counts. Every topic
+under test has a history depth of :data:`DEPTH` = 100, 100 ms of stream: this shared
+virtual machine stalls the process for 10 ms and more several times a minute, and with the
+nodes' default depth of 10 those stalls alone lose messages (a 120 s run at depth 10 lost
+24 targets in ik_node and 359 measurements in fk_node, both keeping up otherwise). Then
 the three together: targets into ``ik_node``, whose ``leg_lengths`` are remapped onto
 ``joint_states`` and feed ``fk_node``, and setpoints of the same samples into
 ``dynamics_node``; when that fails at 1 kHz, the highest rate the three sustain without
@@ -23,9 +26,12 @@ Figures and targets per stream:
   the offered 1000 Hz (a node that keeps up answers at the offered rate, within the
   jitter of the first and last latency over the window).
 * **lost**: inputs never answered (after a drain); target 0 on reliable QoS.
-* **backlog**: inputs not yet answered when the last one went out; target at most 10
-  (10 ms of stream: what is in flight within a latency, not a growing queue); and the
-  **lag of the latest stamp** (the last input's latency).
+* **backlog**: inputs queued when the last one went out (answered during the drain);
+  target at most 10 (10 ms of stream: what is in flight within a latency, not a growing
+  queue); and the **lag of the latest stamp** (the last input's latency).
+* **longest stall**: the largest delay of an input behind its wall-clock deadline (the
+  probe could not run: the process or the machine was busy), to tell a stall from a
+  node that is too slow.
 * **latency** median and p99 (arrival of the answer minus sending of the input; the two
   ends of a chain for ``fk_node`` behind ``ik_node``).
 * **RSS growth**: VmRSS after the last input minus VmRSS after the warm-up (10 s, 1 s with
@@ -54,10 +60,10 @@ RSS_LIMIT_KB = 1024.0
 BACKLOG_LIMIT = 10
 #: Fraction of the offered rate a node that keeps up delivers.
 RATE_FRACTION = 0.999
-#: fk_node's joint_states subscription made reliable, depth 10 (the other nodes' default),
-#: through the standard QoS parameters.
-FK_RELIABLE = {'qos_overrides./joint_states.subscription.reliability': 'reliable',
-               'qos_overrides./joint_states.subscription.depth': 10}
+#: History depth of every topic under test (see the module docstring).
+DEPTH = 100
+#: fk_node's joint_states subscription made reliable through the standard QoS parameter.
+FK_RELIABLE = {'qos_overrides./joint_states.subscription.reliability': 'reliable'}
 
 
 def ik_factory(config, **extra):
@@ -86,11 +92,19 @@ def dynamics_factory(config, **extra):
                                     parameter_overrides=parameter_overrides(params), **extra)
 
 
-def node_cases(folder, count: int) -> list:
+def _depths(depth):
+    """Parameters giving the topics under test a history depth (None: the defaults)."""
+    if depth is None:
+        return {}, {}
+    return {'qos_depth': depth}, {'qos_overrides./joint_states.subscription.depth': depth}
+
+
+def node_cases(folder, count: int, depth: int = DEPTH) -> list:
     """
     ``(label, factory, inputs, outputs)`` of each node fed alone, with its stream ready.
 
-    ``inputs`` and ``outputs`` are as :class:`stewart_ros.benchmarks.load.Load` takes them.
+    ``inputs`` and ``outputs`` are as :class:`stewart_ros.benchmarks.load.Load` takes them;
+    ``depth`` is the history depth of the topics under test (None: the nodes' defaults).
     """
     from geometry_msgs.msg import PoseStamped
     from sensor_msgs.msg import JointState
@@ -98,33 +112,37 @@ def node_cases(folder, count: int) -> list:
     hexapod, geng = folder / 'hexapod.yaml', folder / 'geng1992_example.yaml'
     s = motion_stream(hexapod, count)
     s63 = motion_stream(geng, count)
+    deep, fk_deep = _depths(depth)
     return [
-        ('ik_node', ik_factory(hexapod),
+        ('ik_node', ik_factory(hexapod, params=deep),
          [(PoseStamped, 'target_pose', s.target_pose)], [(JointState, 'leg_lengths')]),
-        ('fk_node (6-6 Newton)', fk_factory(hexapod, s),
+        ('fk_node (6-6 Newton)', fk_factory(hexapod, s, params=fk_deep),
          [(JointState, 'joint_states', s.joint_state)], [(PoseStamped, 'estimated_pose')]),
-        ('fk_node (6-3 closed form)', fk_factory(geng, s63),
+        ('fk_node (6-3 closed form)', fk_factory(geng, s63, params=fk_deep),
          [(JointState, 'joint_states', s63.joint_state)], [(PoseStamped, 'estimated_pose')]),
-        ('dynamics_node', dynamics_factory(hexapod),
+        ('dynamics_node', dynamics_factory(hexapod, params=deep),
          [(MultiDOFJointTrajectory, 'desired_trajectory', s.trajectory)],
          [(JointState, 'leg_forces')]),
     ]
 
 
-def together_case(config, count: int):
+def together_case(config, count: int, depth: int = DEPTH):
     """
     ``(factories, inputs, outputs)`` of ik_node -> fk_node and dynamics_node in one process.
 
     ``ik_node``'s ``leg_lengths`` is remapped onto ``joint_states`` (both JointState, leg
     names and lengths in m), which ``fk_node`` subscribes; the probe sends each target and
-    the setpoint of the same sample together.
+    the setpoint of the same sample together. ``depth``: history depth of every topic
+    under test (None: the nodes' defaults, 5 for ``fk_node``'s reliable ``joint_states``).
     """
     from geometry_msgs.msg import PoseStamped
     from sensor_msgs.msg import JointState
     from trajectory_msgs.msg import MultiDOFJointTrajectory
     s = motion_stream(config, count)
-    factories = [ik_factory(config, cli_args=['--ros-args', '-r', 'leg_lengths:=joint_states']),
-                 fk_factory(config, s), dynamics_factory(config)]
+    deep, fk_deep = _depths(depth)
+    factories = [ik_factory(config, params=deep,
+                            cli_args=['--ros-args', '-r', 'leg_lengths:=joint_states']),
+                 fk_factory(config, s, params=fk_deep), dynamics_factory(config, params=deep)]
     inputs = [(PoseStamped, 'target_pose', s.target_pose),
               (MultiDOFJointTrajectory, 'desired_trajectory', s.trajectory)]
     outputs = [(JointState, 'joint_states'), (PoseStamped, 'estimated_pose'),
@@ -152,7 +170,8 @@ def stream_rows(label, output, result, *, memory: bool = True) -> list:
             else math.nan, 'us'),
     ]
     if memory:
-        rows += [Row(f'{label}: RSS growth', result.rss_growth, 'kB', RSS_LIMIT_KB),
+        rows += [Row(f'{label}: longest stall', result.late * 1e3, 'ms'),
+                 Row(f'{label}: RSS growth', result.rss_growth, 'kB', RSS_LIMIT_KB),
                  Row(f'{label}: RSS growth per minute', result.rss_growth_per_minute,
                      'kB/min')]
     return rows
@@ -182,7 +201,8 @@ def run(config, quick: bool = False) -> list:
     for topic, output in result.outputs.items():
         rows += stream_rows(f'together @ {RATE:.0f} Hz, {TOGETHER_LABELS[topic]}', output,
                             result, memory=False)
-    rows += [Row(f'together @ {RATE:.0f} Hz: RSS growth', result.rss_growth, 'kB',
+    rows += [Row(f'together @ {RATE:.0f} Hz: longest stall', result.late * 1e3, 'ms'),
+             Row(f'together @ {RATE:.0f} Hz: RSS growth', result.rss_growth, 'kB',
                  RSS_LIMIT_KB),
              Row(f'together @ {RATE:.0f} Hz: RSS growth per minute',
                  result.rss_growth_per_minute, 'kB/min')]
