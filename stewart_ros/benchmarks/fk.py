@@ -116,7 +116,7 @@ def run(quick: bool = False) -> list:
 
 
 def _stream(geometry, count: int):
-    """The demo motion sampled at 1 kHz: ``count + 1`` samples and their leg lengths."""
+    """Sample the demo motion at 1 kHz: ``count + 1`` samples and their leg lengths."""
     motion = demo_motion(geometry.home_position)
     samples = [motion.sample(k * 1e-3) for k in range(count + 1)]
     lengths = [ik.leg_lengths(geometry, s.position, quaternion_to_matrix(s.quaternion))
