@@ -16,7 +16,7 @@ import math
 import numpy as np
 from scipy.linalg import lapack
 
-from stewart_ros.core.dynamics_base import DynamicsError, LegForces
+from stewart_ros.core.dynamics_base import DynamicsError, euler_torque, LegForces
 
 
 def _floats(value, n: int):
@@ -157,20 +157,10 @@ class FastForces:
         Fx = big_m * (ax_ + k0 * rcx + k1 * rcy + k2 * rcz - gx)
         Fy = big_m * (ay_ + k3 * rcx + k4 * rcy + k5 * rcz - gy)
         Fz = big_m * (az_ + k6 * rcx + k7 * rcy + k8 * rcz - gz)
-        i0, i1, i2, i3, i4, i5, i6, i7, i8 = self._inertia
-        # Body-axis angular velocity and acceleration, then Euler's equation, back to B.
-        ox, oy, oz = r0 * wx + r3 * wy + r6 * wz, r1 * wx + r4 * wy + r7 * wz, \
-            r2 * wx + r5 * wy + r8 * wz
-        ex, ey, ez = r0 * bx_ + r3 * by_ + r6 * bz_, r1 * bx_ + r4 * by_ + r7 * bz_, \
-            r2 * bx_ + r5 * by_ + r8 * bz_
-        hx, hy, hz = i0 * ox + i1 * oy + i2 * oz, i3 * ox + i4 * oy + i5 * oz, \
-            i6 * ox + i7 * oy + i8 * oz
-        tx = i0 * ex + i1 * ey + i2 * ez + oy * hz - oz * hy
-        ty = i3 * ex + i4 * ey + i5 * ez + oz * hx - ox * hz
-        tz = i6 * ex + i7 * ey + i8 * ez + ox * hy - oy * hx
-        mx += r0 * tx + r1 * ty + r2 * tz + rcy * Fz - rcz * Fy
-        my += r3 * tx + r4 * ty + r5 * tz + rcz * Fx - rcx * Fz
-        mz += r6 * tx + r7 * ty + r8 * tz + rcx * Fy - rcy * Fx
+        tx, ty, tz = euler_torque(R, self._inertia, (wx, wy, wz), (bx_, by_, bz_))
+        mx += tx + rcy * Fz - rcz * Fy
+        my += ty + rcz * Fx - rcx * Fz
+        mz += tz + rcx * Fy - rcy * Fx
         fx += Fx
         fy += Fy
         fz += Fz

@@ -22,30 +22,17 @@ import math
 import numpy as np
 from scipy.linalg import lapack
 
+from stewart_ros.core.dynamics_base import euler_torque
 from stewart_ros.core.prs3.dynamics import (FULL, FULL_VIRTUAL_WORK, lumped_platform_inertia,
                                             MODELS, Prs3DynamicsError, SIMPLIFIED)
 from stewart_ros.core.prs3.motion import DEFAULT_ROOTS
+from stewart_ros.core.prs3.orientation import yaw_partials
 
 
 def _body_wrench(R, mass, inertia, g, acc, omega, omega_dot):
     """Return ``(m (a - g), I w_dot + w x I w)`` in B, with the inertia I in P axes."""
-    r0, r1, r2, r3, r4, r5, r6, r7, r8 = R
-    wx, wy, wz = omega
-    bx, by, bz = omega_dot
-    i0, i1, i2, i3, i4, i5, i6, i7, i8 = inertia
-    # In P axes: o = R^T w, e = R^T w_dot; t = I e + o x I o; back to B.
-    ox, oy, oz = r0 * wx + r3 * wy + r6 * wz, r1 * wx + r4 * wy + r7 * wz, \
-        r2 * wx + r5 * wy + r8 * wz
-    ex, ey, ez = r0 * bx + r3 * by + r6 * bz, r1 * bx + r4 * by + r7 * bz, \
-        r2 * bx + r5 * by + r8 * bz
-    hx, hy, hz = i0 * ox + i1 * oy + i2 * oz, i3 * ox + i4 * oy + i5 * oz, \
-        i6 * ox + i7 * oy + i8 * oz
-    tx = i0 * ex + i1 * ey + i2 * ez + oy * hz - oz * hy
-    ty = i3 * ex + i4 * ey + i5 * ez + oz * hx - ox * hz
-    tz = i6 * ex + i7 * ey + i8 * ez + ox * hy - oy * hx
-    return (mass * (acc[0] - g[0]), mass * (acc[1] - g[1]), mass * (acc[2] - g[2]),
-            r0 * tx + r1 * ty + r2 * tz, r3 * tx + r4 * ty + r5 * tz,
-            r6 * tx + r7 * ty + r8 * tz)
+    return (mass * (acc[0] - g[0]), mass * (acc[1] - g[1]), mass * (acc[2] - g[2])) \
+        + euler_torque(R, inertia, omega, omega_dot)
 
 
 def _solve(rows, rhs):
@@ -136,21 +123,9 @@ class Prs3FastDynamics:
         pdd = ct * ax_ - st * az_
         tdd = ay_ + sp * (st * ax_ + ct * az_) / cp
         z, zd, zdd = position[2], twist[2], acceleration[2]
-        # Parasitic yaw and its partial derivatives (orientation.yaw_derivatives).
-        n, d = sp * st, cp + ct
-        n_p, n_t, n_pp, n_pt, n_tt = cp * st, sp * ct, -sp * st, cp * ct, -sp * st
-        d_p, d_t, d_pp, d_tt = -sp, -st, -cp, -ct
-        s = n * n + d * d
-        g_p, g_t = n_p * d - n * d_p, n_t * d - n * d_t
-        s_p, s_t = 2.0 * (n * n_p + d * d_p), 2.0 * (n * n_t + d * d_t)
-        g_pp = n_pp * d - n * d_pp
-        g_pt = n_pt * d + n_p * d_t - n_t * d_p
-        g_tt = n_tt * d - n * d_tt
-        f_p, f_t = g_p / s, g_t / s
-        ss = s * s
-        f_pp, f_pt, f_tt = (g_pp * s - g_p * s_p) / ss, (g_pt * s - g_p * s_t) / ss, \
-            (g_tt * s - g_t * s_t) / ss
-        phi = math.atan2(n, d)
+        # Parasitic yaw and its partial derivatives.
+        (f_p, f_t), (f_pp, f_pt, f_tt) = yaw_partials(sp, cp, st, ct)
+        phi = math.atan2(sp * st, cp + ct)
         sf, cf = math.sin(phi), math.cos(phi)
         r00, r01, r02 = ct * cf + sp * st * sf, -ct * sf + sp * st * cf, cp * st
         r10, r11, r12 = cp * sf, cp * cf, -sp

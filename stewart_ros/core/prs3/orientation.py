@@ -41,6 +41,20 @@ def yaw_derivatives(psi, theta):
     :returns: ``(phi, (phi_psi, phi_theta), (phi_psipsi, phi_psitheta, phi_thetatheta))``.
     """
     sp, cp, st, ct = np.sin(psi), np.cos(psi), np.sin(theta), np.cos(theta)
+    first, second = yaw_partials(sp, cp, st, ct)
+    return np.arctan2(sp * st, cp + ct), first, second
+
+
+def yaw_partials(sp, cp, st, ct):
+    """
+    First and second partial derivatives of the yaw from the tilts' sines and cosines.
+
+    ``phi = atan2(n, d)`` with ``n = sin(psi) sin(theta)``, ``d = cos(psi) + cos(theta)``.
+    Arithmetic only, so arrays and Python floats both work (the single-sample path passes
+    floats from :mod:`math`).
+
+    :returns: ``((phi_psi, phi_theta), (phi_psipsi, phi_psitheta, phi_thetatheta))``.
+    """
     n, d = sp * st, cp + ct
     n_p, n_t, n_pp, n_pt, n_tt = cp * st, sp * ct, -sp * st, cp * ct, -sp * st
     d_p, d_t, d_pp, d_tt = -sp, -st, -cp, -ct
@@ -50,10 +64,10 @@ def yaw_derivatives(psi, theta):
     g_pp = n_pp * d - n * d_pp
     g_pt = n_pt * d + n_p * d_t - n_t * d_p
     g_tt = n_tt * d - n * d_tt
-    first = (g_p / s, g_t / s)
-    second = ((g_pp * s - g_p * s_p) / (s * s), (g_pt * s - g_p * s_t) / (s * s),
-              (g_tt * s - g_t * s_t) / (s * s))
-    return np.arctan2(n, d), first, second
+    ss = s * s
+    return ((g_p / s, g_t / s),
+            ((g_pp * s - g_p * s_p) / ss, (g_pt * s - g_p * s_t) / ss,
+             (g_tt * s - g_t * s_t) / ss))
 
 
 def euler_to_matrix(phi, psi, theta) -> FloatArray:
