@@ -14,7 +14,7 @@ import math
 from builtin_interfaces.msg import Duration
 from conftest import CONFIG_DIR
 from geometry_msgs.msg import Transform, Twist, WrenchStamped
-from hypothesis import given, HealthCheck, settings, strategies as st
+from hypothesis import example, given, HealthCheck, settings, strategies as st
 import numpy as np
 import pytest
 import rclpy
@@ -349,6 +349,7 @@ def test_fuzz_marker_and_sim_callbacks(viewers, kind):
                                                                      max_size=3)),
            st.lists(ANY, min_size=4, max_size=4),
            st.lists(st.one_of(ANY, st.floats(-1.0, 1.0)), max_size=7))
+    @example([0.0, 0.0, 1.0], [0.0, 0.0, 0.0, 1.0], [])      # out of a 3-PRS's reach
     def run(p, q, command):
         marker_out.clear()
         sim_out.clear()

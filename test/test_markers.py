@@ -68,3 +68,23 @@ def test_node_draws_estimated_pose_with_limit_colour():
         assert_allclose(np.linalg.norm(top - mechanism.geometry.base_joints, axis=1), lengths,
                         atol=1e-12)
         assert legs.header.frame_id == 'base'
+
+
+def test_node_leaves_out_3prs_legs_that_cannot_reach():
+    """A 3-PRS pose out of reach (z = 1 m): unreachable legs are not drawn, no NaN point."""
+    config = CONFIG_DIR / 'prs3_li_xu2005.yaml'
+    with RosHarness() as ros:
+        ros.add(MarkerNode, config)
+        out = ros.collect(MarkerArray, 'markers')
+        pub = ros.probe.create_publisher(PoseStamped, 'estimated_pose', 10)
+        assert ros.wait_for_subscribers(pub)
+        msg = PoseStamped()
+        msg.pose.position.z = 1.0
+        msg.pose.orientation.w = 1.0
+        pub.publish(msg)
+        assert ros.wait_for(lambda: out)
+        by_ns = {m.ns: m for m in out[0].markers}
+        legs = by_ns['legs']
+        assert len(legs.points) < 6 and len(legs.colors) == len(legs.points)
+        for marker in out[0].markers:
+            assert all(np.isfinite([p.x, p.y, p.z]).all() for p in marker.points)

@@ -7,8 +7,9 @@ Subscribes ``estimated_pose`` (geometry_msgs/PoseStamped, from ``fk_node``) and 
 ``markers`` (visualization_msgs/MarkerArray, frame = base frame, stamp of the pose): the
 base outline (grey), the platform outline (blue), the rails of a 3-PRS (grey), and each leg
 coloured by its stroke usage (:func:`stewart_ros.core.visual.usage_colour`: green at
-mid-stroke, red at a limit), at most ``marker_rate`` times a second. Its status (poses
-drawn, rejected, the largest stroke usage) goes to ``/diagnostics`` every second.
+mid-stroke, red at a limit; a 3-PRS leg that cannot reach the pose is left out), at most
+``marker_rate`` times a second. Its status (poses drawn, rejected, the largest stroke
+usage) goes to ``/diagnostics`` every second.
 """
 
 import math
@@ -52,7 +53,8 @@ class MarkerNode(Node):
         self._reported_rejected = self._rejected
         values = {'poses_drawn': self._drawn, 'poses_rejected': self._rejected}
         if self._usage is not None:
-            values['largest_stroke_usage'] = float(max(self._usage))
+            known = [u for u in self._usage if math.isfinite(u)]
+            values['largest_stroke_usage'] = max(known) if known else math.nan
         if rejected:
             self._diagnostics.publish(WARN, f'{rejected} invalid pose(s) not drawn', values)
         else:
@@ -85,17 +87,26 @@ class MarkerNode(Node):
         self._last_ns = now
         s = scene(self.mechanism, values[:3], [v / norm for v in values[3:]])
         stamp = msg.header.stamp
+        # A 3-PRS leg that cannot reach the pose has no lower end: it is left out.
+        drawn, missing = [], []
+        for k, leg in enumerate(s.legs.tolist()):
+            finite = all(math.isfinite(v) for point in leg for v in point)
+            (drawn if finite else missing).append(k)
+        if missing:
+            self.get_logger().warning(
+                f'estimated_pose: leg(s) {", ".join(str(k + 1) for k in missing)} cannot '
+                'reach it; not drawn', throttle_duration_sec=1.0)
         colours = []
-        for u in s.usage:
-            r, g, b = usage_colour(float(u))
+        for k in drawn:
+            r, g, b = usage_colour(float(s.usage[k]))
             colours += [ColorRGBA(r=r, g=g, b=b, a=1.0)] * 2
         markers = [
             self._marker(stamp, 'base', Marker.LINE_STRIP, s.base_outline, (0.6, 0.6, 0.6),
                          self._width),
             self._marker(stamp, 'platform', Marker.LINE_STRIP, s.platform_outline,
                          (0.2, 0.4, 1.0), self._width),
-            self._marker(stamp, 'legs', Marker.LINE_LIST, s.legs.reshape(-1, 3), (0, 1, 0),
-                         self._width, colours),
+            self._marker(stamp, 'legs', Marker.LINE_LIST, s.legs[drawn].reshape(-1, 3),
+                         (0, 1, 0), self._width, colours),
         ]
         if len(s.rails):
             markers.append(self._marker(stamp, 'rails', Marker.LINE_LIST,
