@@ -212,8 +212,6 @@ def test_a_reliable_subscription_gets_nothing_from_a_best_effort_publisher():
         assert not rig.poses and rig.received() == 0
 
 
-@pytest.mark.xfail(strict=True, reason='fk_node subscribes with the shared '
-                   'qos_profile_sensor_data object, which rclpy overrides in place')
 def test_an_override_on_one_fk_node_leaves_the_next_one_best_effort():
     with RosHarness() as ros:
         ros.add(FKNode, HEXAPOD_FILE, **{RELIABLE: 'reliable'})

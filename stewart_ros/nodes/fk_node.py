@@ -33,7 +33,6 @@ from geometry_msgs.msg import Pose, PoseArray, PoseStamped, TwistStamped
 import numpy as np
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.node import Node
-from rclpy.qos import qos_profile_sensor_data
 from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
 
@@ -42,7 +41,7 @@ from stewart_ros.core.pose import PoseError
 from stewart_ros.nodes import fk_params
 from stewart_ros.nodes.common import (command_qos, declare_mechanism, declare_parameters,
                                       DiagnosticsReporter, ERROR, exit_with, OK, overridable,
-                                      run, STALE, StartupError, WARN)
+                                      run, sensor_data_qos, STALE, StartupError, WARN)
 from stewart_ros.nodes.conversions import MessageError
 
 _LEVELS = {TrackStatus.OK: OK, TrackStatus.AMBIGUOUS: WARN,
@@ -81,7 +80,7 @@ class FKNode(Node):
                                                 command_qos(10),
                                                 qos_overriding_options=overridable())
         self.create_subscription(JointState, 'joint_states', self._on_joint_states,
-                                 qos_profile_sensor_data,
+                                 sensor_data_qos(),
                                  qos_overriding_options=overridable())
         self.create_service(Trigger, 'reacquire', self._on_reacquire)
         self._diagnostics = DiagnosticsReporter(self, f'{self.get_name()}: forward kinematics',
