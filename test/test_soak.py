@@ -13,6 +13,8 @@ answer is the right one, and the memory does not grow with the messages. Rates a
 latencies are printed, not asserted.
 """
 
+import math
+
 from conftest import CONFIG_DIR
 from geometry_msgs.msg import PoseStamped
 import numpy as np
@@ -22,7 +24,7 @@ from sensor_msgs.msg import JointState
 
 from stewart_ros.benchmarks.load import motion_stream, Session
 from stewart_ros.benchmarks.soak import (dynamics_factory, fk_factory, ik_factory,
-                                         together_case)
+                                         soak_nodes_process, together_case)
 from stewart_ros.core.config import geometry_from_file, load_params_file
 from stewart_ros.core.dynamics import make_dynamics_model
 from stewart_ros.core.dynamics_base import make_trajectory
@@ -161,3 +163,26 @@ def test_ik_fk_and_dynamics_together_in_one_executor(stream):
     assert_allclose(poses[:, :3], stream.positions[:count], atol=1e-9)
     assert _quaternions_match(poses[:, 3:], stream.quaternions[:count]) < 1e-12
     assert_allclose(got['leg_forces'], _expected_forces(stream, count), rtol=1e-9)
+
+
+def test_three_nodes_in_a_process_of_their_own(stream):
+    """The three nodes in one spawned process, fed and read from this one over DDS."""
+    rate, warmup, duration = 200.0, 0.5, 1.5
+    count = int(rate * (warmup + duration)) + 1
+    captures = {'joint_states': Capture(count, 6, lambda m: m.position),
+                'estimated_pose': Capture(count, 7, _pose),
+                'leg_forces': Capture(count, 6, lambda m: m.effort)}
+    result, growth = soak_nodes_process(HEXAPOD_FILE, duration=duration, warmup=warmup,
+                                        rate=rate, depth=count, watch=captures)
+    print(f'nodes process: RSS growth {growth:.0f} kB')
+    for topic, out in result.outputs.items():
+        assert out.lost == 0, f'{topic}: {out.lost} of {out.sent} inputs never answered'
+    assert math.isfinite(growth)
+    answered = np.isfinite(captures['leg_forces'].values[:, 0])
+    assert answered.sum() == count - 1      # every input of both offers (the last: spare)
+    n = count - 1
+    assert_allclose(captures['joint_states'].values[:n], stream.lengths[:n], atol=1e-12)
+    poses = captures['estimated_pose'].values[:n]
+    assert_allclose(poses[:, :3], stream.positions[:n], atol=1e-9)
+    assert _quaternions_match(poses[:, 3:], stream.quaternions[:n]) < 1e-12
+    assert_allclose(captures['leg_forces'].values[:n], _expected_forces(stream, n), rtol=1e-9)

@@ -77,15 +77,21 @@ def sensor_qos_preserved():
             setattr(profile, name, saved[name])
 
 
-def rss_kb() -> float:
-    """Resident set size of this process now, kB (VmRSS; peak RSS where /proc is missing)."""
+def rss_kb(pid=None) -> float:
+    """
+    Resident set size now, kB: VmRSS of this process, or of process ``pid``.
+
+    Where /proc is missing: the peak RSS of this process (NaN for another one).
+    """
     try:
-        with open('/proc/self/status') as f:
+        with open(f'/proc/{pid or "self"}/status') as f:
             for line in f:
                 if line.startswith('VmRSS:'):
                     return float(line.split()[1])
     except OSError:
         pass
+    if pid is not None:
+        return math.nan
     return float(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)
 
 

@@ -18,7 +18,11 @@ nodes' default depth of 10 those stalls alone lose messages (a 120 s run at dept
 the three together: targets into ``ik_node``, whose ``leg_lengths`` are remapped onto
 ``joint_states`` and feed ``fk_node``, and setpoints of the same samples into
 ``dynamics_node``; when that fails at 1 kHz, the highest rate the three sustain without
-loss is searched for (:func:`stewart_ros.benchmarks.load.max_rate`).
+loss is searched for (:func:`stewart_ros.benchmarks.load.max_rate`). Last, the same three
+nodes in one process of their own (as ``stewart_bringup`` runs them) and the probe in
+another, as a control stack would feed them: the nodes' process then spends nothing on
+producing the inputs and recording the answers (:func:`soak_nodes_process`); its RSS is
+read from ``/proc``.
 
 Figures and targets per stream:
 
@@ -43,11 +47,14 @@ Figures and targets per stream:
 """
 
 import math
+import multiprocessing
+from pathlib import Path
 
 import numpy as np
+import rclpy
 
 from stewart_ros.benchmarks.load import (max_rate, motion_stream, passes, PERIOD_SAMPLES,
-                                         Session)
+                                         rss_kb, Session)
 from stewart_ros.benchmarks.timing import Row
 from stewart_ros.core.config import load_params_file
 from stewart_ros.parameters import parameter_overrides
@@ -187,6 +194,74 @@ def soak(factories, inputs, outputs, *, duration: float, warmup: float, rate: fl
         return load.offer(rate, int(rate * duration), warmup=int(rate * warmup))
 
 
+def _serve_together(config: str, count: int, depth, ready, stop) -> None:
+    """Run the three nodes of :func:`together_case` on one events executor until ``stop``."""
+    from rclpy.context import Context
+
+    from stewart_ros.bringup import make_executor
+    factories, _, _ = together_case(Path(config), count, depth)
+    context = Context()
+    rclpy.init(context=context)
+    executor = make_executor('events', context)
+    nodes = [make(context) for make in factories]
+    for node in nodes:
+        executor.add_node(node)
+    ready.set()
+    try:
+        while not stop.is_set():
+            executor.spin_once(timeout_sec=0.05)
+    finally:
+        for node in nodes:
+            executor.remove_node(node)
+            node.destroy_node()
+        executor.shutdown()
+        rclpy.shutdown(context=context)
+
+
+def soak_nodes_process(config, *, duration: float, warmup: float, rate: float = RATE,
+                       depth: int = DEPTH, watch=None):
+    """
+    Soak ik_node -> fk_node and dynamics_node in a process of their own, fed from this one.
+
+    The nodes' process is started with ``spawn`` (a fresh interpreter: its own rclpy);
+    the probe here offers ``warmup`` s of the stream, reads the nodes' RSS, offers
+    ``duration`` s more and reads it again.
+
+    :param watch: optional ``{topic: hook}``, each hook called as ``hook(k, msg)`` with the
+        answers to input ``k`` (see :meth:`stewart_ros.benchmarks.load.Load.watch`).
+
+    :returns: ``(StreamResult of the measured part, RSS growth of the nodes' process, kB)``.
+    """
+    count = int(rate * (warmup + duration)) + 1
+    ctx = multiprocessing.get_context('spawn')
+    ready, stop = ctx.Event(), ctx.Event()
+    process = ctx.Process(target=_serve_together, args=(str(config), count, depth, ready,
+                                                        stop), daemon=True)
+    process.start()
+    try:
+        if not ready.wait(120.0):
+            raise RuntimeError('the nodes\' process did not start')
+        _, inputs, outputs = together_case(config, count, depth)
+        with Session([]) as session:
+            load = session.load(inputs, outputs)
+            for topic, hook in (watch or {}).items():
+                load.watch(topic, hook)
+            if not load.wait_connected(timeout=30.0):
+                raise RuntimeError('the nodes under test were not discovered')
+            load.spin_for(0.5)
+            if warmup > 0.0:
+                load.offer(rate, int(rate * warmup))
+            rss_warm = rss_kb(process.pid)
+            result = load.offer(rate, int(rate * duration))
+            return result, rss_kb(process.pid) - rss_warm
+    finally:
+        stop.set()
+        process.join(10.0)
+        if process.is_alive():
+            process.terminate()
+            process.join(5.0)
+
+
 def run(config, quick: bool = False) -> list:
     """Soak each node at 1 kHz, then the three together (rows as in the docstring)."""
     duration, warmup = (3.0, 1.0) if quick else (120.0, 10.0)
@@ -215,4 +290,11 @@ def run(config, quick: bool = False) -> list:
                               max_rate=RATE)
         rows.append(Row('together: highest rate without loss', search.rate, 'Hz', RATE,
                         lower_is_better=False))
+    result, growth = soak_nodes_process(config, duration=duration, warmup=warmup)
+    label = f'nodes process @ {RATE:.0f} Hz'
+    for topic, output in result.outputs.items():
+        rows += stream_rows(f'{label}, {TOGETHER_LABELS[topic]}', output, result,
+                            memory=False)
+    rows += [Row(f'{label}: longest stall of the probe', result.late * 1e3, 'ms'),
+             Row(f'{label}: RSS growth of the nodes', growth, 'kB', RSS_LIMIT_KB)]
     return rows
