@@ -240,7 +240,7 @@ def soak_nodes_process(config, *, duration: float, warmup: float, rate: float = 
     process.start()
     try:
         if not ready.wait(120.0):
-            raise RuntimeError('the nodes\' process did not start')
+            raise RuntimeError('the process of the nodes did not start')
         _, inputs, outputs = together_case(config, count, depth)
         with Session([]) as session:
             load = session.load(inputs, outputs)
