@@ -8,6 +8,7 @@ callback published is known exactly once the callback has run, without waiting t
 that something does not arrive.
 """
 
+import copy
 import math
 
 from diagnostic_msgs.msg import DiagnosticStatus
@@ -21,7 +22,11 @@ _IGNORED = ('/parameter_events', '/rosout')
 
 def capture(node):
     """
-    Wrap every publisher of ``node`` so that each message is also appended to a list.
+    Wrap every publisher of ``node`` so that a copy of each message is appended to a list.
+
+    Copies, since nodes fill and publish the same message object again; and every
+    captured topic gets a subscription of its own, since a node may skip an output that
+    nobody listens to (``fk_solutions``).
 
     :returns: the list of ``(topic name, message)`` pairs, in publishing order.
     """
@@ -32,9 +37,10 @@ def capture(node):
         original = pub.publish
 
         def publish(msg, original=original, topic=pub.topic_name):
-            out.append((topic, msg))
+            out.append((topic, copy.deepcopy(msg)))
             original(msg)
         pub.publish = publish
+        node.create_subscription(pub.msg_type, pub.topic_name, lambda msg: None, 10)
     return out
 
 

@@ -18,8 +18,9 @@ the estimated pose is the full 6-DOF pose, parasitic motion included.
 
 Publishes ``estimated_pose`` (geometry_msgs/PoseStamped, stamp of the measurement, base
 frame) when a pose is accepted, ``fk_solutions`` (geometry_msgs/PoseArray, every real mode)
-when every mode was computed, ``estimated_twist`` (geometry_msgs/TwistStamped) when the
-measurement carries leg velocities (``J^-1 ldot`` at the estimated pose), and
+when every mode was computed and the topic has a subscriber, ``estimated_twist``
+(geometry_msgs/TwistStamped) when the measurement carries leg velocities (``J^-1 ldot`` at
+the estimated pose), and
 ``/diagnostics`` (method, status, number of modes, chosen index, distance to the next
 mode, residual, Jacobian condition number, solve time). Service ``reacquire``
 (std_srvs/Trigger) forgets the tracked pose; the next measurement re-acquires it by the
@@ -230,7 +231,8 @@ class FKNode(Node):
             out.header.stamp = stamp
             _write_pose(out.pose, result.position.tolist(), result.quaternion.tolist())
             self._pose_pub.publish(out)
-        if result.num_modes and (result.method == 'closed_form' or result.acquired):
+        if (result.num_modes and (result.method == 'closed_form' or result.acquired)
+                and self._solutions_pub.get_subscription_count()):
             self._publish_solutions(result, stamp)
         if not result.accepted:
             self._twist = None
