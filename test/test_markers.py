@@ -41,14 +41,20 @@ def test_scene_legs_have_actuator_lengths(name):
     assert len(s.platform_outline) == (3 if three_points else 6) + 1
 
 
+def marker_node(ros, config):
+    """Add a marker_node; return its collected markers and a publisher of estimated_pose."""
+    ros.add(MarkerNode, config)
+    out = ros.collect(MarkerArray, 'markers')
+    pub = ros.probe.create_publisher(PoseStamped, 'estimated_pose', 10)
+    assert ros.wait_for_subscribers(pub)
+    return out, pub
+
+
 def test_node_draws_estimated_pose_with_limit_colour():
     config = CONFIG_DIR / 'hexapod.yaml'
     mechanism = mechanism_from_file(config)
     with RosHarness() as ros:
-        ros.add(MarkerNode, config)
-        out = ros.collect(MarkerArray, 'markers')
-        pub = ros.probe.create_publisher(PoseStamped, 'estimated_pose', 10)
-        assert ros.wait_for_subscribers(pub)
+        out, pub = marker_node(ros, config)
         msg = PoseStamped()
         # Every leg exactly at l_max: the legs are drawn red.
         g = mechanism.geometry
@@ -72,12 +78,8 @@ def test_node_draws_estimated_pose_with_limit_colour():
 
 def test_node_leaves_out_3prs_legs_that_cannot_reach():
     """A 3-PRS pose out of reach (z = 1 m): unreachable legs are not drawn, no NaN point."""
-    config = CONFIG_DIR / 'prs3_li_xu2005.yaml'
     with RosHarness() as ros:
-        ros.add(MarkerNode, config)
-        out = ros.collect(MarkerArray, 'markers')
-        pub = ros.probe.create_publisher(PoseStamped, 'estimated_pose', 10)
-        assert ros.wait_for_subscribers(pub)
+        out, pub = marker_node(ros, CONFIG_DIR / 'prs3_li_xu2005.yaml')
         msg = PoseStamped()
         msg.pose.position.z = 1.0
         msg.pose.orientation.w = 1.0
