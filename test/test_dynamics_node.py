@@ -128,17 +128,23 @@ def test_external_wrench_in_the_platform_frame(ros):
         assert_allclose(ros.legs[0].points[k].effort, expected.forces[k], rtol=1e-10)
 
 
-def test_unreachable_point_publishes_nothing_and_names_it(ros):
-    P, Q, XI, XID = samples(3)
-    P[2] = [0.0, 0.0, 0.80]              # beyond the stroke
-    ros.trajectory.publish(trajectory_msg(P, Q, XI, XID, dt=0.5))
+def assert_refused_under_limits(ros, trajectory, point: str, limit: str):
+    """Publish a trajectory with an unreachable point: nothing out, the point and limit named."""
+    ros.trajectory.publish(trajectory)
     assert ros.wait_for(lambda: _warnings(ros, 'last_rejection_field'))
     ros.spin_for(0.1)
     assert not ros.forces and not ros.commands and not ros.legs
     values = {kv.key: kv.value for kv in _warnings(ros, 'last_rejection_field')[0].values}
     assert values['last_rejection_field'] == 'limits'
-    assert 'point 2 (t = 1 s)' in values['last_rejection']
-    assert 'max_length' in values['last_rejection']
+    assert point in values['last_rejection']
+    assert limit in values['last_rejection']
+
+
+def test_unreachable_point_publishes_nothing_and_names_it(ros):
+    P, Q, XI, XID = samples(3)
+    P[2] = [0.0, 0.0, 0.80]              # beyond the stroke
+    assert_refused_under_limits(ros, trajectory_msg(P, Q, XI, XID, dt=0.5),
+                                'point 2 (t = 1 s)', 'max_length')
 
 
 @pytest.mark.parametrize('ros', [{'leg_force_limit': [60.0] * 6}], indirect=True)
@@ -255,14 +261,8 @@ def test_prs3_unreachable_point_publishes_nothing(prs3_ros):
     ros = prs3_ros
     P, Q, XI, XID = prs3_samples(3)
     P[1, 2] = 0.70                       # above the slider strokes
-    ros.trajectory.publish(trajectory_msg(P, Q, XI, XID, dt=0.5))
-    assert ros.wait_for(lambda: _warnings(ros, 'last_rejection_field'))
-    ros.spin_for(0.1)
-    assert not ros.forces and not ros.commands and not ros.legs
-    values = {kv.key: kv.value for kv in _warnings(ros, 'last_rejection_field')[0].values}
-    assert values['last_rejection_field'] == 'limits'
-    assert 'point 1 (t = 0.5 s)' in values['last_rejection']
-    assert 'slider_max' in values['last_rejection']
+    assert_refused_under_limits(ros, trajectory_msg(P, Q, XI, XID, dt=0.5),
+                                'point 1 (t = 0.5 s)', 'slider_max')
 
 
 @pytest.mark.parametrize('prs3_ros', [{'actuator_force_limit': [3.0]}], indirect=True)
