@@ -35,6 +35,21 @@ def pose_or_fail(values, flag: str):
         return None
 
 
+def mechanism_and_pose(args):
+    """
+    Return ``(mechanism, position, quaternion)`` of ``--config`` and ``--pose``.
+
+    Prints why not and returns None when either is invalid.
+    """
+    mechanism = load_mechanism(args.config)
+    if mechanism is None:
+        return None
+    pose = pose_or_fail(args.pose, '--pose')
+    if pose is None:
+        return None
+    return (mechanism,) + tuple(pose)
+
+
 def _clean(value):
     if isinstance(value, float) and not math.isfinite(value):
         return None if math.isnan(value) else ('inf' if value > 0 else '-inf')

@@ -4,7 +4,7 @@
 
 import numpy as np
 
-from stewart_ros.cli.common import fail, load_mechanism, pose_or_fail, print_json
+from stewart_ros.cli.common import fail, mechanism_and_pose, print_json
 from stewart_ros.core import ik
 from stewart_ros.core.mechanism import STEWART
 from stewart_ros.core.pose import quaternion_to_matrix
@@ -25,13 +25,10 @@ def register(subparsers) -> None:
 
 def run(args) -> int:
     """Solve and print JSON; exit 0 when within limits, 1 when not, 2 on bad input."""
-    mechanism = load_mechanism(args.config)
-    if mechanism is None:
+    loaded = mechanism_and_pose(args)
+    if loaded is None:
         return 2
-    pose = pose_or_fail(args.pose, '--pose')
-    if pose is None:
-        return 2
-    position, quaternion = pose
+    mechanism, position, quaternion = loaded
     twist = None if args.twist is None else tuple(args.twist)
     if twist is not None and not np.all(np.isfinite(twist)):
         return fail('--twist: values must be finite')

@@ -2,7 +2,7 @@
 # SPDX-License-Identifier: Apache-2.0
 """``stewart check-pose`` and ``stewart check-trajectory``: reachability with reasons."""
 
-from stewart_ros.cli.common import fail, load_mechanism, pose_or_fail, print_json
+from stewart_ros.cli.common import fail, load_mechanism, mechanism_and_pose, print_json
 from stewart_ros.core.reachability import check_poses
 from stewart_ros.core.trajectory_csv import read_trajectory, TrajectoryFileError
 
@@ -29,13 +29,11 @@ def _report(answer) -> int:
 
 def run_pose(args) -> int:
     """Check one pose; exit 0 when reachable, 1 when not, 2 on bad input."""
-    mechanism = load_mechanism(args.config)
-    if mechanism is None:
+    loaded = mechanism_and_pose(args)
+    if loaded is None:
         return 2
-    pose = pose_or_fail(args.pose, '--pose')
-    if pose is None:
-        return 2
-    return _report(check_poses(mechanism, [pose[0]], [pose[1]]))
+    mechanism, position, quaternion = loaded
+    return _report(check_poses(mechanism, [position], [quaternion]))
 
 
 def run_trajectory(args) -> int:
