@@ -162,7 +162,7 @@ def test_reacquire_service_forgets_the_pose(ros):
     ros.executor.spin_until_future_complete(future, timeout_sec=5.0)
     assert future.done() and future.result().success
     assert not ros.node.tracker.acquired
-    ros.joints.publish(joint_state(GENG.leg_names, lengths, sec=8))
+    ros.joints.publish(joint_state(GENG.leg_names, lengths, nanosec=1_000_000))
     assert ros.wait_for(lambda: len(ros.poses) >= 2)
     assert_same_pose(GENG, *pose_of(ros.poses[1]), GENG.home_position, [0, 0, 0, 1.0],
                      atol=1e-9)
@@ -207,8 +207,53 @@ def test_diagnostics_go_stale_when_measurements_stop(ros):
                 if s.name.endswith('forward kinematics')]
     assert ros.wait_for(lambda: DiagnosticStatus.OK in levels())
     assert ros.wait_for(lambda: levels()[-1] == DiagnosticStatus.STALE, timeout=3.0)
-    # A new measurement ends the staleness (after a gap this long every mode is inside
-    # delta: the pose is published and the ambiguity reported, as WARN).
-    ros.joints.publish(joint_state(GENG.leg_names, lengths, sec=8))
+    # A new measurement ends the staleness (after a gap longer than the track timeout the
+    # pose is re-acquired by the start-up rule, which is reported as WARN).
+    ros.joints.publish(joint_state(GENG.leg_names, lengths, nanosec=300_000_000))
     assert ros.wait_for(lambda: len(ros.poses) >= 2)
     assert ros.wait_for(lambda: levels()[-1] in (DiagnosticStatus.OK, DiagnosticStatus.WARN))
+
+
+@pytest.mark.parametrize('config', ['hexapod.yaml', 'geng1992_example.yaml',
+                                    'prs3_li_xu2005.yaml'])
+def test_a_step_target_through_sim_node_is_tracked_with_the_shipped_defaults(ros, config):
+    """
+    A far target at once: the simulated actuators run at their rate limit from rest.
+
+    ik_node -> sim_node (200 Hz, 20 ms lag, 0.25 m/s) -> fk_node, shipped defaults. Every
+    measurement gives a pose (none refused: delta follows the measured leg motion), and
+    the estimate ends on the pose the mechanism reaches.
+    """
+    from stewart_ros.nodes.sim_node import SimNode
+    path = CONFIG_DIR / config
+    ros.add(IKNode, path)
+    ros.add(SimNode, path)
+    fk = ros.add(FKNode, path, diagnostics_period=0.1)
+    poses = ros.collect(PoseStamped, 'estimated_pose')
+    reached = ros.collect(PoseStamped, 'reachable_pose')
+    diagnostics = ros.collect(DiagnosticArray, '/diagnostics')
+    target = ros.probe.create_publisher(PoseStamped, 'target_pose', 10)
+    assert ros.wait_for_subscribers(target)
+    assert ros.wait_for(lambda: len(poses) >= 5)         # tracking the home pose
+    g = fk.geometry
+    msg = PoseStamped()
+    msg.header.frame_id = g.base_frame
+    p = g.home_position + [0.0, 0.0, 0.03]
+    q = Rotation.from_euler('xy', [0.06, -0.05]).as_quat()
+    msg.pose.position.x, msg.pose.position.y, msg.pose.position.z = p.tolist()
+    o = msg.pose.orientation
+    o.x, o.y, o.z, o.w = q.tolist()
+    target.publish(msg)
+    ros.spin_for(1.0)
+    statuses = [s for d in diagnostics for s in d.status if 'forward kinematics' in s.name]
+    last = {kv.key: kv.value for kv in statuses[-1].values}
+    assert int(last['measurements_rejected']) == 0, last.get('last_rejection')
+    assert {s.message for s in statuses} == {'ok'}, [
+        (s.message, {kv.key: kv.value for kv in s.values}) for s in statuses
+        if s.message != 'ok']
+    assert int(last['poses_published']) == int(last['measurements_received']) >= 20
+    final_p, final_q = pose_of(poses[-1])
+    if reached:                                           # a 3-PRS reaches its own pose
+        p, q = pose_of(reached[-1])
+    assert_allclose(final_p, p, atol=1e-6)
+    assert abs(abs(np.dot(final_q, q)) - 1.0) < 1e-10

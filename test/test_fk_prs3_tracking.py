@@ -48,7 +48,7 @@ def test_tracks_a_trajectory_and_reproduces_every_pose():
 def test_jump_larger_than_delta_is_flagged_and_pose_kept():
     tracker = FKTracker(GEOMETRY, initial_pose=(GEOMETRY.home_position,
                                                 GEOMETRY.home_quaternion),
-                        max_linear_speed=0.1, max_angular_speed=0.5)
+                        max_actuator_speed=0.1)
     d_far = prs3.solve_ik(GEOMETRY, 0.50, 0.3, -0.2).sliders
     result = tracker.update(d_far, 0.001)
     assert result.status is TrackStatus.NO_SOLUTION_IN_DELTA

@@ -11,10 +11,13 @@ import pytest
 from scipy.spatial.transform import Rotation, Slerp
 
 from stewart_ros.core import ik
+from stewart_ros.core.actuators import ActuatorBank, ActuatorParams
 from stewart_ros.core.config import geometry_from_file
 from stewart_ros.core.fk_closed_form import (check_lengths, check_lengths_list, ClosedFormFK,
                                              FKInputError)
 from stewart_ros.core.fk_tracker import FKTracker, pose_distance, TrackStatus
+from stewart_ros.core.geometry import make_stewart_geometry
+from stewart_ros.core.mechanism import mechanism_from_file
 from stewart_ros.core.motion import demo_motion
 from stewart_ros.core.pose import quaternion_to_matrix
 
@@ -101,7 +104,8 @@ def test_measurement_jump_is_flagged_and_pose_kept(geometry):
     jumped = tracker.update(lengths_of(geometry, p0 + [0.03, 0.0, 0.0], q0), 0.01)
     assert jumped.status is TrackStatus.NO_SOLUTION_IN_DELTA
     assert jumped.position is None
-    assert jumped.distance > jumped.delta
+    # The legs moved more than 1 m/s (the default actuator speed limit) allows in 10 ms.
+    assert 'speed limit' in jumped.reason and jumped.distance == pytest.approx(0.03, rel=1e-3)
     assert_allclose(tracker.pose[0], before[0], atol=0.0)
     # The next plausible measurement is accepted again.
     result = tracker.update(lengths_of(geometry, p0 + [0.0, 0.0, 1.1e-4], q0), 0.01)
@@ -184,23 +188,34 @@ def test_no_real_solution_keeps_pose():
     assert tracker.consecutive_failures == 1
 
 
-def test_delta_grows_with_speed_and_time_without_acceptance():
-    tracker = FKTracker(HEXAPOD, delta_floor=1e-3, delta_margin=2.0,
-                        max_linear_acceleration=0.0, max_angular_acceleration=0.0,
-                        initial_pose=(HEXAPOD.home_position, HEXAPOD.home_quaternion))
-    assert tracker.delta(0.01, twist=[0.1, 0.0, 0.0, 0.0, 0.0, 0.0]) == pytest.approx(
-        1e-3 + 2.0 * 0.1 * 0.01)
-    w = 0.5
-    assert tracker.delta(0.01, twist=[0.0, 0.0, 0.0, 0.0, 0.0, w]) == pytest.approx(
-        1e-3 + 2.0 * w * HEXAPOD.characteristic_length * 0.01)
-    slow = tracker.delta(0.01, twist=np.zeros(6))
-    assert slow == pytest.approx(1e-3)
-    # With an acceleration bound the radius also covers the speed gained in the cycle.
-    accelerating = FKTracker(HEXAPOD, delta_floor=1e-3, delta_margin=2.0,
-                             max_linear_acceleration=10.0, max_angular_acceleration=0.0,
-                             initial_pose=(HEXAPOD.home_position, HEXAPOD.home_quaternion))
-    assert accelerating.delta(0.02, twist=np.zeros(6)) == pytest.approx(
-        1e-3 + 2.0 * 0.5 * 10.0 * 0.02 ** 2)
+def first_order_motion(geometry, p, q, dL):
+    """|J^-1 dL| in the pose metric, from the Jacobian of :mod:`ik` at the pose."""
+    J = ik.jacobian(geometry, np.asarray(p), quaternion_to_matrix(q))
+    step = np.linalg.solve(J, dL)
+    return np.linalg.norm(step[:3]) + np.linalg.norm(step[3:]) * geometry.characteristic_length
+
+
+@pytest.mark.parametrize('geometry', [GENG, HEXAPOD], ids=['6-3', '6-6'])
+def test_delta_follows_the_measured_leg_motion_not_the_clock(geometry):
+    p0, q0 = geometry.home_position, geometry.home_quaternion
+    L0 = lengths_of(geometry, p0, q0)
+    p1 = p0 + [2e-3, -1e-3, 1.5e-3]
+    q1 = Rotation.from_rotvec([4e-3, 0.0, -2e-3]).as_quat()
+    L1 = lengths_of(geometry, p1, q1)
+    expected = 1e-3 + 2.0 * first_order_motion(geometry, p0, q0, L1 - L0)
+    for dt in (1e-9, 1e-3, 0.3):
+        tracker = FKTracker(geometry, delta_floor=1e-3, delta_margin=2.0,
+                            max_actuator_speed=math.inf, initial_pose=(p0, q0))
+        result = tracker.update(L1, dt)
+        assert result.status is TrackStatus.OK, result.reason
+        # First order at the previous pose, to the second-order term (here about 1e-6 m).
+        assert result.delta == pytest.approx(expected, abs=1e-5)
+        assert result.distance == pytest.approx(
+            pose_distance(p0, quaternion_to_matrix(q0), p1, quaternion_to_matrix(q1),
+                          geometry.characteristic_length), abs=1e-9)
+    # Legs at rest: delta is the floor, however long ago the last measurement was.
+    tracker = FKTracker(geometry, initial_pose=(p0, q0), delta_floor=1e-3)
+    assert tracker.update(L0, 0.4).delta == pytest.approx(1e-3, abs=1e-15)
 
 
 def test_bad_configuration_rejected():
@@ -214,16 +229,15 @@ def test_bad_configuration_rejected():
 
 def test_platform_starting_from_rest_stays_tracked():
     """
-    A platform at rest that starts moving is not lost (the delta allows for acceleration).
+    A platform at rest that starts moving is not lost (delta follows the leg motion).
 
-    After an accepted pose identical to the previous one the speed estimate is zero; the
-    next cycle must still admit the distance covered at the largest acceleration. Here
-    2 mm in the first 20 ms cycle at 10 m/s^2: more than the 1 mm floor.
+    After an accepted pose identical to the previous one the platform's velocity is zero;
+    the next cycle must still admit the distance covered under acceleration. Here 2 mm in
+    the first 20 ms cycle at 10 m/s^2: more than the 1 mm floor.
     """
     g = HEXAPOD
     tracker = FKTracker(g, initial_pose=(g.home_position, g.home_quaternion),
-                        max_linear_speed=3.0, max_linear_acceleration=12.0,
-                        max_angular_acceleration=0.0)
+                        max_actuator_speed=3.0)
     dt = 0.02
     R = np.eye(3)
     for k in range(12):
@@ -266,8 +280,7 @@ def test_sudden_reversal_is_tracked_from_the_prediction_or_the_previous_pose():
     """A motion that reverses at once (infinite jerk) is still tracked without a jump."""
     g = HEXAPOD
     p0 = g.home_position
-    tracker = FKTracker(g, initial_pose=(p0, g.home_quaternion), delta_floor=1e-3,
-                        max_linear_speed=1.0)
+    tracker = FKTracker(g, initial_pose=(p0, g.home_quaternion), delta_floor=1e-3)
     q = g.home_quaternion
     for k in list(range(20)) + list(range(20, -20, -1)):
         p = p0 + [1e-3 * k, 0.0, 5e-4 * k]
@@ -286,3 +299,143 @@ def test_list_validation_names_what_the_array_validation_names(lengths):
     assert str(fast.value) == str(reference.value)
     for good in (np.full(6, 0.6), [[0.6] * 6], (0.6,) * 6):
         assert check_lengths_list(good) == [0.6] * 6
+
+
+def mounted(geometry, R_mount):
+    """Turn the base of a mechanism by ``R_mount`` (a ceiling or wall mount)."""
+    R = Rotation.from_matrix(R_mount)
+    home_p = R.apply(np.array(geometry.home_position))
+    home_q = (R * Rotation.from_quat(np.array(geometry.home_quaternion))).as_quat()
+    return make_stewart_geometry(
+        base_joints=R.apply(np.array(geometry.base_joints)).ravel(),
+        platform_joints=geometry.platform_joints.ravel(),
+        leg_min_length=geometry.leg_min_length, leg_max_length=geometry.leg_max_length,
+        base_joint_axes=R.apply(np.array(geometry.base_joint_axes)).ravel(),
+        platform_joint_axes=geometry.platform_joint_axes.ravel(),
+        base_joint_max_angle=geometry.base_joint_max_angle,
+        platform_joint_max_angle=geometry.platform_joint_max_angle,
+        home_pose=np.r_[home_p, home_q])
+
+
+MOUNTS = {'floor': np.eye(3), 'ceiling': Rotation.from_euler('x', 180, degrees=True),
+          'wall': Rotation.from_euler('y', 90, degrees=True)}
+
+
+@pytest.mark.parametrize('mount', MOUNTS)
+@pytest.mark.parametrize('geometry', [GENG, HEXAPOD], ids=['6-3', '6-6'])
+def test_startup_takes_the_home_side_of_the_base_for_any_mount(geometry, mount):
+    R_mount = MOUNTS[mount]
+    R_mount = R_mount if isinstance(R_mount, np.ndarray) else R_mount.as_matrix()
+    g = mounted(geometry, R_mount)
+    # A pose near home, 1 cm and 3 degrees off.
+    p = g.home_position + R_mount @ [0.01, -0.005, 0.008]
+    q = (Rotation.from_rotvec(R_mount @ [0.05, 0.0, -0.02])
+         * Rotation.from_quat(g.home_quaternion)).as_quat()
+    result = FKTracker(g).update(lengths_of(g, p, q), 0.01)
+    assert result.status is TrackStatus.OK and result.acquired, result.reason
+    assert joint_error(g, result.position, result.quaternion, p, q) < 1e-9
+    if geometry is GENG:
+        # The mirror image of the platform through the base plane is also a mode; the
+        # start-up rule must not take it (a ceiling mount has the platform below the base).
+        assert result.num_modes >= 2
+
+
+def test_mounts_of_the_6_3_example_have_a_mirror_mode_on_the_other_side():
+    g = mounted(GENG, MOUNTS['ceiling'].as_matrix())
+    modes = ClosedFormFK(g).solve(lengths_of(g, g.home_position, g.home_quaternion))
+    normal = g.home_position - g.base_joints.mean(axis=0)
+    sides = {bool((p - g.base_joints.mean(axis=0)) @ normal > 0) for p in modes.positions}
+    assert sides == {True, False}
+
+
+@pytest.mark.parametrize('config', ['hexapod.yaml', 'geng1992_example.yaml',
+                                    'prs3_li_xu2005.yaml'])
+def test_a_step_target_through_rate_limited_actuators_stays_tracked(config):
+    """
+    A far target commanded at once: the actuators run at their rate limit (0.25 m/s).
+
+    The shipped defaults of the simulated actuators and of fk_node, measured at 200 Hz; the
+    estimate must stay OK and exact all the way (delta follows the measured leg motion).
+    """
+    mechanism = mechanism_from_file(CONFIG_DIR / config)
+    g = mechanism.geometry
+    home = mechanism.home_actuators()
+    p = g.home_position + [0.0, 0.0, 0.03]
+    q = Rotation.from_euler('xy', [0.06, -0.05]).as_quat()
+    target = mechanism.ik(*p, *q)
+    assert not target.violations
+    bank = ActuatorBank(home, mechanism.actuator_min, mechanism.actuator_max,
+                        ActuatorParams())
+    bank.set_command(target.commands)
+    tracker = FKTracker(g, initial_pose=(g.home_position, g.home_quaternion))
+    dt = 1.0 / 200.0
+    fastest = 0.0
+    for _ in range(100):
+        bank.step(dt)
+        measured, velocity = bank.measure()
+        fastest = max(fastest, float(np.abs(velocity).max()))
+        result = tracker.update(measured, dt)
+        assert result.status is TrackStatus.OK, result.reason
+        answer = mechanism.ik(*result.position, *result.quaternion)
+        assert_allclose(answer.commands, measured, atol=1e-9)
+    assert fastest == pytest.approx(0.25)
+    assert_allclose(bank.position, target.commands, atol=1e-6)
+
+
+def test_a_gap_longer_than_the_timeout_reacquires_and_says_so():
+    g = HEXAPOD
+    tracker = FKTracker(g, initial_pose=(g.home_position, g.home_quaternion),
+                        track_timeout=0.5)
+    p = g.home_position + [0.02, 0.0, 0.01]
+    result = tracker.update(lengths_of(g, p, g.home_quaternion), 0.6)
+    assert result.status is TrackStatus.OK and result.acquired
+    assert 'track timeout' in result.reason and 're-acquired by the start-up rule' in result.reason
+    assert joint_error(g, result.position, result.quaternion, p, g.home_quaternion) < 1e-9
+    # Within the timeout the pose is tracked (not re-acquired).
+    again = tracker.update(lengths_of(g, p + [0.0, 0.0, 1e-4], g.home_quaternion), 0.4)
+    assert again.status is TrackStatus.OK and not again.acquired
+
+
+def test_delta_never_admits_the_whole_workspace():
+    """A measurement whose first-order motion is beyond a linear bound is re-acquired."""
+    g = HEXAPOD
+    tracker = FKTracker(g, initial_pose=(g.home_position, g.home_quaternion),
+                        max_actuator_speed=math.inf)
+    assert tracker.max_motion == pytest.approx(0.5 * g.characteristic_length)
+    p = g.home_position
+    q = Rotation.from_euler('z', 0.55).as_quat()       # a far turn inside the limits
+    L = lengths_of(g, p, q)
+    assert first_order_motion(g, g.home_position, g.home_quaternion,
+                              L - lengths_of(g, g.home_position, g.home_quaternion)) > 0.125
+    result = tracker.update(L, 0.01)
+    assert result.status is TrackStatus.OK and result.acquired
+    assert 'first-order bound' in result.reason and math.isinf(result.delta)
+    assert joint_error(g, result.position, result.quaternion, p, q) < 1e-9
+
+
+def test_certified_tracking_equals_selection_among_every_mode_on_the_demo_motion():
+    """
+    The 6-3 tracker proves uniqueness instead of computing every mode; same answers.
+
+    Over 3000 cycles of the demo motion at 1 kHz (and the same stream with every mode each
+    cycle): identical poses and statuses; nearly every cycle certified, and the certified
+    lower bound on the next mode's distance never exceeds the exact distance.
+    """
+    g = GENG
+    motion = demo_motion(g.home_position)
+    lazy = FKTracker(g, initial_pose=(g.home_position, g.home_quaternion))
+    full = FKTracker(g, initial_pose=(g.home_position, g.home_quaternion))
+    certified = 0
+    for k in range(1, 3001):
+        s = motion.sample(k * 1e-3)
+        L = lengths_of(g, s.position, s.quaternion)
+        a = lazy.update(L, 1e-3)
+        b = full.update(L, 1e-3, every_mode=True)
+        assert a.status is b.status is TrackStatus.OK, (a.reason, b.reason)
+        assert joint_error(g, a.position, a.quaternion, b.position, b.quaternion) < 1e-9
+        assert b.every_mode and b.next_distance_kind == 'exact'
+        if a.certified:
+            certified += 1
+            assert not a.every_mode and a.next_distance_kind == 'lower_bound'
+            assert a.next_distance <= b.next_distance
+    assert certified >= 2990

@@ -122,6 +122,12 @@ CASES = {
     'lengths_without_real_solution': (lambda pl: [pl.state(positions=[
         5.0 if i % 2 else 0.01 for i in range(len(pl.home))])], NO_POSE, False),
     'lengths_huge': (lambda pl: [pl.state(positions=[1e308] * len(pl.home))], NO_POSE, False),
+    'one_length_1e308': (lambda pl: [pl.state(positions=_perturbed(pl, 2, 1e308))],
+                         'invalid_input', False),
+    'one_length_minus_1e308': (lambda pl: [pl.state(positions=_perturbed(pl, 1, -1e308))],
+                               'invalid_input', False),
+    'one_length_denormal': (lambda pl: [pl.state(positions=_perturbed(pl, 0, 5e-324))],
+                            NO_POSE, False),
     'jump_beyond_delta': (lambda pl: [pl.state(positions=_jump(pl))], 'no_solution_in_delta',
                           False),
     'velocity_fewer_than_names': (lambda pl: [pl.state(velocities=[0.01])],
@@ -217,3 +223,62 @@ def test_tracking_into_a_singular_pose_publishes_no_wrong_twist(kind):
         last = statuses(fk_out)[-1]
         assert last.level == DiagnosticStatus.WARN
         assert float(values(last)['jacobian_condition_number']) > fk_params.CONDITION_WARNING
+
+
+def _pose_lengths(pl, dz):
+    g = pl.mechanism.geometry
+    return pl.mechanism.ik(*(g.home_position + [0.0, 0.0, dz]), 0.0, 0.0, 0.0, 1.0).commands
+
+
+MS, S = 1_000_000, 1_000_000_000
+# id -> [(stamp offset from now (ns), height above home (m), may it be published?)]: stamps
+# chosen to widen delta (future, backwards, equal, 1 ns apart) around a jump of the legs.
+STAMP_ATTACKS = {
+    'home_1ns_move_then_home_1000s_later': [(MS, 0.0, True), (MS + 1, 5e-4, True),
+                                            (1000 * S, 0.0, False), (2 * MS, 0.0, True)],
+    'backwards_stamp_with_a_jump': [(MS, 0.0, True), (-S // 2, 0.08, False),
+                                    (2 * MS, 0.0, True)],
+    'equal_stamp_with_a_jump': [(MS, 0.0, True), (MS, 0.05, False), (2 * MS, 0.0, True)],
+    'one_nanosecond_with_a_jump': [(MS, 0.0, True), (MS + 1, 0.05, False),
+                                   (2 * MS, 0.0, True)],
+    'future_stamp_with_a_jump': [(MS, 0.0, True), (1000 * S, 0.1, False),
+                                 (2 * MS, 0.0, True)],
+    'future_then_jump_on_the_new_timeline': [(MS, 0.0, True), (1000 * S, 0.0, False),
+                                             (1000 * S + MS, 0.07, False),
+                                             (2 * MS, 0.0, True)],
+}
+
+
+@pytest.mark.parametrize('kind', sorted(CONFIGS))
+@pytest.mark.parametrize('attack', list(STAMP_ATTACKS))
+def test_no_stamp_sequence_lets_a_jump_or_another_mode_through(platforms, kind, attack):
+    """Every pose published is the continuation of the motion; what it cannot be is refused."""
+    pl = platforms[kind]
+    pl.at_home()
+    base_ns = pl.stamp_ns
+    sent = []
+    for offset, dz, allowed in STAMP_ATTACKS[attack]:
+        stamp = divmod(base_ns + offset, S)
+        sent.append((stamp, dz, allowed))
+        pl.send(pl.state(positions=_pose_lengths(pl, dz), stamp=stamp))
+    pl.stamp_ns = base_ns + 3 * MS
+    last = sent[-1][0]
+
+    def stamps():
+        return [(m.header.stamp.sec, m.header.stamp.nanosec)
+                for m in messages(pl.out, 'estimated_pose')]
+    assert pl.ros.wait_for(lambda: last in stamps(), timeout=3.0)
+    g = pl.mechanism.geometry
+    for m in messages(pl.out, 'estimated_pose'):
+        stamp = (m.header.stamp.sec, m.header.stamp.nanosec)
+        p, o = m.pose.position, m.pose.orientation
+        truths = [dz for s, dz, allowed in sent if s == stamp and allowed]
+        assert truths, f'published the pose stamped {stamp}, a measurement to refuse'
+        assert min(abs(p.z - g.home_position[2] - dz) for dz in truths) < 1e-9
+        assert_allclose([p.x, p.y], g.home_position[:2], atol=1e-9)
+        assert abs(abs(o.w) - 1.0) < 1e-12
+    # Every measurement that may be published was, and the node says why it refused.
+    assert sorted(stamps()) == sorted(s for s, _, allowed in sent if allowed)
+    pl.node._publish_diagnostics()          # the immediate report is throttled to 10 Hz
+    assert set(warned_fields(pl.out)) & {'joint_states.header.stamp', 'no_solution_in_delta'}
+    assert_fk_outputs_safe(pl.node, pl.out)

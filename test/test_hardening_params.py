@@ -2,6 +2,7 @@
 # SPDX-License-Identifier: Apache-2.0
 """Invalid run-time parameters are refused with a reason; the running configuration holds."""
 
+import itertools
 import math
 
 from conftest import CONFIG_DIR
@@ -31,11 +32,16 @@ def _ik_answer(node, out):
     return list(messages(out, 'leg_lengths')[0].position)
 
 
+_FK_STAMPS = itertools.count(1)
+
+
 def _fk_answer(node, out):
     out.clear()
     node.tracker.reset()
+    # Each measurement later than the last (fk_node refuses a repeated stamp).
     node._on_joint_states(joint_state(node.mechanism.actuator_names,
-                                      node.mechanism.home_actuators()))
+                                      node.mechanism.home_actuators(),
+                                      nanosec=next(_FK_STAMPS)))
     p = messages(out, 'estimated_pose')[0].pose
     return [p.position.x, p.position.y, p.position.z, p.orientation.w]
 

@@ -5,11 +5,14 @@ fk_node when measurements are lost, and QoS overrides through parameters.
 
 ``fk_node`` subscribes ``joint_states`` with sensor-data QoS (best effort, keep last 5): a
 late or bursty sender loses measurements. What is delivered must still be tracked exactly
-(the delta-neighbourhood widens with the time since the last accepted pose, taken from the
-stamps), a jump larger than delta is reported as ``no_solution_in_delta`` with the pose held,
+(the delta-neighbourhood follows the leg motion since the last accepted pose), a jump that
+the actuators cannot have made in the time between the stamps is reported as
+``no_solution_in_delta`` with the pose held,
 and the standard ``qos_overrides./<topic>.<publisher|subscription>.<policy>`` parameters
 change what the node actually creates.
 """
+
+import time
 
 from conftest import CONFIG_DIR
 from diagnostic_msgs.msg import DiagnosticArray
@@ -117,14 +120,18 @@ def test_a_burst_into_the_best_effort_queue_loses_the_oldest_and_tracks_the_rest
         rig = FKRig(ros, HEXAPOD_FILE)
         for k in range(1, 11):          # tracking, with stamps to measure the gap from
             rig.send(k)
+        start = time.monotonic()
         for k in range(11, 311):        # no spinning: the node's 5-deep queue overflows
+            # At the stream's own rate (1 kHz): stamps never run ahead of the arrivals.
+            time.sleep(max(0.0, start + 1e-3 * (k - 10) - time.monotonic()))
             rig.pub.publish(rig.stream.joint_state(k))
         ros.spin_for(0.5)
         burst = [k for k in rig.poses if k > 10]
         assert 0 < len(burst) < 300, 'sensor-data QoS (keep last 5) drops a burst'
         assert 310 in rig.poses, 'the newest measurement is kept'
-        # The gap (about 295 ms of motion) is inside delta, widened by the time between
-        # the stamps: what arrives after it is tracked exactly.
+        # The gap (about 295 ms of motion) is within the actuators' speed over the time
+        # between the stamps, and delta follows the leg motion: what arrives after it is
+        # tracked exactly.
         for k in rig.poses:
             rig.assert_pose_is_sample(k, k)
         rig.send(311)
@@ -159,11 +166,12 @@ def test_a_jump_beyond_delta_is_reported_and_tracking_resumes_on_the_same_mode()
         assert 50 not in rig.poses
         last = rig.fk_values()[-1]
         assert last['status'] == 'no_solution_in_delta'
-        assert float(last['delta']) < jump
+        # The legs moved more in the 1 ms between the stamps than their speed limit allows.
+        assert 'speed limit' in last['last_rejection']
         p, q = rig.node.tracker.pose
         assert_allclose(p, s.positions[49], atol=1e-9)     # the pose is held
-        # The measurements go on from there, 1 ms apart: delta grows with the time since
-        # the last accepted pose until it covers the jump; then the pose is exact.
+        # The measurements go on from there, 1 ms apart: the time since the last accepted
+        # pose grows until the speed limit allows the leg motion; then the pose is exact.
         for j in range(1, 200):
             rig.send(350 + j, stamp_index=50 + j)
             if 50 + j in rig.poses:

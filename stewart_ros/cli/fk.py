@@ -10,6 +10,8 @@ the home pose) and gives one solution. For a 3-PRS (three slider positions) ever
 comes from the elimination of Li & Xu, and ``--near`` selects as for the hexapod.
 """
 
+import math
+
 from stewart_ros.cli.common import fail, load_mechanism, pose_or_fail, print_json
 from stewart_ros.core.fk_backends import make_backend, NoCandidates
 from stewart_ros.core.fk_closed_form import ClosedFormFK, FKInputError
@@ -94,9 +96,11 @@ def run(args) -> int:
             if result.converged else []
         ok = result.converged
     if near is not None:
+        # A fixed delta about the given pose: no actuator speed or motion bound applies.
         tracker = FKTracker(geometry, delta_floor=args.delta, delta_margin=0.0,
+                            max_actuator_speed=math.inf, max_motion=math.inf,
                             initial_pose=near)
-        chosen = tracker.update(lengths, 1e-3)
+        chosen = tracker.update(lengths, 1e-3, every_mode=True)
         selected = {'status': chosen.status.value, 'delta': chosen.delta,
                     'distance': chosen.distance, 'next_distance': chosen.next_distance}
         if chosen.accepted:

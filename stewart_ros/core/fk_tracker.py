@@ -3,42 +3,52 @@
 """
 Assembly-mode tracking: the delta-neighbourhood selection of Geng et al. (1992), section 3.3.
 
-In one control cycle the platform moves at most a distance delta, estimated from its current
-velocity. The tracker keeps the previous pose, computes the candidates of the new leg
-lengths (every real mode of the closed form for a 6-3 platform, Newton's answer from the
-previous pose otherwise) and accepts only a candidate inside delta of the previous pose, so
-it never jumps silently to another assembly mode. When several lie inside delta (two modes
-about to merge near a singular pose) the status is AMBIGUOUS and the one nearest to the
-motion extrapolated at constant velocity (on the platform joints) is taken.
+In one control cycle the platform moves only as far as its actuators moved. The tracker
+keeps the previous pose and the actuator positions it was measured at, and accepts only a
+solution of the new measurement inside ``delta`` of the previous pose, so it never jumps
+silently to another assembly mode. The radius follows the measured actuator motion, never a
+clock::
 
-Pose metric (m): ``d = |p_1 - p_2| + angle(R_1^T R_2) * geometry.characteristic_length``.
-Radius: ``delta = delta_floor + delta_margin * (speed * T + accel * T**2 / 2)`` with ``T``
-the time since the last accepted pose, ``speed = |v| + |w| * characteristic_length`` from a
-measured twist when given, else from the last two accepted poses, capped at
-``max_linear_speed + max_angular_speed * length`` (the cap is the estimate right after a
-reset, when the velocity is unknown), and ``accel = max_linear_acceleration +
-max_angular_acceleration * length``, the most the speed can grow meanwhile (a platform
-starting from rest), never beyond the speed cap.
+    delta = delta_floor + delta_margin * |J^-1 (L - L_prev)|
 
-Newton's seed is the previous pose extrapolated over the cycle at the velocity and
-acceleration of the last three accepted poses (fewer after a reset: constant velocity, or
-the pose itself), which in steady motion leaves Newton at most one step; should Newton fail
-from there, the previous pose itself is tried. Either way the answer must lie inside delta
-of the previous pose.
+the pose metric (translation + rotation angle x ``geometry.characteristic_length``, m) of the
+first-order pose change (the backend's ``first_order``), where ``J`` is the actuator Jacobian
+near the previous pose. ``delta_floor`` covers measurement noise; ``delta_margin`` covers
+the second-order term. Time enters only as a bound on what the actuators can do: a
+measurement in which an actuator moved farther than ``max_actuator_speed * T +
+delta_floor`` since the last accepted one (``T`` the time since then) is a jump of the
+measurement and is refused. A hostile clock can therefore only make the tracker refuse,
+never accept more: stamps decide ``T``, and :mod:`stewart_ros.core.stamps` bounds them by
+the arrival clock.
+
+Each cycle Newton starts from the previous pose extrapolated at the velocity and
+acceleration of the last three accepted poses (at 1 kHz one step, usually a chord step),
+falling back to the previous pose itself. Its answer must lie inside delta, and its
+uniqueness there is then proved without computing every mode where the backend can
+(hexapod: a Newton-Kantorovich certificate, :mod:`stewart_ros.core.fk_certificate`, which
+also bounds the distance to the nearest other mode from below). Where uniqueness is not
+proved, or when asked (``every_mode``), every real mode is computed (closed form of the 6-3
+class) and the rule applied to all of them: one inside delta is OK; several (modes about to
+merge near a singular pose) is AMBIGUOUS, the one nearest to the motion extrapolated at
+constant velocity (on the platform joints) taken; none is NO_SOLUTION_IN_DELTA, the pose
+held. A general 6-6 platform has no closed form: an uncertified Newton answer inside delta
+is accepted and reported as uncertified.
+
+The tracker re-acquires by the start-up rule when nothing was accepted for longer than
+``track_timeout`` (what the actuators did meanwhile is unknown) or when the first-order
+motion since the last pose exceeds half the characteristic length (beyond what a linear
+bound can follow).
 
 Start-up without a previous pose (after construction without ``initial_pose``, or
 :meth:`FKTracker.reset` without a pose): the backend's candidates (every mode where it has
-them) are filtered by its admissibility rule (hexapod: stroke and joint limits and every
-platform joint higher than the highest base joint; 3-PRS: physical branch, assembled leg
-roots, platform above the base); one survivor is accepted; among several, the one nearest
-to the home pose is accepted only if the next is at least ``acquisition_margin`` farther;
-otherwise the tracker refuses to guess (NOT_ACQUIRED).
-
-The candidates come from a backend (:mod:`stewart_ros.core.fk_backends`), so the same
-rule serves the hexapod (closed form or Newton) and the 3-PRS (Newton, all modes at start-up).
+them, else Newton from home) are filtered by its admissibility rule (limits, and the side of
+the base on which the home pose lies: a floor, ceiling or wall mount alike; 3-PRS: also the
+physical branch and the assembled leg roots); one survivor is accepted; among several, the
+one nearest to the home pose is accepted only if the next is at least
+``acquisition_margin`` farther; otherwise the tracker refuses to guess (NOT_ACQUIRED).
 """
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 import enum
 import math
 
@@ -47,11 +57,17 @@ import numpy as np
 from stewart_ros.core.fk_backends import (AUTO, CLOSED_FORM, make_backend, NEWTON,
                                           NoCandidates)
 from stewart_ros.core.fk_closed_form import FKInputError
-from stewart_ros.core.pose import (quaternion_to_matrix, rotate_by_vector,
+from stewart_ros.core.pose import (pose_distance_rows, quaternion_to_matrix, rotate_by_vector,
                                    rotation_vector_between, validate_pose)
 
-__all__ = ['AUTO', 'CLOSED_FORM', 'FKTracker', 'NEWTON', 'TrackResult', 'TrackStatus',
-           'pose_distance']
+__all__ = ['AUTO', 'CLOSED_FORM', 'FKTracker', 'NEWTON', 'NEXT_BOUND', 'NEXT_EXACT',
+           'NEXT_UNKNOWN', 'TrackResult', 'TrackStatus', 'pose_distance']
+
+#: ``TrackResult.next_distance_kind``: the distance to the nearest other mode computed from
+#: every mode, a certified lower bound on it, or unknown.
+NEXT_EXACT = 'exact'
+NEXT_BOUND = 'lower_bound'
+NEXT_UNKNOWN = 'unknown'
 
 
 class TrackStatus(enum.Enum):
@@ -61,7 +77,7 @@ class TrackStatus(enum.Enum):
     AMBIGUOUS = 'ambiguous'                          #: several inside delta: nearest accepted
     NO_SOLUTION_IN_DELTA = 'no_solution_in_delta'    #: nothing inside delta: pose kept
     NO_REAL_SOLUTION = 'no_real_solution'            #: the lengths admit no real pose
-    INVALID_INPUT = 'invalid_input'                  #: NaN, wrong size, negative lengths, dt
+    INVALID_INPUT = 'invalid_input'                  #: NaN, wrong size, absurd lengths, dt
     NOT_ACQUIRED = 'not_acquired'                    #: start-up rule undecided: no guess
 
 
@@ -77,14 +93,19 @@ class TrackResult:
     :ivar delta: radius of the neighbourhood used, m (pose metric); inf at acquisition.
     :ivar distance: pose distance of the chosen candidate to the reference pose (the
         previous pose, or home at acquisition), m; inf when none.
-    :ivar next_distance: distance of the next-nearest candidate, m; inf when there is none.
+    :ivar next_distance: distance of the next-nearest candidate, m (a lower bound when
+        ``next_distance_kind`` says so); inf when there is none or it is unknown.
+    :ivar next_distance_kind: :data:`NEXT_EXACT`, :data:`NEXT_BOUND` or :data:`NEXT_UNKNOWN`.
     :ivar chosen: index of the chosen candidate in ``candidate_positions``, or -1.
-    :ivar candidate_positions: every candidate, shape (n, 3), m.
-    :ivar candidate_quaternions: every candidate, shape (n, 4).
+    :ivar candidate_positions: the candidates, shape (n, 3), m.
+    :ivar candidate_quaternions: the candidates, shape (n, 4).
+    :ivar every_mode: True when the candidates are every real assembly mode.
+    :ivar certified: True when the accepted pose was proved the only one inside delta
+        without computing every mode.
     :ivar residual: largest leg length error of the chosen candidate, m (nan: none).
     :ivar iterations: Newton iterations (0 for the closed form).
     :ivar acquired: True when this cycle (re)acquired the pose by the start-up rule.
-    :ivar reason: explanation for every status but OK.
+    :ivar reason: explanation for every status but OK, and for a re-acquisition.
     """
 
     status: TrackStatus
@@ -94,9 +115,12 @@ class TrackResult:
     delta: float = math.inf
     distance: float = math.inf
     next_distance: float = math.inf
+    next_distance_kind: str = NEXT_UNKNOWN
     chosen: int = -1
     candidate_positions: np.ndarray = field(default_factory=lambda: np.empty((0, 3)))
     candidate_quaternions: np.ndarray = field(default_factory=lambda: np.empty((0, 4)))
+    every_mode: bool = False
+    certified: bool = False
     residual: float = math.nan
     iterations: int = 0
     acquired: bool = False
@@ -120,21 +144,20 @@ def _second(d, best: int) -> float:
     return min(x for k, x in enumerate(d) if k != best)
 
 
-def _distance(p_a, R_a, p_b, R_b, length_scale: float) -> float:
-    # Positions as 3 floats, rotations as 9 row-major floats: trace(R_a^T R_b) = sum R_a R_b.
-    a0, a1, a2, a3, a4, a5, a6, a7, a8 = R_a
-    b0, b1, b2, b3, b4, b5, b6, b7, b8 = R_b
-    c = 0.5 * (a0 * b0 + a1 * b1 + a2 * b2 + a3 * b3 + a4 * b4 + a5 * b5 + a6 * b6 + a7 * b7
-               + a8 * b8 - 1.0)
-    angle = math.acos(min(1.0, max(-1.0, c)))
-    dx, dy, dz = p_a[0] - p_b[0], p_a[1] - p_b[1], p_a[2] - p_b[2]
-    return math.sqrt(dx * dx + dy * dy + dz * dz) + angle * length_scale
-
-
 def pose_distance(p_a, R_a, p_b, R_b, length_scale: float) -> float:
     """Pose metric (m): translation distance + rotation angle (rad) x ``length_scale`` (m)."""
-    return _distance(np.ravel(p_a).tolist(), np.ravel(R_a).tolist(), np.ravel(p_b).tolist(),
-                     np.ravel(R_b).tolist(), length_scale)
+    return pose_distance_rows(np.ravel(p_a).tolist(), np.ravel(R_a).tolist(),
+                              np.ravel(p_b).tolist(), np.ravel(R_b).tolist(), length_scale)
+
+
+def _per_actuator(name: str, value, count: int) -> tuple:
+    """One positive limit per actuator from a scalar or a sequence of ``count`` (inf: none)."""
+    values = np.atleast_1d(np.asarray(value, dtype=float)).reshape(-1).tolist()
+    if len(values) == 1:
+        values = values * count
+    if len(values) != count or not all(v > 0.0 for v in values):
+        raise ValueError(f'{name}: expected one positive value or {count}, got {value!r}')
+    return tuple(values)
 
 
 class FKTracker:
@@ -144,12 +167,16 @@ class FKTracker:
     :param geometry: the mechanism (a hexapod or a 3-PRS geometry).
     :param method: ``'auto'`` (closed form for 6-3, Newton otherwise), ``'closed_form'``
         (6-3 only) or ``'newton'``.
-    :param delta_floor: smallest neighbourhood radius, m (covers noise and estimate lag).
-    :param delta_margin: factor on the distance predicted from the speed.
-    :param max_linear_speed: cap on the platform speed, m/s.
-    :param max_angular_speed: cap on the platform angular speed, rad/s.
-    :param max_linear_acceleration: largest platform acceleration, m/s^2.
-    :param max_angular_acceleration: largest platform angular acceleration, rad/s^2.
+    :param delta_floor: smallest neighbourhood radius, m (covers measurement noise).
+    :param delta_margin: factor on the first-order pose change of the measured actuator
+        motion.
+    :param max_actuator_speed: largest speed of each actuator, m/s (one value or one per
+        actuator; inf: no bound).
+    :param track_timeout: after this long (s) without an accepted measurement the pose is
+        re-acquired by the start-up rule.
+    :param max_motion: largest first-order motion (m, pose metric) followed from one accepted
+        pose to the next; a larger one re-acquires (default: half the characteristic
+        length).
     :param acquisition_margin: at start-up, how much farther from home (m, pose metric) the
         second-nearest admissible mode must be for the nearest to be accepted.
     :param initial_pose: optional known start pose ``(position, quaternion)``; without it
@@ -160,19 +187,15 @@ class FKTracker:
 
     def __init__(self, geometry, *, method: str = AUTO,
                  delta_floor: float = 1e-3, delta_margin: float = 2.0,
-                 max_linear_speed: float = 0.5, max_angular_speed: float = 2.0,
-                 max_linear_acceleration: float = 10.0,
-                 max_angular_acceleration: float = 40.0, acquisition_margin: float = 0.01,
-                 initial_pose=None,
+                 max_actuator_speed=1.0, track_timeout: float = 0.5, max_motion=None,
+                 acquisition_margin: float = 0.01, initial_pose=None,
                  newton_tolerance: float = 1e-10, newton_max_iterations: int = 20):
         for name, value in (('delta_floor', delta_floor), ('delta_margin', delta_margin),
-                            ('max_linear_speed', max_linear_speed),
-                            ('max_angular_speed', max_angular_speed),
-                            ('max_linear_acceleration', max_linear_acceleration),
-                            ('max_angular_acceleration', max_angular_acceleration),
                             ('acquisition_margin', acquisition_margin)):
             if not (math.isfinite(value) and value >= 0.0):
                 raise ValueError(f'{name}: {value!r} is not a finite value >= 0')
+        if not track_timeout > 0.0:
+            raise ValueError(f'track_timeout: {track_timeout!r} is not a time > 0')
         self.geometry = geometry
         self.backend = make_backend(geometry, method=method,
                                     newton_tolerance=newton_tolerance,
@@ -181,33 +204,39 @@ class FKTracker:
         self._points = self.backend.platform_points
         self.delta_floor, self.delta_margin = float(delta_floor), float(delta_margin)
         self.acquisition_margin = float(acquisition_margin)
+        self.track_timeout = float(track_timeout)
+        count = len(geometry.leg_names)
+        self.max_actuator_speed = _per_actuator('max_actuator_speed', max_actuator_speed,
+                                                count)
         self._length = geometry.characteristic_length
-        self._speed_cap = max_linear_speed + max_angular_speed * self._length
-        self._accel = max_linear_acceleration + max_angular_acceleration * self._length
+        #: Largest first-order motion (m) followed from one accepted pose to the next.
+        self.max_motion = 0.5 * self._length if max_motion is None else float(max_motion)
         self._home_R = quaternion_to_matrix(geometry.home_quaternion)
         self.reset(*(initial_pose if initial_pose is not None else (None, None)))
 
     # -- state ------------------------------------------------------------------------
 
-    def reset(self, position=None, quaternion=None, branch=None) -> None:
+    def reset(self, position=None, quaternion=None, branch=None, lengths=None) -> None:
         """
         Forget the tracked pose; with a pose, continue from it, otherwise re-acquire.
 
-        ``branch`` is the backend's assembly-mode data of that pose (None: the default).
-
+        :param branch: the backend's assembly-mode data of that pose (None: the default).
+        :param lengths: the actuator positions measured at that pose (default: those of
+            the pose, by inverse kinematics).
         :raises stewart_ros.core.pose.PoseError: for an invalid pose.
         """
         # The pose is kept in plain floats: position (3), quaternion (4), rotation rows (9).
-        self._pose = self._R_list = None
+        self._pose = self._R_list = self._lengths = None
         if position is not None:
             p, q = validate_pose(position, quaternion)
             self._set_pose(p.tolist(), q.tolist(), quaternion_to_matrix(q).reshape(9).tolist())
+            self._lengths = (list(map(float, lengths)) if lengths is not None
+                             else self.backend.actuators_at(self._pose[:3], self._R_list))
         self._branch = branch
         # The accepted pose before the last, and the time between the two (for AMBIGUOUS).
         self._before, self._elapsed = None, math.inf
         self._rate = None               # twist (v, w) of the last two accepted poses
         self._rate_change = None        # its rate of change over the last three
-        self._speed = self._speed_cap
         self._since = 0.0
         self.consecutive_failures = 0
 
@@ -225,55 +254,100 @@ class FKTracker:
 
     # -- one cycle --------------------------------------------------------------------
 
-    def delta(self, dt: float, twist=None) -> float:
-        """Neighbourhood radius (m) for a cycle of ``dt`` s since the last measurement."""
-        speed = self._speed
-        if twist is not None:
-            t = np.asarray(twist, dtype=float)
-            speed = float(np.linalg.norm(t[:3]) + np.linalg.norm(t[3:]) * self._length)
-        speed = min(speed, self._speed_cap)
-        T = self._since + dt
-        reach = min(speed * T + 0.5 * self._accel * T * T, self._speed_cap * T)
-        return self.delta_floor + self.delta_margin * reach
-
-    def update(self, lengths, dt: float, *, twist=None) -> TrackResult:
+    def update(self, lengths, dt: float, *, every_mode: bool = False) -> TrackResult:
         """
-        Process one measurement of the six leg lengths.
+        Process one measurement of the actuator positions.
 
-        :param lengths: six leg lengths, m, in leg order.
+        :param lengths: leg lengths (slider positions for a 3-PRS), m, in leg order.
         :param dt: time since the previous measurement, s (> 0).
-        :param twist: optional measured twist (v, w) of the platform, m/s and rad/s.
+        :param every_mode: compute every real mode this cycle (where the backend can) and
+            select among them, instead of certifying Newton's answer.
         """
-        method = self.method
         try:
             L = self.backend.check(lengths)
             if not (math.isfinite(dt) and dt > 0.0):
                 raise FKInputError(f'dt = {dt!r} s is not a positive time step')
-            if twist is not None and not np.all(np.isfinite(np.asarray(twist, float))):
-                raise FKInputError('twist has non-finite values')
         except (FKInputError, TypeError, ValueError) as err:
-            return TrackResult(TrackStatus.INVALID_INPUT, None, None, method, reason=str(err))
+            return TrackResult(TrackStatus.INVALID_INPUT, None, None, self.method,
+                               reason=str(err))
         if self._pose is None:
             return self._acquire(L)
-        delta = self.delta(dt, twist)
+        T = self._since + dt
+        if T > self.track_timeout:
+            return self._reacquire(L, f'nothing accepted for {T:.4g} s, more than the track '
+                                   f'timeout of {self.track_timeout:.4g} s: the actuators may '
+                                   'have moved anywhere meanwhile')
+        L0, x0, R0 = self._lengths, self._pose, self._R_list
+        floor = self.delta_floor
+        jump = [k for k, (a, b, v) in enumerate(zip(L0, L, self.max_actuator_speed))
+                if abs(b - a) > v * T + floor]
+        motion = self.backend.first_order(L0, L, x0[:3], x0[3:])
+        delta = floor + self.delta_margin * motion
+        if jump:
+            # Refused whatever the pose: the actuator cannot have moved that far.
+            k = jump[0]
+            return self._refuse_jump(L, dt, delta, motion, (
+                f'{self.geometry.leg_names[k]} moved {abs(L[k] - L0[k]):.4g} m in {T:.4g} s, '
+                f'more than its speed limit of {self.max_actuator_speed[k]:.4g} m/s allows: a '
+                'jump of the measurement'))
+        if not motion <= self.max_motion:
+            return self._reacquire(L, f'the measured actuator motion moves the pose by about '
+                                   f'{motion:.4g} m since the last accepted pose, more than '
+                                   f'{self.max_motion:.4g} m that a first-order bound can '
+                                   'follow')
+        if every_mode and self.backend.all_modes:
+            return self._select_among_all(L, dt, delta)
         try:
-            c = self._candidates(L, dt)
+            c = self._candidates(L, dt, delta)
+        except NoCandidates as err:
+            if self.backend.all_modes and self.backend.certifies:
+                return self._select_among_all(L, dt, delta)
+            status = TrackStatus.NO_SOLUTION_IN_DELTA if err.real else \
+                TrackStatus.NO_REAL_SOLUTION
+            return self._fail(status, delta, dt, err.reason)
+        p, q, R = c.positions[0], c.quaternions[0], c.rotations[0]
+        d = pose_distance_rows(x0, R0, p, R, self._length)
+        if not d <= delta:
+            if self.backend.all_modes and self.backend.certifies:
+                return self._select_among_all(L, dt, delta)
+            return self._fail(TrackStatus.NO_SOLUTION_IN_DELTA, delta, dt,
+                              f"Newton's solution is {d:.4g} m away, outside delta = "
+                              f'{delta:.4g} m: not accepted', distance=d,
+                              candidate_positions=np.array([p]),
+                              candidate_quaternions=np.array([q]), iterations=c.iterations)
+        bound = self.backend.certify(L, (x0[:3], x0[3:], R0), delta, (p, q, R))
+        if bound is None and self.backend.all_modes and self.backend.certifies:
+            return self._select_among_all(L, dt, delta)
+        self._accept(p, q, R, dt, d, c.branches[0], L)
+        return TrackResult(TrackStatus.OK, np.array(p), np.array(q), self.method,
+                           delta=delta, distance=d,
+                           next_distance=math.inf if bound is None else bound,
+                           next_distance_kind=NEXT_UNKNOWN if bound is None else NEXT_BOUND,
+                           chosen=0, candidate_positions=np.array([p]),
+                           candidate_quaternions=np.array([q]), certified=bound is not None,
+                           residual=float(c.residuals[0]), iterations=c.iterations)
+
+    def _select_among_all(self, L, dt, delta) -> TrackResult:
+        """Every real mode, and the delta rule applied to all of them."""
+        try:
+            c = self.backend.every_mode(L)
         except NoCandidates as err:
             status = TrackStatus.NO_SOLUTION_IN_DELTA if err.real else \
                 TrackStatus.NO_REAL_SOLUTION
             return self._fail(status, delta, dt, err.reason)
         p0, R0, length = self._pose, self._R_list, self._length
-        d = [_distance(p0, R0, p, R, length) for p, R in zip(c.positions, c.rotations)]
+        d = [pose_distance_rows(p0, R0, p, R, length) for p, R in zip(c.positions, c.rotations)]
         inside = [k for k, x in enumerate(d) if x <= delta]
         positions = np.array(c.positions)
         quaternions = np.array(c.quaternions)
+        common = {'candidate_positions': positions, 'candidate_quaternions': quaternions,
+                  'every_mode': True, 'next_distance_kind': NEXT_EXACT}
         if not inside:
             best = d.index(min(d))
             return self._fail(TrackStatus.NO_SOLUTION_IN_DELTA, delta, dt,
                               f'nearest solution is {d[best]:.4g} m away, outside delta = '
                               f'{delta:.4g} m: not accepted', distance=d[best],
-                              next_distance=_second(d, best), candidate_positions=positions,
-                              candidate_quaternions=quaternions, iterations=c.iterations)
+                              next_distance=_second(d, best), **common)
         status, reason = TrackStatus.OK, ''
         best = inside[0]
         if len(inside) > 1:
@@ -294,18 +368,17 @@ class FKTracker:
                       f'{d[best]:.4g} m (nearest to the extrapolated motion), next at '
                       f'{_second(d, best):.4g} m')
         self._accept(c.positions[best], c.quaternions[best], c.rotations[best], dt, d[best],
-                     c.branches[best])
+                     c.branches[best], L)
         return TrackResult(status, positions[best].copy(), quaternions[best].copy(),
                            self.method, delta=delta, distance=d[best],
                            next_distance=_second(d, best), chosen=best,
-                           candidate_positions=positions, candidate_quaternions=quaternions,
                            residual=float(c.residuals[best]), iterations=c.iterations,
-                           reason=reason)
+                           reason=reason, **common)
 
-    def _candidates(self, L, dt):
-        """Candidates of the backend, seeded by the predicted pose (or the previous one)."""
+    def _candidates(self, L, dt, delta):
+        """Newton's answer from the predicted pose, else from the previous one."""
         x, y, z, qx, qy, qz, qw = self._pose
-        if self._rate is None or self.backend.all_modes:
+        if self._rate is None:
             return self.backend.cycle(L, (x, y, z), (qx, qy, qz, qw), self._branch)
         T = self._since + dt
         vx, vy, vz, wx, wy, wz = self._rate
@@ -316,12 +389,21 @@ class FKTracker:
             k = 0.5 * (self._elapsed + T)
             vx, vy, vz = vx + ax * k, vy + ay * k, vz + az * k
             wx, wy, wz = wx + bx * k, wy + by * k, wz + bz * k
-        try:
-            return self.backend.cycle(L, (x + vx * T, y + vy * T, z + vz * T),
-                                      rotate_by_vector(wx * T, wy * T, wz * T, qx, qy, qz, qw),
-                                      self._branch)
-        except NoCandidates:
+        # A prediction beyond delta (the motion stopped or reversed) is not a better seed.
+        reach = (math.sqrt(vx * vx + vy * vy + vz * vz)
+                 + math.sqrt(wx * wx + wy * wy + wz * wz) * self._length) * T
+        if not reach <= delta:
             return self.backend.cycle(L, (x, y, z), (qx, qy, qz, qw), self._branch)
+        try:
+            c = self.backend.cycle(L, (x + vx * T, y + vy * T, z + vz * T),
+                                   rotate_by_vector(wx * T, wy * T, wz * T, qx, qy, qz, qw),
+                                   self._branch)
+        except NoCandidates:
+            c = None
+        if c is not None and pose_distance_rows(self._pose, self._R_list, c.positions[0],
+                                                c.rotations[0], self._length) <= delta:
+            return c
+        return self.backend.cycle(L, (x, y, z), (qx, qy, qz, qw), self._branch)
 
     def _set_pose(self, p, q, R) -> None:
         """Keep the pose from its position (3), quaternion (4) and rotation rows (9)."""
@@ -332,11 +414,11 @@ class FKTracker:
         """Platform joints of a pose (7 floats, rotation rows) in the base frame, (n, 3)."""
         return np.array(pose[:3]) + self._points @ np.reshape(R, (3, 3)).T
 
-    def _accept(self, p, q, R, dt, distance, branch) -> None:
+    def _accept(self, p, q, R, dt, distance, branch, L) -> None:
         elapsed = self._since + dt
-        self._speed = distance / elapsed
         previous, previous_R = self._pose, self._R_list
         self._set_pose(p, q, R)
+        self._lengths = L
         new = self._pose
         w = rotation_vector_between(previous[3:], new[3:])
         rate = ((new[0] - previous[0]) / elapsed, (new[1] - previous[1]) / elapsed,
@@ -359,6 +441,37 @@ class FKTracker:
         return TrackResult(status, None, None, self.method, delta=delta, reason=reason,
                            **extra)
 
+    def _refuse_jump(self, L, dt, delta, motion, reason) -> TrackResult:
+        """Refuse a measurement the actuators cannot have reached; report its solutions."""
+        x, y, z, qx, qy, qz, qw = self._pose
+        extra = {}
+        try:
+            if self.backend.all_modes:
+                c = self.backend.every_mode(L)
+                extra = {'every_mode': True, 'next_distance_kind': NEXT_EXACT}
+            else:
+                c = self.backend.cycle(L, (x, y, z), (qx, qy, qz, qw), self._branch)
+        except NoCandidates as err:
+            if not err.real:
+                return self._fail(TrackStatus.NO_REAL_SOLUTION, delta, dt, err.reason)
+            return self._fail(TrackStatus.NO_SOLUTION_IN_DELTA, delta, dt,
+                              f'{reason}; not accepted', distance=motion)
+        d = [pose_distance_rows(self._pose, self._R_list, p, R, self._length)
+             for p, R in zip(c.positions, c.rotations)]
+        best = d.index(min(d))
+        return self._fail(TrackStatus.NO_SOLUTION_IN_DELTA, delta, dt,
+                          f'{reason}; its nearest solution is {d[best]:.4g} m away: not '
+                          'accepted', distance=d[best], next_distance=_second(d, best),
+                          candidate_positions=np.array(c.positions),
+                          candidate_quaternions=np.array(c.quaternions), **extra)
+
+    def _reacquire(self, L, why: str) -> TrackResult:
+        """Forget the pose and acquire by the start-up rule, saying why."""
+        self.reset()
+        result = self._acquire(L)
+        return replace(result, reason=f'{why}; re-acquired by the start-up rule: '
+                       f'{result.reason}')
+
     def _acquire(self, L) -> TrackResult:
         """Start-up rule: admissible modes, nearest to home, by a margin."""
         g = self.geometry
@@ -374,7 +487,9 @@ class FKTracker:
                       for p, R in zip(positions, rots)])
         ok = np.array([self.backend.admissible(p, R, b)
                        for p, R, b in zip(positions, rots, c.branches)])
-        common = {'candidate_positions': positions, 'candidate_quaternions': quats}
+        common = {'candidate_positions': positions, 'candidate_quaternions': quats,
+                  'every_mode': c.every_mode,
+                  'next_distance_kind': NEXT_EXACT if c.every_mode else NEXT_UNKNOWN}
         if not ok.any():
             return TrackResult(TrackStatus.NOT_ACQUIRED, None, None, self.method,
                                reason=f'{source}: none {self.backend.admissibility}; not '
@@ -389,7 +504,7 @@ class FKTracker:
                                f'{d[best]:.4g} m and {nxt:.4g} m from home, closer than the '
                                f'acquisition margin {self.acquisition_margin:.4g} m; not '
                                'guessing a pose', **common)
-        self.reset(positions[best], quats[best], c.branches[best])
+        self.reset(positions[best], quats[best], c.branches[best], lengths=L)
         return TrackResult(TrackStatus.OK, positions[best].copy(), quats[best].copy(),
                            self.method, chosen=best, residual=float(res[best]),
                            acquired=True, reason=f'acquired by the start-up rule from '

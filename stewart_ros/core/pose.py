@@ -166,6 +166,23 @@ def unit_quaternion_or_none(qx: float, qy: float, qz: float, qw: float, *,
     return qx / n, qy / n, qz / n, qw / n
 
 
+def pose_distance_rows(p_a, R_a, p_b, R_b, length_scale: float) -> float:
+    """
+    Pose metric (m) of two poses given as 3 floats and 9 row-major rotation entries.
+
+    Translation distance + rotation angle (rad) x ``length_scale`` (m), in pure Python (the
+    tracker measures a handful of candidates per cycle): ``trace(R_a^T R_b)`` is the sum of
+    the entrywise products.
+    """
+    a0, a1, a2, a3, a4, a5, a6, a7, a8 = R_a
+    b0, b1, b2, b3, b4, b5, b6, b7, b8 = R_b
+    c = 0.5 * (a0 * b0 + a1 * b1 + a2 * b2 + a3 * b3 + a4 * b4 + a5 * b5 + a6 * b6 + a7 * b7
+               + a8 * b8 - 1.0)
+    angle = math.acos(min(1.0, max(-1.0, c)))
+    dx, dy, dz = p_a[0] - p_b[0], p_a[1] - p_b[1], p_a[2] - p_b[2]
+    return math.sqrt(dx * dx + dy * dy + dz * dz) + angle * length_scale
+
+
 def rotation_angle(R_a: Rotation3, R_b: Rotation3) -> float:
     """Angle (rad, in [0, pi]) of the relative rotation R_a^T R_b."""
     c = (np.trace(R_a.T @ R_b) - 1.0) / 2.0

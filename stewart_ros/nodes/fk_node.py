@@ -7,9 +7,11 @@ Subscribes ``joint_states`` (sensor_msgs/JointState, sensor-data QoS): the legs 
 by the configured leg names in any order, other joints are ignored; a message missing a leg,
 naming one twice, with fewer or more positions than names or carrying a non-finite length
 is rejected with a diagnostic. Velocities of the wrong count or non-finite are not used (the
-pose is still estimated, and the diagnostics say why no twist came); a stamp that is not
-later than the previous one is reported, and the cycle time then comes from the arrival
-times. Each measurement goes
+pose is still estimated, and the diagnostics say why no twist came). Stamps give the cycle
+time, bounded by the arrival times (:class:`stewart_ros.core.stamps.MeasurementClock`): a
+stamp that is not later than the last used one, or that jumps ahead of the arrivals by more
+than ``fk_stamp_tolerance``, is refused; an unstamped stream (zero stamps) is timed by its
+arrivals. Each measurement goes
 through :class:`stewart_ros.core.fk_tracker.FKTracker` (closed form with every real mode
 for a 6-3 platform, Newton from the predicted pose otherwise; for a 3-PRS, Newton in its
 three coordinates with every mode at start-up), which accepts only a solution inside the
@@ -37,8 +39,9 @@ from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
 
-from stewart_ros.core.fk_tracker import FKTracker, TrackStatus
+from stewart_ros.core.fk_tracker import CLOSED_FORM, FKTracker, TrackStatus
 from stewart_ros.core.pose import PoseError
+from stewart_ros.core.stamps import MeasurementClock, REFUSE, RESTART
 from stewart_ros.nodes import fk_params
 from stewart_ros.nodes.common import (command_qos, declare_mechanism, declare_parameters,
                                       DiagnosticsReporter, ERROR, exit_with, OK, overridable,
@@ -66,7 +69,12 @@ class FKNode(Node):
         self.geometry = g = self.mechanism.geometry
         p = declare_parameters(self, fk_params.PARAMETERS)
         self.tracker = self._make_tracker(p)
-        self._default_period = p['fk_default_period']
+        self._stamps = MeasurementClock(tolerance=p['fk_stamp_tolerance'],
+                                        resync_after=p['fk_track_timeout'],
+                                        default_period=p['fk_default_period'])
+        # Arrival times on the steady clock (cheap, never jumps), on the node's clock when it
+        # follows simulated time (stamps are then simulated times too).
+        self._sim_time = bool(self.get_parameter('use_sim_time').value)
         self._stale_timeout = p['fk_stale_timeout']
         self._throttle = p['warn_throttle_period']
         self._names = list(self.mechanism.actuator_names)
@@ -86,9 +94,7 @@ class FKNode(Node):
         self.create_service(Trigger, 'reacquire', self._on_reacquire)
         self._diagnostics = DiagnosticsReporter(self, f'{self.get_name()}: forward kinematics',
                                                 g.platform_frame)
-        self._last_stamp_ns = None
         self._last_receive_ns = None
-        self._twist = None
         self._last = None               # last TrackResult
         self._last_rejection = None
         self._solve_us = math.nan
@@ -129,10 +135,8 @@ class FKNode(Node):
             return FKTracker(self.geometry, method=p['fk_method'],
                              delta_floor=p['fk_delta_floor'],
                              delta_margin=p['fk_delta_margin'],
-                             max_linear_speed=p['fk_max_linear_speed'],
-                             max_angular_speed=p['fk_max_angular_speed'],
-                             max_linear_acceleration=p['fk_max_linear_acceleration'],
-                             max_angular_acceleration=p['fk_max_angular_acceleration'],
+                             max_actuator_speed=p['leg_max_speed'],
+                             track_timeout=p['fk_track_timeout'],
                              acquisition_margin=p['fk_acquisition_margin'],
                              initial_pose=(initial[:3], initial[3:]) if initial else None,
                              newton_tolerance=p['fk_newton_tolerance'],
@@ -190,21 +194,10 @@ class FKNode(Node):
                                    'no twist')
         return lengths, rates, None
 
-    def _period(self, msg: JointState) -> float:
-        stamp_ns = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
-        now_ns = time.monotonic_ns()    # arrivals on the steady clock (cheap, never jumps)
-        dt = math.nan
-        if self._last_stamp_ns is not None and stamp_ns > self._last_stamp_ns:
-            dt = (stamp_ns - self._last_stamp_ns) * 1e-9
-        else:
-            if self._last_stamp_ns is not None:
-                self._reject('joint_states.header.stamp', f'stamp {stamp_ns * 1e-9:.9f} s is '
-                             f'not later than the previous {self._last_stamp_ns * 1e-9:.9f} s; '
-                             'cycle time from the arrival times', counted=False)
-            if self._last_receive_ns is not None and now_ns > self._last_receive_ns:
-                dt = (now_ns - self._last_receive_ns) * 1e-9
-        self._last_stamp_ns, self._last_receive_ns = stamp_ns, now_ns
-        return dt if math.isfinite(dt) else self._default_period
+    def _arrival_ns(self) -> int:
+        if self._sim_time:
+            return self.get_clock().now().nanoseconds
+        return time.monotonic_ns()
 
     def _on_joint_states(self, msg: JointState) -> None:
         self._received += 1
@@ -213,33 +206,42 @@ class FKNode(Node):
         except MessageError as err:
             self._reject(err.field, str(err))
             return
-        dt = self._period(msg)
+        stamp = msg.header.stamp
+        self._last_receive_ns = now_ns = self._arrival_ns()
+        step = self._stamps.step(stamp.sec * 1_000_000_000 + stamp.nanosec, now_ns)
+        if step.action == REFUSE:
+            self._reject('joint_states.header.stamp', step.reason)
+            return
+        if step.action == RESTART:
+            self.tracker.reset()
+            self._reject('joint_states.header.stamp', f'{step.reason}; the pose is '
+                         're-acquired by the start-up rule', counted=False)
+        dt = self._stamps.default_period if math.isnan(step.dt) else step.dt
+        every_mode = (self.tracker.method == CLOSED_FORM
+                      and self._solutions_pub.get_subscription_count() > 0)
+        was_acquired = self.tracker.acquired
         t0 = time.perf_counter()        # compute time only; stamps come from the messages
         try:
-            result = self.tracker.update(lengths, dt, twist=self._twist)
-        except ArithmeticError as err:
-            # Lengths so large that the solver's arithmetic overflows: no pose for them.
-            self._twist = None
+            result = self.tracker.update(lengths, dt, every_mode=every_mode)
+        except (ArithmeticError, ValueError) as err:
+            # Arithmetic the input checks did not foresee: no pose for this measurement.
             self._reject('joint_states.position', f'joint_states: lengths {lengths} m '
-                         f'overflow the solver ({err})')
+                         f'could not be solved ({type(err).__name__}: {err})')
             return
         self._solve_us = (time.perf_counter() - t0) * 1e6
         self._last = result
-        stamp = msg.header.stamp
         if result.accepted:                 # the estimate first: it is what control waits for
             out = self._pose_msg
             out.header.stamp = stamp
             _write_pose(out.pose, result.position.tolist(), result.quaternion.tolist())
             self._pose_pub.publish(out)
-        if (result.num_modes and (result.method == 'closed_form' or result.acquired)
-                and self._solutions_pub.get_subscription_count()):
+        if result.num_modes and result.every_mode and \
+                self._solutions_pub.get_subscription_count():
             self._publish_solutions(result, stamp)
         if not result.accepted:
-            self._twist = None
             self._reject(result.status.value, result.reason)
             return
         self._accepted += 1
-        self._twist = None
         if rates is not None:
             self._publish_twist(result, rates, stamp)
         elif rates_problem is not None:
@@ -247,6 +249,8 @@ class FKNode(Node):
         if result.status is not TrackStatus.OK:
             self._reject(result.status.value, result.reason,
                          counted=result.status is not TrackStatus.AMBIGUOUS)
+        elif result.acquired and was_acquired:
+            self._reject('reacquired', result.reason, counted=False)
 
     def _publish_solutions(self, result, stamp) -> None:
         positions = result.candidate_positions.tolist()
@@ -274,7 +278,6 @@ class FKNode(Node):
             self._reject('estimated_twist', f'leg rates {rates} m/s give a non-finite twist',
                          counted=False)
             return
-        self._twist = twist
         out = TwistStamped()
         out.header.stamp, out.header.frame_id = stamp, self._base_frame
         lin, ang = out.twist.linear, out.twist.angular
@@ -283,7 +286,7 @@ class FKNode(Node):
 
     def _on_reacquire(self, request, response):
         self.tracker.reset()
-        self._twist = None
+        self._stamps.reset()
         response.success = True
         response.message = 'tracked pose forgotten; the next measurement re-acquires'
         self.get_logger().info(response.message)
@@ -311,7 +314,9 @@ class FKNode(Node):
         level, message = OK, 'waiting for joint_states'
         if r is not None:
             values.update(status=r.status.value, num_modes=r.num_modes, chosen_index=r.chosen,
+                          every_mode=r.every_mode, certified_unique=r.certified,
                           distance=r.distance, next_mode_distance=r.next_distance,
+                          next_mode_distance_kind=r.next_distance_kind,
                           delta=r.delta, residual=r.residual, iterations=r.iterations)
             level, message = _LEVELS[r.status], r.status.value
         pose = self.tracker.pose

@@ -10,33 +10,36 @@ PARAMETERS = (
               read_only=True),
     ParamSpec('fk_delta_floor', DOUBLE, 'Smallest radius of the neighbourhood of the '
               'previous pose in which a solution is accepted, m (pose metric: translation + '
-              'rotation angle x characteristic length).', 1e-3, low=0.0, high=10.0,
-              read_only=True),
-    ParamSpec('fk_delta_margin', DOUBLE, 'Factor on the distance the platform can move in '
-              'one cycle at its current speed.', 2.0, low=0.0, high=1000.0, read_only=True),
-    ParamSpec('fk_max_linear_speed', DOUBLE, 'Cap on the estimated platform speed, m/s.', 0.5,
-              low=0.0, high=1000.0, read_only=True),
-    ParamSpec('fk_max_angular_speed', DOUBLE, 'Cap on the estimated platform angular speed, '
-              'rad/s.', 2.0, low=0.0, high=1000.0, read_only=True),
-    ParamSpec('fk_max_linear_acceleration', DOUBLE, 'Largest platform acceleration, m/s^2: '
-              'how much faster the platform may move than at its last estimated speed.', 10.0,
-              low=0.0, high=1e6, read_only=True),
-    ParamSpec('fk_max_angular_acceleration', DOUBLE, 'Largest platform angular acceleration, '
-              'rad/s^2.', 40.0, low=0.0, high=1e6, read_only=True),
+              'rotation angle x characteristic length); covers measurement noise.', 1e-3,
+              low=0.0, high=10.0, read_only=True),
+    ParamSpec('fk_delta_margin', DOUBLE, 'Factor on the first-order pose change of the '
+              'measured actuator motion since the last accepted pose (|J^-1 dL|, pose '
+              'metric).', 2.0, low=0.0, high=1000.0, read_only=True),
+    ParamSpec('leg_max_speed', DOUBLE_ARRAY, 'Largest speed of each actuator, m/s: one value '
+              'for all or one per actuator (.inf: no bound). A measurement in which an '
+              'actuator moved farther since the last accepted one than this speed allows is '
+              'a jump of the measurement and is refused.', [1.0], read_only=True),
+    ParamSpec('fk_track_timeout', DOUBLE, 'After this long without an accepted measurement '
+              '(s, from the stamps) the pose is re-acquired by the start-up rule.', 0.5,
+              low=1e-3, high=3600.0, read_only=True),
+    ParamSpec('fk_stamp_tolerance', DOUBLE, 'How much more the stamps of two consecutive '
+              'joint_states may advance than their arrival times, s; a stamp that is not '
+              'later than the last used one or jumps further ahead is refused.', 0.1, low=0.0,
+              high=3600.0, read_only=True),
     ParamSpec('fk_stale_timeout', DOUBLE, 'Diagnostics report STALE when no joint_states '
               'arrived for this long (steady clock, s).', 0.5, low=1e-3, high=3600.0),
     ParamSpec('fk_acquisition_margin', DOUBLE, 'At start-up, how much farther from home (m, '
               'pose metric) the second admissible mode must be for the nearest to be '
               'taken.', 0.01, low=0.0, high=100.0, read_only=True),
     ParamSpec('fk_initial_pose', DOUBLE_ARRAY, 'Known start pose x, y, z (m), qx, qy, qz, '
-              'qw; empty: acquire by the start-up rule (limits, platform above the base, '
+              'qw; empty: acquire by the start-up rule (limits, the home side of the base, '
               'nearest to home, unique).', [], read_only=True),
     ParamSpec('fk_newton_tolerance', DOUBLE, 'Newton convergence tolerance on the leg '
               'lengths, m.', 1e-10, low=1e-15, high=1e-2, read_only=True),
     ParamSpec('fk_newton_max_iterations', INTEGER, 'Newton iteration limit per measurement.',
               20, low=1, high=1000, read_only=True),
-    ParamSpec('fk_default_period', DOUBLE, 'Cycle time assumed when consecutive joint_states '
-              'carry no increasing stamps, s.', 0.01, low=1e-6, high=10.0, read_only=True),
+    ParamSpec('fk_default_period', DOUBLE, 'Cycle time assumed for unstamped joint_states '
+              'that arrive at the same instant, s.', 0.01, low=1e-6, high=10.0, read_only=True),
     ParamSpec('diagnostics_period', DOUBLE, 'Period of the /diagnostics status, s.', 1.0,
               low=0.01, high=3600.0),
     ParamSpec('warn_throttle_period', DOUBLE, 'Smallest interval between two warnings about '
