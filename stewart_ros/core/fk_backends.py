@@ -148,7 +148,10 @@ class StewartFKBackend:
         self._newton = NewtonFK(geometry)
         self._certificate = UniquenessCertificate(geometry)
         self._options = {'tolerance': newton_tolerance, 'max_iterations': newton_max_iterations}
-        self._image = (None, None)          # (lengths, J^-1 lengths) of the last measurement
+        # (lengths, anchor version, J^-1 lengths) of the last two measurements mapped, and
+        # (rotation, anchor version, distance from the anchor) of the last pose certified.
+        self._images = ((None, -1, None), (None, -1, None))
+        self._last_found = (None, -1, math.inf)
         home_R = np.array(quaternion_to_matrix_tuple(*geometry.home_quaternion)).reshape(3, 3)
         self._side = base_side(geometry.base_joints,
                                geometry.home_position + geometry.platform_joints @ home_R.T)
@@ -167,8 +170,15 @@ class StewartFKBackend:
 
         :raises FKInputError: naming the leg.
         """
-        values = check_lengths_list(lengths)
         bound = self._bound
+        try:
+            values = [float(x) for x in lengths]
+        except (TypeError, ValueError):
+            values = None
+        if (values is not None and len(values) == 6 and min(values) > 0.0
+                and max(values) <= bound and math.isfinite(sum(values))):
+            return values                   # the common case, at once
+        values = check_lengths_list(lengths)
         for i, value in enumerate(values):
             if value > bound:
                 raise FKInputError(f'leg {i + 1}: length {value:g} m is beyond any pose '
@@ -212,11 +222,18 @@ class StewartFKBackend:
                                  reuse_jacobian=True)
 
     def _mapped(self, L) -> tuple:
-        """Return ``J^-1 L`` at the certificate's anchor (kept for the last measurement)."""
-        lengths, image = self._image
-        if lengths is not L:
-            image = self._certificate.apply(L)
-            self._image = (L, image)
+        """
+        Return ``J^-1 L`` at the certificate's anchor.
+
+        Kept for the last two measurements (a tracker maps each measurement once as the
+        new one and once more as the previous), and for the current anchor only.
+        """
+        cert = self._certificate
+        for entry in self._images:
+            if entry[0] is L and entry[1] == cert.version:
+                return entry[2]
+        image = cert.apply(L)
+        self._images = (self._images[-1], (L, cert.version, image))
         return image
 
     def first_order(self, L_from, L_to, position, quaternion) -> float:
@@ -229,9 +246,7 @@ class StewartFKBackend:
         cert = self._certificate
         if not cert.anchored and not cert.set_anchor(position, quaternion):
             return math.inf
-        self._image = (None, None)
-        a, b = cert.apply(L_from), self._mapped(L_to)
-        return cert.norm([u - v for u, v in zip(a, b)])
+        return cert.distance(self._mapped(L_from), self._mapped(L_to))
 
     def certify(self, L, previous, delta: float, found) -> float | None:
         """
@@ -252,15 +267,20 @@ class StewartFKBackend:
                     t_star, rho = radii
                     a_p, _, a_R = cert.anchor
                     to_found = pose_distance_rows(a_p, a_R, found[0], found[2], c)
-                    to_previous = pose_distance_rows(a_p, a_R, previous[0], previous[2], c)
+                    # The previous pose was the last one found (same rotation object).
+                    last = self._last_found
+                    if last[0] is previous[2] and last[1] == cert.version:
+                        to_previous = last[2]
+                    else:
+                        to_previous = pose_distance_rows(a_p, a_R, previous[0], previous[2],
+                                                         c)
+                    self._last_found = (found[2], cert.version, to_found)
                     # The solution within t* is the one found (up to Newton's tolerance),
                     # and the delta ball about the previous pose lies inside rho.
                     if to_found <= t_star + 1e-9 and to_previous + delta < rho:
                         return rho - to_found
-            if attempt == 0:
-                if not cert.set_anchor(previous[0], previous[1]):
-                    return None
-                self._image = (None, None)
+            if attempt == 0 and not cert.set_anchor(previous[0], previous[1]):
+                return None
         return None
 
     def acquisition(self, L):

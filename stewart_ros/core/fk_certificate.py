@@ -66,6 +66,8 @@ class UniquenessCertificate:
         self._a_lengths = None      # J^-1 F(0): the anchor's lengths mapped by the inverse
         self._beta_k = math.nan
         self._radius = 0.0
+        #: Incremented with every new anchor (for caches of :meth:`apply` results).
+        self.version = 0
 
     @property
     def anchored(self) -> bool:
@@ -113,13 +115,26 @@ class UniquenessCertificate:
         self._beta_k = beta * K
         self._radius = radius
         self.anchor = ((x, y, z), q, r)
+        self.version += 1
         return True
 
     def apply(self, lengths) -> tuple:
         """Return ``J^-1 lengths`` at the anchor (6 chart coordinates, m)."""
         l0, l1, l2, l3, l4, l5 = lengths
-        return tuple(a0 * l0 + a1 * l1 + a2 * l2 + a3 * l3 + a4 * l4 + a5 * l5
-                     for a0, a1, a2, a3, a4, a5 in self._inverse)
+        r0, r1, r2, r3, r4, r5 = self._inverse
+        return (r0[0] * l0 + r0[1] * l1 + r0[2] * l2 + r0[3] * l3 + r0[4] * l4 + r0[5] * l5,
+                r1[0] * l0 + r1[1] * l1 + r1[2] * l2 + r1[3] * l3 + r1[4] * l4 + r1[5] * l5,
+                r2[0] * l0 + r2[1] * l1 + r2[2] * l2 + r2[3] * l3 + r2[4] * l4 + r2[5] * l5,
+                r3[0] * l0 + r3[1] * l1 + r3[2] * l2 + r3[3] * l3 + r3[4] * l4 + r3[5] * l5,
+                r4[0] * l0 + r4[1] * l1 + r4[2] * l2 + r4[3] * l3 + r4[4] * l4 + r4[5] * l5,
+                r5[0] * l0 + r5[1] * l1 + r5[2] * l2 + r5[3] * l3 + r5[4] * l4 + r5[5] * l5)
+
+    @staticmethod
+    def distance(a, b) -> float:
+        """Pose metric of the difference of two images: ``||a - b||``, m."""
+        y0, y1, y2 = a[0] - b[0], a[1] - b[1], a[2] - b[2]
+        y3, y4, y5 = a[3] - b[3], a[4] - b[4], a[5] - b[5]
+        return math.sqrt(y0 * y0 + y1 * y1 + y2 * y2) + math.sqrt(y3 * y3 + y4 * y4 + y5 * y5)
 
     @staticmethod
     def norm(y) -> float:
@@ -135,8 +150,7 @@ class UniquenessCertificate:
         :returns: ``t*`` (the solution lies within it of the anchor) and ``rho`` (no other
             solution lies within it of the anchor), m; None when the theorem does not apply.
         """
-        a = self._a_lengths
-        eta = self.norm([u - v for u, v in zip(a, image)])
+        eta = self.distance(self._a_lengths, image)
         h = self._beta_k * eta
         if not h <= 0.5:
             return None

@@ -298,7 +298,7 @@ class FKTracker:
         if every_mode and self.backend.all_modes:
             return self._select_among_all(L, dt, delta)
         try:
-            c = self._candidates(L, dt, delta)
+            c, d = self._candidates(L, dt, delta)
         except NoCandidates as err:
             if self.backend.all_modes and self.backend.certifies:
                 return self._select_among_all(L, dt, delta)
@@ -306,7 +306,6 @@ class FKTracker:
                 TrackStatus.NO_REAL_SOLUTION
             return self._fail(status, delta, dt, err.reason)
         p, q, R = c.positions[0], c.quaternions[0], c.rotations[0]
-        d = pose_distance_rows(x0, R0, p, R, self._length)
         if not d <= delta:
             if self.backend.all_modes and self.backend.certifies:
                 return self._select_among_all(L, dt, delta)
@@ -319,12 +318,13 @@ class FKTracker:
         if bound is None and self.backend.all_modes and self.backend.certifies:
             return self._select_among_all(L, dt, delta)
         self._accept(p, q, R, dt, d, c.branches[0], L)
-        return TrackResult(TrackStatus.OK, np.array(p), np.array(q), self.method,
+        pose = np.array((tuple(p) + tuple(q),))         # one array, the fields are views
+        return TrackResult(TrackStatus.OK, pose[0, :3], pose[0, 3:], self.method,
                            delta=delta, distance=d,
                            next_distance=math.inf if bound is None else bound,
                            next_distance_kind=NEXT_UNKNOWN if bound is None else NEXT_BOUND,
-                           chosen=0, candidate_positions=np.array([p]),
-                           candidate_quaternions=np.array([q]), certified=bound is not None,
+                           chosen=0, candidate_positions=pose[:, :3],
+                           candidate_quaternions=pose[:, 3:], certified=bound is not None,
                            residual=float(c.residuals[0]), iterations=c.iterations)
 
     def _select_among_all(self, L, dt, delta) -> TrackResult:
@@ -376,34 +376,39 @@ class FKTracker:
                            reason=reason, **common)
 
     def _candidates(self, L, dt, delta):
-        """Newton's answer from the predicted pose, else from the previous one."""
+        """
+        Newton's answer from the predicted pose, else from the previous one.
+
+        :returns: ``(candidates, distance of the answer from the previous pose)``.
+        """
         x, y, z, qx, qy, qz, qw = self._pose
-        if self._rate is None:
-            return self.backend.cycle(L, (x, y, z), (qx, qy, qz, qw), self._branch)
-        T = self._since + dt
-        vx, vy, vz, wx, wy, wz = self._rate
-        if self._rate_change is not None:
-            # The rate is the mean over the last interval, the velocity at its midpoint:
-            # displacement (v + a h) T + a T^2 / 2 = v T + a T (h + T / 2).
-            ax, ay, az, bx, by, bz = self._rate_change
-            k = 0.5 * (self._elapsed + T)
-            vx, vy, vz = vx + ax * k, vy + ay * k, vz + az * k
-            wx, wy, wz = wx + bx * k, wy + by * k, wz + bz * k
-        # A prediction beyond delta (the motion stopped or reversed) is not a better seed.
-        reach = (math.sqrt(vx * vx + vy * vy + vz * vz)
-                 + math.sqrt(wx * wx + wy * wy + wz * wz) * self._length) * T
-        if not reach <= delta:
-            return self.backend.cycle(L, (x, y, z), (qx, qy, qz, qw), self._branch)
-        try:
-            c = self.backend.cycle(L, (x + vx * T, y + vy * T, z + vz * T),
-                                   rotate_by_vector(wx * T, wy * T, wz * T, qx, qy, qz, qw),
-                                   self._branch)
-        except NoCandidates:
-            c = None
-        if c is not None and pose_distance_rows(self._pose, self._R_list, c.positions[0],
-                                                c.rotations[0], self._length) <= delta:
-            return c
-        return self.backend.cycle(L, (x, y, z), (qx, qy, qz, qw), self._branch)
+        pose, R0, length = self._pose, self._R_list, self._length
+        if self._rate is not None:
+            T = self._since + dt
+            vx, vy, vz, wx, wy, wz = self._rate
+            if self._rate_change is not None:
+                # The rate is the mean over the last interval, the velocity at its midpoint:
+                # displacement (v + a h) T + a T^2 / 2 = v T + a T (h + T / 2).
+                ax, ay, az, bx, by, bz = self._rate_change
+                k = 0.5 * (self._elapsed + T)
+                vx, vy, vz = vx + ax * k, vy + ay * k, vz + az * k
+                wx, wy, wz = wx + bx * k, wy + by * k, wz + bz * k
+            # A prediction beyond delta (the motion stopped or reversed) is no better a seed.
+            reach = (math.sqrt(vx * vx + vy * vy + vz * vz)
+                     + math.sqrt(wx * wx + wy * wy + wz * wz) * length) * T
+            if reach <= delta:
+                try:
+                    c = self.backend.cycle(
+                        L, (x + vx * T, y + vy * T, z + vz * T),
+                        rotate_by_vector(wx * T, wy * T, wz * T, qx, qy, qz, qw), self._branch)
+                except NoCandidates:
+                    c = None
+                if c is not None:
+                    d = pose_distance_rows(pose, R0, c.positions[0], c.rotations[0], length)
+                    if d <= delta:
+                        return c, d
+        c = self.backend.cycle(L, (x, y, z), (qx, qy, qz, qw), self._branch)
+        return c, pose_distance_rows(pose, R0, c.positions[0], c.rotations[0], length)
 
     def _set_pose(self, p, q, R) -> None:
         """Keep the pose from its position (3), quaternion (4) and rotation rows (9)."""
