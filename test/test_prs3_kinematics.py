@@ -83,11 +83,15 @@ def test_invalid_parameters_name_the_parameter(change, parameter):
     assert err.value.parameter == parameter
 
 
-def test_integer_in_yaml_is_rejected(tmp_path):
+def test_integer_in_yaml_is_the_float_it_means(tmp_path):
+    # One behaviour for nodes and CLI: an integer where a float is required is that float.
     text = CONFIG.read_text().replace('platform_mass: 1.0', 'platform_mass: 1')
-    path = tmp_path / 'bad.yaml'
+    path = tmp_path / 'int.yaml'
     path.write_text(text)
-    with pytest.raises(ConfigError, match='platform_mass'):
+    geometry = prs3_geometry_from_file(path)
+    assert geometry.platform_mass == 1.0 and isinstance(geometry.platform_mass, float)
+    path.write_text(text.replace('platform_mass: 1', "platform_mass: 'one'"))
+    with pytest.raises(ConfigError, match='platform_mass: expected a float'):
         prs3_geometry_from_file(path)
 
 

@@ -15,7 +15,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from stewart_ros.core.config import DOUBLE, DOUBLE_ARRAY, ParamSpec
+from stewart_ros.core.config import (DOUBLE, DOUBLE_ARRAY, FORCE_BOUND, GRAVITY_BOUND,
+                                     INERTIA_BOUND, LENGTH_BOUND, MASS_BOUND, ParamSpec)
 from stewart_ros.core.geometry import GeometryError, StewartGeometry
 from stewart_ros.core.shapes import FloatArray, Vector3
 from stewart_ros.core.validation import checked_array, frozen
@@ -75,26 +76,53 @@ MASS_PARAMETERS = (
     ParamSpec('platform_mass', DOUBLE, 'Mass of the moving platform with its payload, kg.',
               10.0, low=0.0, high=1e7),
     ParamSpec('platform_com', DOUBLE_ARRAY, 'Centre of mass of the platform in the platform '
-              'frame (x, y, z), m.', [0.0, 0.0, 0.05], size=3),
+              'frame (x, y, z), m.', [0.0, 0.0, 0.05], size=3, low=-LENGTH_BOUND,
+              high=LENGTH_BOUND),
     ParamSpec('platform_inertia', DOUBLE_ARRAY, 'Inertia tensor of the platform about its '
               'centre of mass in platform axes, 9 values row-major, kg m^2.',
-              [0.16, 0.0, 0.0, 0.0, 0.16, 0.0, 0.0, 0.0, 0.31], size=9),
+              [0.16, 0.0, 0.0, 0.0, 0.16, 0.0, 0.0, 0.0, 0.31], size=9, low=-INERTIA_BOUND,
+              high=INERTIA_BOUND),
     ParamSpec('gravity', DOUBLE_ARRAY, 'Gravitational acceleration in the base frame, m/s^2.',
-              [0.0, 0.0, -STANDARD_GRAVITY], size=3),
+              [0.0, 0.0, -STANDARD_GRAVITY], size=3, low=-GRAVITY_BOUND, high=GRAVITY_BOUND),
     ParamSpec('leg_cylinder_mass', DOUBLE_ARRAY, 'Mass of the stationary cylinder of each '
-              'leg (uniform from the base joint), kg.', [1.5] * 6, size=6),
+              'leg (uniform from the base joint), kg.', [1.5] * 6, size=6, low=0.0,
+              high=MASS_BOUND),
     ParamSpec('leg_cylinder_length', DOUBLE_ARRAY, 'Length 2d of the stationary cylinder of '
-              'each leg, m; at most the minimum leg length.', [0.45] * 6, size=6),
+              'each leg, m; at most the minimum leg length.', [0.45] * 6, size=6, low=0.0,
+              high=LENGTH_BOUND),
     ParamSpec('leg_rod_mass', DOUBLE_ARRAY, 'Mass of the moving rod of each leg (uniform '
               'over the last rod length, ending at the platform joint), kg.', [0.8] * 6,
-              size=6),
+              size=6, low=0.0, high=MASS_BOUND),
     ParamSpec('leg_rod_length', DOUBLE_ARRAY, 'Length eta of the moving rod of each leg, m; '
-              'at most the minimum leg length.', [0.35] * 6, size=6),
+              'at most the minimum leg length.', [0.35] * 6, size=6, low=0.0,
+              high=LENGTH_BOUND),
     ParamSpec('tool_point', DOUBLE_ARRAY, 'Point of application of the external wrench in '
-              'the platform frame, m.', [0.0, 0.0, 0.0], size=3),
+              'the platform frame, m.', [0.0, 0.0, 0.0], size=3, low=-LENGTH_BOUND,
+              high=LENGTH_BOUND),
     ParamSpec('leg_force_limit', DOUBLE_ARRAY, 'Largest admissible absolute leg force of '
-              'each leg, N (reported on /diagnostics when exceeded).', [2000.0] * 6, size=6),
+              'each leg, N (reported on /diagnostics when exceeded).', [2000.0] * 6, size=6,
+              low=0.0, high=FORCE_BOUND),
 )
+
+_SPECS = {spec.name: spec for spec in MASS_PARAMETERS}
+
+
+def _bounded(name: str, values, unit: str, labels=None):
+    """
+    Return ``values`` when every one lies inside its spec's range, else raise.
+
+    The ranges keep the products the models form (mass x gravity x lever arm, inertia x
+    angular acceleration...) finite: beyond them a value is refused here rather than
+    making every later trajectory come out as inf or NaN.
+    """
+    spec = _SPECS[name]
+    flat = np.asarray(values, dtype=float).reshape(-1)
+    for k, v in enumerate(flat):
+        if not spec.low <= v <= spec.high:
+            where = labels[k] if labels is not None else f'value {k}'
+            raise MassPropertiesError(name, f'{where}: {v:g} {unit} is outside the admissible '
+                                      f'range [{spec.low:g}, {spec.high:g}] {unit}')
+    return values
 
 
 def _check_inertia(inertia: FloatArray, mass: float, tol: float) -> None:
@@ -143,10 +171,16 @@ def make_mass_properties(geometry: StewartGeometry, *, platform_mass, platform_c
     mass = float(checked_array('platform_mass', platform_mass, (1,), MassPropertiesError)[0])
     if mass < 0.0:
         raise MassPropertiesError('platform_mass', f'{mass:g} kg is negative')
-    com = checked_array('platform_com', platform_com, (3,), MassPropertiesError)
-    inertia = checked_array('platform_inertia', platform_inertia, (3, 3), MassPropertiesError)
+    if mass > _SPECS['platform_mass'].high:
+        raise MassPropertiesError('platform_mass', f'{mass:g} kg is above '
+                                  f'{_SPECS["platform_mass"].high:g} kg')
+    com = _bounded('platform_com', checked_array('platform_com', platform_com, (3,),
+                                                 MassPropertiesError), 'm')
+    inertia = _bounded('platform_inertia', checked_array(
+        'platform_inertia', platform_inertia, (3, 3), MassPropertiesError), 'kg m^2')
     _check_inertia(inertia, mass, inertia_tolerance)
-    g = checked_array('gravity', gravity, (3,), MassPropertiesError)
+    g = _bounded('gravity', checked_array('gravity', gravity, (3,), MassPropertiesError),
+                 'm/s^2')
     raw = {'leg_cylinder_mass': (leg_cylinder_mass, 'kg'),
            'leg_cylinder_length': (leg_cylinder_length, 'm'),
            'leg_rod_mass': (leg_rod_mass, 'kg'), 'leg_rod_length': (leg_rod_length, 'm'),
@@ -158,7 +192,7 @@ def make_mass_properties(geometry: StewartGeometry, *, platform_mass, platform_c
             if v < 0.0 or (v == 0.0 and name in ('leg_rod_length', 'leg_force_limit')):
                 raise MassPropertiesError(name, f'{geometry.leg_names[i]}: {v:g} {unit} is '
                                           f'not {">" if v == 0.0 else ">="} 0')
-        legs[name] = values
+        legs[name] = _bounded(name, values, unit, geometry.leg_names)
     for i, leg in enumerate(geometry.leg_names):
         lmin, lmax = geometry.leg_min_length[i], geometry.leg_max_length[i]
         eta, two_d = legs['leg_rod_length'][i], legs['leg_cylinder_length'][i]
@@ -182,7 +216,8 @@ def make_mass_properties(geometry: StewartGeometry, *, platform_mass, platform_c
         leg_cylinder_length=frozen(legs['leg_cylinder_length']),
         leg_rod_mass=frozen(legs['leg_rod_mass']),
         leg_rod_length=frozen(legs['leg_rod_length']),
-        tool_point=frozen(checked_array('tool_point', tool_point, (3,), MassPropertiesError)),
+        tool_point=frozen(_bounded('tool_point', checked_array(
+            'tool_point', tool_point, (3,), MassPropertiesError), 'm')),
         leg_force_limit=frozen(legs['leg_force_limit']))
 
 

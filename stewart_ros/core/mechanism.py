@@ -16,7 +16,7 @@ import math
 import numpy as np
 
 from stewart_ros.core import ik
-from stewart_ros.core.config import (check_types, ConfigError, GEOMETRY_PARAMETERS,
+from stewart_ros.core.config import (check_values, ConfigError, GEOMETRY_PARAMETERS,
                                      load_params_file, stewart_geometry_from_parameters)
 from stewart_ros.core.limits import LimitViolation, REACH
 from stewart_ros.core.pose import quaternion_to_matrix
@@ -185,10 +185,10 @@ def mechanism_from_file(path):
     """
     params = load_params_file(path)
     specs = parameter_specs(params.get('mechanism', STEWART))
-    problems = check_types(params, specs)
+    values, problems = check_values(params, specs)
     if problems:
         raise ConfigError(f'{path}: ' + '; '.join(problems))
     try:
-        return mechanism_from_parameters(params)
+        return mechanism_from_parameters(values)
     except ValueError as err:
         raise ConfigError(f'{path}: {err}') from err

@@ -11,7 +11,8 @@ so nodes can declare them with descriptors and ``stewart check-config`` can type
 import math
 
 from stewart_ros.core.config import (ConfigError, DOUBLE, DOUBLE_ARRAY, factory_arguments,
-                                     ParamSpec, STRING, STRING_ARRAY)
+                                     GRAVITY_BOUND, INERTIA_BOUND, LENGTH_BOUND, ParamSpec,
+                                     STRING, STRING_ARRAY)
 from stewart_ros.core.geometry import GeometryError
 from stewart_ros.core.prs3.geometry import make_prs3_geometry, Prs3Geometry
 
@@ -29,9 +30,10 @@ PRS3_PARAMETERS = (
     ParamSpec('rail_angle', DOUBLE, 'Actuator layout angle alpha of the rails from the base '
               'plane (rails rise inward), rad.', low=0.0, high=math.pi, read_only=True),
     ParamSpec('slider_min', DOUBLE_ARRAY, 'Stroke lower limit of each slider position d_i '
-              '(from A_i along the rail), m.', size=3, read_only=True),
+              '(from A_i along the rail), m.', size=3, low=-LENGTH_BOUND, high=LENGTH_BOUND,
+              read_only=True),
     ParamSpec('slider_max', DOUBLE_ARRAY, 'Stroke upper limit of each slider position, m.',
-              size=3, read_only=True),
+              size=3, low=-LENGTH_BOUND, high=LENGTH_BOUND, read_only=True),
     ParamSpec('platform_mass', DOUBLE, 'Mass of the platform (centre of mass at P), kg.', 0.0,
               low=0.0, high=1e6, read_only=True),
     ParamSpec('slider_mass', DOUBLE, 'Mass of each slider, kg.', 0.0, low=0.0, high=1e6,
@@ -40,9 +42,10 @@ PRS3_PARAMETERS = (
               low=0.0, high=1e6, read_only=True),
     ParamSpec('platform_inertia', DOUBLE_ARRAY, 'Inertia tensor of the platform about its '
               'centre of mass in platform axes, row-major, kg m^2.', [0.0] * 9, size=9,
-              read_only=True),
+              low=-INERTIA_BOUND, high=INERTIA_BOUND, read_only=True),
     ParamSpec('gravity', DOUBLE_ARRAY, 'Gravity acceleration in the base frame, m/s^2.',
-              [0.0, 0.0, -9.80665], size=3, read_only=True),
+              [0.0, 0.0, -9.80665], size=3, low=-GRAVITY_BOUND, high=GRAVITY_BOUND,
+              read_only=True),
     ParamSpec('leg_names', STRING_ARRAY, 'Names of the three sliders, in limb order (azimuths '
               '0, 120, 240 degrees).', ['leg_1', 'leg_2', 'leg_3'], size=3, read_only=True),
     ParamSpec('base_frame', STRING, 'Frame id of the base frame B.', 'base', read_only=True),
@@ -50,7 +53,7 @@ PRS3_PARAMETERS = (
               read_only=True),
     ParamSpec('home_pose', DOUBLE_ARRAY, 'Home pose of P in B: x, y, z (m), qx, qy, qz, qw. '
               'Only z and the tilts are free; x, y and the yaw must match the constraints.',
-              size=7, read_only=True),
+              size=7, low=-LENGTH_BOUND, high=LENGTH_BOUND, read_only=True),
 )
 
 
