@@ -68,7 +68,10 @@ def test_check_config(capsys, tmp_path):
     code, out, _ = run(capsys, 'check-config', str(bad))
     assert code == 2
     assert 'leg_max_lenght: unknown parameter (did you mean leg_max_length?)' in out
-    assert 'base_joint_max_angle: expected a float, got 1 (write 1.0, not 1)' in out
+    # Every problem at once: the unknown key and the parameter it was meant to be.
+    assert 'error: leg_max_length: required parameter is missing' in out
+    # An integer where a float is required is the float it means (nodes and CLI alike).
+    assert 'base_joint_max_angle' not in out
 
 
 @pytest.mark.parametrize('path', sorted(CONFIG_DIR.glob('*.yaml')), ids=lambda p: p.name)

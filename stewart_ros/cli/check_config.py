@@ -1,17 +1,25 @@
 # Copyright 2026 stewart_ros contributors
 # SPDX-License-Identifier: Apache-2.0
-"""``stewart check-config``: validate a params file and explain what is wrong."""
+"""
+``stewart check-config``: validate a params file exactly as the nodes do, every problem at once.
+
+The file is read as the nodes' ROS client library reads it
+(:mod:`stewart_ros.core.params_file`), then each node's view of it (the ``/**`` section,
+and each node section over it) goes through the gate every node runs at start-up
+(:func:`stewart_ros.nodes.gate.check_parameters`). Exit codes: 0 valid, 2 invalid (the
+file, or a node's view of it, would stop a node).
+"""
 
 from stewart_ros.cli.common import fail
-from stewart_ros.core.config import (check_types, ConfigError, load_params_file,
-                                     unknown_parameters)
-from stewart_ros.core.mechanism import mechanism_from_file, STEWART
-from stewart_ros.nodes.specs import all_parameter_specs
+from stewart_ros.core.config import ConfigError
+from stewart_ros.core.mechanism import STEWART
+from stewart_ros.core.params_file import ALL_NODES, ParamsFileError, read_params_file
+from stewart_ros.nodes.gate import check_parameters, UNKNOWN_HINT
 
 
 def register(subparsers) -> None:
     """Add the ``check-config`` subcommand."""
-    p = subparsers.add_parser('check-config', help='validate a params file')
+    p = subparsers.add_parser('check-config', help='validate a params file as the nodes do')
     p.add_argument('file', help='params file (YAML)')
     p.set_defaults(func=run)
 
@@ -27,25 +35,57 @@ def describe(mechanism) -> str:
         f'{g.leg_names[i]}/{g.leg_names[j]}' for i, j in g.pairs)
 
 
+def views(parsed) -> list:
+    """
+    Return ``(section, parameters)`` as each node sees the file.
+
+    ``/**`` alone (what a node without a section of its own gets), then each node section
+    merged over it.
+    """
+    base = parsed.sections.get(ALL_NODES)
+    out = [(ALL_NODES, base)] if base is not None else []
+    for name, section in parsed.sections.items():
+        if name != ALL_NODES:
+            out.append((name, dict(base or {}, **section)))
+    return out
+
+
+def _line(parsed, section: str, problem: str):
+    name = problem.split(':', 1)[0].split('[', 1)[0]
+    return parsed.lines.get((section, name), parsed.lines.get((ALL_NODES, name)))
+
+
 def run(args) -> int:
-    """Print what is wrong (exit 2) or a one-line summary (exit 0)."""
+    """Print every problem (exit 2) or a one-line summary (exit 0)."""
     try:
-        params = load_params_file(args.file)
-        specs = all_parameter_specs(params.get('mechanism', STEWART))
-    except ConfigError as err:
+        parsed = read_params_file(args.file)
+    except (ParamsFileError, ConfigError) as err:
         return fail(str(err))
-    problems = check_types(params, specs)
-    for w in unknown_parameters(params, specs):
-        print(f'warning: {w}')
-    mechanism = None
-    if not problems:
-        try:
-            mechanism = mechanism_from_file(args.file)
-        except ConfigError as err:
-            problems.append(str(err).split(': ', 1)[1])
-    if problems:
-        for p in problems:
-            print(f'error: {p}')
+    for section, name, first, later in parsed.duplicates:
+        print(f'warning: line {later}: {name}: given twice in {section} (first at line '
+              f'{first}); the nodes take this last value')
+    reported, notes, unknown, results = set(), set(), False, []
+    for section, params in views(parsed):
+        checked = check_parameters(params)
+        results.append(checked)
+        where = '' if section == ALL_NODES else f'{section}: '
+        for problem in checked.problems:
+            if problem in reported:
+                continue
+            reported.add(problem)
+            line = _line(parsed, section, problem)
+            print(f'error: {where}{problem}{f" (line {line})" if line else ""}')
+        unknown = unknown or bool(checked.unknown)
+        notes.update(checked.skipped)
+    if reported:
+        for skipped in sorted(notes):
+            print(f'note: {skipped} were not checked: fix the errors above first')
+        if unknown:
+            print(f'note: {UNKNOWN_HINT}')
         return 2
-    print(f'{args.file}: OK ({describe(mechanism)}; {len(params)} parameters)')
+    mechanism = results[0].mechanism
+    count = len(set().union(*parsed.sections.values()))
+    sections = '' if list(parsed.sections) == [ALL_NODES] else \
+        '; sections ' + ', '.join(parsed.sections)
+    print(f'{args.file}: OK ({describe(mechanism)}; {count} parameters{sections})')
     return 0

@@ -6,9 +6,11 @@ import json
 import math
 import sys
 
-from stewart_ros.core.config import ConfigError
-from stewart_ros.core.mechanism import mechanism_from_file
+import numpy as np
+
+from stewart_ros.core.config import ConfigError, load_params_file
 from stewart_ros.core.pose import PoseError, validate_pose
+from stewart_ros.nodes.gate import check_parameters, UNKNOWN_HINT
 
 
 def fail(message: str) -> int:
@@ -17,13 +19,34 @@ def fail(message: str) -> int:
     return 2
 
 
-def load_mechanism(path):
-    """Load the validated mechanism of a params file, or print why not and return None."""
+def load_checked(path, node: str = 'ik_node'):
+    """
+    Read a params file and run the start-up gate of a node on it.
+
+    :param node: the node whose checks apply (``ik_node`` for the kinematic commands,
+        ``dynamics_node`` for ``stewart dynamics``): what it would refuse is refused here.
+    :returns: the :class:`~stewart_ros.nodes.gate.Checked` result, or None after printing
+        every problem.
+    """
     try:
-        return mechanism_from_file(path)
+        params = load_params_file(path)
     except ConfigError as err:
         fail(str(err))
         return None
+    checked = check_parameters(params, node)
+    if not checked.ok:
+        for problem in checked.problems:
+            fail(f'{path}: {problem}')
+        if checked.unknown:
+            fail(f'{path}: {UNKNOWN_HINT}')
+        return None
+    return checked
+
+
+def load_mechanism(path, node: str = 'ik_node'):
+    """Load the validated mechanism of a params file, or print why not and return None."""
+    checked = load_checked(path, node)
+    return None if checked is None else checked.mechanism
 
 
 def pose_or_fail(values, flag: str):
@@ -51,15 +74,23 @@ def mechanism_and_pose(args):
 
 
 def _clean(value):
+    if isinstance(value, np.generic):
+        value = value.item()
     if isinstance(value, float) and not math.isfinite(value):
-        return None if math.isnan(value) else ('inf' if value > 0 else '-inf')
+        return None
     if isinstance(value, dict):
         return {k: _clean(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
+    if isinstance(value, (list, tuple, np.ndarray)):
         return [_clean(v) for v in value]
     return value
 
 
 def print_json(data) -> None:
-    """Print ``data`` as indented JSON (non-finite floats as strings / null)."""
-    print(json.dumps(_clean(data), indent=2))
+    """
+    Print ``data`` as indented, strict JSON.
+
+    Infinity and NaN have no JSON form: every non-finite number is written as ``null``
+    (e.g. ``next_distance`` when there is no other mode), so that strict parsers read the
+    output.
+    """
+    print(json.dumps(_clean(data), indent=2, allow_nan=False))

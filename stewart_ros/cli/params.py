@@ -7,7 +7,7 @@ from pathlib import Path
 import re
 
 from stewart_ros.core.mechanism import parameter_specs, PRS3, STEWART
-from stewart_ros.nodes.specs import node_parameter_modules
+from stewart_ros.nodes.specs import node_parameter_modules, SUITE_PARAMETERS
 
 
 def register(subparsers) -> None:
@@ -21,6 +21,8 @@ def register(subparsers) -> None:
 def _default(spec) -> str:
     if spec.default is None:
         return 'required'
+    if isinstance(spec.default, bool):
+        return str(spec.default).lower()
     if isinstance(spec.default, float) and spec.default == math.pi:
         return 'pi'
     if isinstance(spec.default, list) and len(spec.default) > 6:
@@ -34,8 +36,10 @@ def table(specs) -> str:
     for s in specs:
         kind = s.kind + (f'[{s.size}]' if s.size else '')
         ro = ' Read-only.' if s.read_only else ''
-        rng = (f' Range [{s.low:g}, {s.high:g}].' if s.low is not None and s.high is not None
-               else '')
+        rng = ''
+        if s.low is not None and s.high is not None:
+            rng = f' {"Each value in" if s.size or s.kind.endswith("array") else "Range"} ' \
+                f'[{s.low:g}, {s.high:g}].'
         text = (s.description + rng + ro).replace('|', '\\|')
         lines.append(f'| `{s.name}` | {kind} | {_default(s)} | {text} |')
     return '\n'.join(lines)
@@ -46,7 +50,8 @@ def reference() -> str:
     parts = ['#### Hexapod mechanism, `mechanism: stewart` (every node)\n',
              table(parameter_specs(STEWART)),
              '\n#### 3-PRS mechanism, `mechanism: 3prs` (every node)\n',
-             table(parameter_specs(PRS3))]
+             table(parameter_specs(PRS3)),
+             '\n#### Every node, either mechanism\n', table(SUITE_PARAMETERS)]
     for node, module in node_parameter_modules().items():
         parts += [f'\n#### `{node}`\n', table(module.PARAMETERS)]
     return '\n'.join(parts)

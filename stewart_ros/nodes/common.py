@@ -9,28 +9,37 @@ Conventions every node follows:
   :class:`stewart_ros.core.config.ParamSpec` in a pure module ``stewart_ros.nodes.<x>_params``
   (no rclpy import), so that ``stewart check-config`` and the README know them without ROS.
   The node declares them with :func:`declare_parameters`.
-* Mechanism-defining parameters are read-only; the mechanism is validated once at start-up
-  by the core's factory, whose exception (naming the parameter) stops the node.
+* Mechanism-defining parameters are read-only. At start-up :func:`declare_mechanism` runs
+  the suite's one gate (:mod:`stewart_ros.nodes.gate`, the check of ``stewart
+  check-config``) over every parameter the node was given, before declaring any: a
+  problem stops the node with one FATAL line naming every problem.
+* An integer where a float is required is the float it means, in a params file, with
+  ``-p name:=1`` and at runtime.
 * Topics are relative; ``/diagnostics`` is absolute by ROS convention. Publishers and
   subscriptions accept ``qos_overrides.<topic>.*`` parameters.
 * Logging through the node logger only, throttled on the hot path.
 """
 
 import copy
+import re
 import sys
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
 import rclpy
-from rclpy.exceptions import ParameterUninitializedException
+from rclpy.exceptions import ParameterException, ParameterUninitializedException
 from rclpy.executors import ExternalShutdownException
+from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.parameter import Parameter
 from rclpy.qos import qos_profile_sensor_data, QoSProfile, ReliabilityPolicy
 from rclpy.qos_overriding_options import QoSOverridingOptions
 
-from stewart_ros.core.config import (BOOL, ConfigError, DOUBLE, DOUBLE_ARRAY, INTEGER,
+from stewart_ros.core.config import (BOOL, coerce, DOUBLE, DOUBLE_ARRAY, INTEGER,
                                      MECHANISM_PARAMETER, STRING, STRING_ARRAY)
-from stewart_ros.core.mechanism import mechanism_from_parameters, parameter_specs
+from stewart_ros.core.mechanism import parameter_specs
+from stewart_ros.core.params_file import ParamsFileError, read_params_file
+from stewart_ros.nodes.gate import check_parameters, summary
+from stewart_ros.nodes.specs import SUITE_PARAMETERS, usage
 
 _TYPES = {DOUBLE: Parameter.Type.DOUBLE, DOUBLE_ARRAY: Parameter.Type.DOUBLE_ARRAY,
           STRING: Parameter.Type.STRING, STRING_ARRAY: Parameter.Type.STRING_ARRAY,
@@ -43,7 +52,16 @@ STALE = DiagnosticStatus.STALE
 
 
 class StartupError(RuntimeError):
-    """The node cannot start with its parameters; the message says which and why."""
+    """
+    The node cannot start with its parameters; the message says which and why.
+
+    :ivar logger_name: the ROS logger name of the node that refuses (``ik_node``,
+        ``hexapod.ik_node``), when the node got that far; :func:`run` logs under it.
+    """
+
+    def __init__(self, message: str, node=None):
+        super().__init__(message)
+        self.logger_name = node.get_logger().name if node is not None else None
 
 
 def descriptor(spec) -> ParameterDescriptor:
@@ -56,29 +74,94 @@ def descriptor(spec) -> ParameterDescriptor:
     if spec.kind == INTEGER and spec.low is not None and spec.high is not None:
         d.integer_range = [IntegerRange(from_value=int(spec.low), to_value=int(spec.high),
                                         step=1)]
+    constraints = []
     if spec.size is not None:
-        d.additional_constraints = f'exactly {spec.size} values'
+        constraints.append(f'exactly {spec.size} values')
+    if spec.kind == DOUBLE_ARRAY and spec.low is not None and spec.high is not None:
+        constraints.append(f'each in [{spec.low:g}, {spec.high:g}]')
+    d.additional_constraints = ', '.join(constraints)
     return d
+
+
+def parameter_overrides(node) -> dict:
+    """
+    Return the parameter values the node was started with: name -> Python value.
+
+    rclpy (Jazzy) keeps them in ``Node._parameter_overrides`` (no public accessor): the
+    ``/**`` section and the node's own sections of every params file, ``-p name:=value``
+    arguments, and the ``parameter_overrides`` given to the constructor. Arrays come as
+    lists; an empty list (rcl gives it no type) as ``[]``.
+    """
+    out = {}
+    for name, param in node._parameter_overrides.items():
+        value = param.value
+        if param.type_ == Parameter.Type.NOT_SET:
+            value = []
+        elif not isinstance(value, (str, bytes)) and hasattr(value, '__len__'):
+            value = list(value)
+        out[name] = value
+    return out
+
+
+def _integers_as_floats(node):
+    """
+    Return a pre-set callback that turns an integer for a float parameter into that float.
+
+    Runtime changes through ``set_parameters`` and the parameter service then accept
+    ``1`` for ``1.0`` as the params file and ``-p`` do; rclpy would refuse the type.
+    """
+    def convert(params):
+        out = []
+        for param in params:
+            try:
+                declared = node.describe_parameter(param.name).type \
+                    if node.has_parameter(param.name) else None
+                if param.type_ == Parameter.Type.INTEGER and \
+                        declared == Parameter.Type.DOUBLE.value:
+                    param = Parameter(param.name, Parameter.Type.DOUBLE, float(param.value))
+                elif param.type_ == Parameter.Type.INTEGER_ARRAY and \
+                        declared == Parameter.Type.DOUBLE_ARRAY.value:
+                    param = Parameter(param.name, Parameter.Type.DOUBLE_ARRAY,
+                                      [float(v) for v in param.value])
+            except (TypeError, ValueError, OverflowError):
+                pass            # left as given: rclpy refuses the type with its reason
+            out.append(param)
+        return out
+    return convert
 
 
 def declare_parameters(node, specs) -> dict:
     """
     Declare every spec on ``node`` and return the values that are set.
 
-    Required parameters (no default) are declared statically typed and left out of the
-    result when no params file sets them, so the core's factory reports them as missing.
-    An empty-list default is declared statically typed too (rclpy would infer a byte array
-    from ``[]``) and reads as the empty list when not set.
+    The value of a parameter is its override (coerced: an integer given for a float is
+    that float), else its default. Required parameters (no default) are declared
+    statically typed and left out of the result when nothing sets them. An empty-list
+    default is declared statically typed too (rclpy would infer a byte array from ``[]``)
+    and reads as the empty list when not set.
+
+    :raises StartupError: naming a value that cannot be used (when the gate of
+        :func:`declare_mechanism` did not run first).
     """
+    overrides = parameter_overrides(node)
     values = {}
     for spec in specs:
         empty = isinstance(spec.default, list) and not spec.default
-        if node.has_parameter(spec.name):
-            pass
-        elif spec.default is None or empty:
-            node.declare_parameter(spec.name, _TYPES[spec.kind], descriptor(spec))
-        else:
-            node.declare_parameter(spec.name, spec.default, descriptor(spec))
+        if not node.has_parameter(spec.name):
+            value = spec.default
+            if spec.name in overrides:
+                value, problem = coerce(spec, overrides[spec.name])
+                if problem is not None:
+                    raise StartupError(problem, node)
+            try:
+                if value is None or (isinstance(value, list) and not value):
+                    node.declare_parameter(spec.name, _TYPES[spec.kind], descriptor(spec),
+                                           ignore_override=True)
+                else:
+                    node.declare_parameter(spec.name, value, descriptor(spec),
+                                           ignore_override=True)
+            except ParameterException as err:
+                raise StartupError(f'{spec.name}: {err}', node) from err
         try:
             value = node.get_parameter(spec.name).value
         except ParameterUninitializedException:
@@ -93,24 +176,26 @@ def declare_parameters(node, specs) -> dict:
 
 def declare_mechanism(node):
     """
-    Declare the mechanism parameters of the configured ``mechanism`` and build its adapter.
+    Check every parameter the node was given, then declare the mechanism's.
 
-    ``mechanism`` (read-only, default ``stewart``) is declared first; it chooses which
-    parameter set follows (hexapod geometry or 3-PRS).
+    The check is :func:`stewart_ros.nodes.gate.check_parameters`, the one ``stewart
+    check-config`` runs: a parameter that no node of the suite declares, a wrong type or
+    value of any node's parameter, an invalid geometry, invalid mass properties... stop
+    the node, naming every problem at once. ``allow_unknown_parameters`` and ``mechanism``
+    (read-only, default ``stewart``, which chooses the parameter set that follows) are
+    declared first. Integers given at runtime for float parameters are taken as floats.
 
     :returns: a :mod:`stewart_ros.core.mechanism` adapter.
-    :raises StartupError: when a parameter is missing or invalid (message names it).
+    :raises StartupError: naming every problem.
     """
-    values = declare_parameters(node, (MECHANISM_PARAMETER,))
-    try:
-        specs = parameter_specs(values['mechanism'])
-    except ConfigError as err:
-        raise StartupError(str(err)) from err
-    values.update(declare_parameters(node, tuple(s for s in specs if s.name != 'mechanism')))
-    try:
-        return mechanism_from_parameters(values)
-    except ValueError as err:
-        raise StartupError(f'invalid parameter {err}') from err
+    checked = check_parameters(parameter_overrides(node), default_node_name(type(node)))
+    if not checked.ok:
+        raise StartupError(summary(checked), node)
+    node.add_pre_set_parameters_callback(_integers_as_floats(node))
+    values = declare_parameters(node, SUITE_PARAMETERS + (MECHANISM_PARAMETER,))
+    specs = parameter_specs(values['mechanism'])
+    declare_parameters(node, tuple(s for s in specs if s.name != 'mechanism'))
+    return checked.mechanism
 
 
 def command_qos(depth: int) -> QoSProfile:
@@ -164,16 +249,80 @@ def _text(value) -> str:
     return str(value)
 
 
+def default_node_name(node_class) -> str:
+    """Return the ROS name a node class starts with: its module's name (``ik_node``)."""
+    module = node_class.__module__
+    if module == '__main__':            # python -m stewart_ros.nodes.ik_node
+        spec = getattr(sys.modules['__main__'], '__spec__', None)
+        module = spec.name if spec is not None else module
+    return module.rsplit('.', 1)[-1]
+
+
+def wants_help(argv) -> bool:
+    """Tell whether the command line asks for usage (``-h``/``--help`` outside --ros-args)."""
+    in_ros_args = False
+    for arg in list(argv)[1:]:
+        if arg == '--ros-args':
+            in_ros_args = True
+        elif arg == '--':
+            in_ros_args = False
+        elif not in_ros_args and arg in ('-h', '--help'):
+            return True
+    return False
+
+
+def _params_files(argv) -> list:
+    files, args = [], list(argv)
+    for k, arg in enumerate(args[:-1]):
+        if arg == '--params-file':
+            files.append(args[k + 1])
+    return files
+
+
+def _init_failure(err, argv) -> str:
+    """Explain why rcl refused the command line: our reading of a params file, or rcl's."""
+    for path in _params_files(argv):
+        try:
+            read_params_file(path)
+        except ParamsFileError as problem:
+            return str(problem)
+    return re.sub(r', at [^,]*:[0-9]+', '', str(err)).strip()
+
+
+def _create(node_class, name: str):
+    """Construct the node, or log why it cannot start (one FATAL line) and return None."""
+    try:
+        return node_class()
+    except StartupError as err:
+        rclpy.logging.get_logger(err.logger_name or name).fatal(str(err))
+    except ParameterException as err:      # refused by rclpy itself (use_sim_time: 1)
+        rclpy.logging.get_logger(name).fatal(f'invalid parameter: {err}')
+    return None
+
+
 def run(node_class, args=None) -> int:
-    """Jazzy-correct main(): init, spin, clean shutdown; exit code 1 on a bad start-up."""
-    rclpy.init(args=args)
+    """
+    Jazzy-correct main(): init, spin, clean shutdown; exit code 1 on a bad start-up.
+
+    ``-h``/``--help`` prints the node's usage and exits 0; a start-up refusal is one
+    FATAL line under the node's ROS name.
+    """
+    argv = sys.argv if args is None else args
+    name = default_node_name(node_class)
+    if wants_help(argv):
+        print(usage(name, sys.modules[node_class.__module__].__doc__ or ''))
+        return 0
+    try:
+        rclpy.init(args=args)
+    except _rclpy.RCLError as err:          # a params file or argument rcl cannot parse
+        rclpy.logging.get_logger(name).fatal(f'cannot start: {_init_failure(err, argv)}')
+        return 1
     node = None
     try:
-        node = node_class()
+        node = _create(node_class, name)
+        if node is None:
+            return 1
         rclpy.spin(node)
-    except StartupError as err:
-        rclpy.logging.get_logger(node_class.__name__).fatal(str(err))
-        return 1
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:

@@ -37,3 +37,22 @@ def node_parameters(mechanism: str) -> tuple:
     """Return the specs the node declares for a mechanism (``stewart`` or ``3prs``)."""
     own = MASS_PARAMETERS if mechanism == STEWART else PRS3_DYNAMICS_PARAMETERS
     return (DYNAMICS_MODEL_PARAMETER,) + own + COMMON_PARAMETERS
+
+
+def check(values: dict, mechanism) -> list:
+    """
+    Return what ``dynamics_node`` refuses at start-up beyond the schema (empty when all is well).
+
+    Builds the dynamics model as the node does: the model name, the mass properties (leg
+    lengths against the strokes, the inertia tensor, magnitudes), the force limits.
+
+    :param values: every parameter, coerced, defaults filled in.
+    :param mechanism: the validated :mod:`stewart_ros.core.mechanism` adapter.
+    """
+    from stewart_ros.core.mechanism_dynamics import dynamics_from_parameters
+    own = {s.name for s in node_parameters(mechanism.name)}
+    try:
+        dynamics_from_parameters({k: v for k, v in values.items() if k in own}, mechanism)
+    except ValueError as err:
+        return [str(err)]
+    return []

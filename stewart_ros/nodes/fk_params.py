@@ -2,7 +2,8 @@
 # SPDX-License-Identifier: Apache-2.0
 """Parameters of ``fk_node`` beyond the shared geometry (pure data, no ROS import)."""
 
-from stewart_ros.core.config import DOUBLE, DOUBLE_ARRAY, INTEGER, ParamSpec, STRING
+from stewart_ros.core.config import (DOUBLE, DOUBLE_ARRAY, INTEGER, LENGTH_BOUND, ParamSpec,
+                                     STRING)
 
 PARAMETERS = (
     ParamSpec('fk_method', STRING, 'Forward kinematics: "auto" (closed form for a 6-3 '
@@ -30,7 +31,8 @@ PARAMETERS = (
               'taken.', 0.01, low=0.0, high=100.0, read_only=True),
     ParamSpec('fk_initial_pose', DOUBLE_ARRAY, 'Known start pose x, y, z (m), qx, qy, qz, '
               'qw; empty: acquire by the start-up rule (limits, platform above the base, '
-              'nearest to home, unique).', [], read_only=True),
+              'nearest to home, unique).', [], low=-LENGTH_BOUND, high=LENGTH_BOUND,
+              read_only=True),
     ParamSpec('fk_newton_tolerance', DOUBLE, 'Newton convergence tolerance on the leg '
               'lengths, m.', 1e-10, low=1e-15, high=1e-2, read_only=True),
     ParamSpec('fk_newton_max_iterations', INTEGER, 'Newton iteration limit per measurement.',
@@ -49,3 +51,50 @@ FK_METHODS = ('auto', 'closed_form', 'newton')
 #: Condition numbers above this make the diagnostics warn (near a singular pose), and no twist
 #: is estimated from leg rates there (the pose, and so the Jacobian, is not accurate enough).
 CONDITION_WARNING = 1e4
+
+
+#: Tracker keyword arguments given by the parameter ``fk_<name>``.
+_TRACKER_OPTIONS = ('delta_floor', 'delta_margin', 'max_linear_speed', 'max_angular_speed',
+                    'max_linear_acceleration', 'max_angular_acceleration',
+                    'acquisition_margin', 'newton_tolerance', 'newton_max_iterations')
+
+
+def tracker_options(values: dict) -> dict:
+    """
+    Keyword arguments of :class:`~stewart_ros.core.fk_tracker.FKTracker` from the parameters.
+
+    :param values: every parameter of :data:`PARAMETERS` (coerced, defaults filled in).
+    :raises ValueError: naming ``fk_method`` or ``fk_initial_pose``.
+    """
+    if values['fk_method'] not in FK_METHODS:
+        raise ValueError(f'fk_method: {values["fk_method"]!r} is not one of '
+                         f'{", ".join(FK_METHODS)}')
+    initial = values['fk_initial_pose']
+    if initial and len(initial) != 7:
+        raise ValueError(f'fk_initial_pose: expected 7 values (x, y, z, qx, qy, qz, qw) or '
+                         f'none, got {len(initial)}')
+    options = {'method': values['fk_method'],
+               'initial_pose': (initial[:3], initial[3:]) if initial else None}
+    for option in _TRACKER_OPTIONS:
+        options[option] = values[f'fk_{option}']
+    return options
+
+
+def check(values: dict, mechanism) -> list:
+    """
+    Return what ``fk_node`` refuses at start-up beyond the schema (empty when all is well).
+
+    Builds the tracker as the node does (method for this geometry, initial pose).
+
+    :param values: every parameter, coerced, defaults filled in.
+    :param mechanism: the validated :mod:`stewart_ros.core.mechanism` adapter.
+    """
+    from stewart_ros.core.fk_tracker import FKTracker
+    from stewart_ros.core.pose import PoseError
+    try:
+        FKTracker(mechanism.geometry, **tracker_options(values))
+    except PoseError as err:
+        return [f'fk_initial_pose: {err}']
+    except ValueError as err:
+        return [str(err)]
+    return []
