@@ -5,12 +5,18 @@ The ``stewart`` command: a thin layer over :mod:`stewart_ros.core`.
 
 Each subcommand lives in a module of this package exposing ``register(subparsers)``,
 which adds its parser and sets ``func`` (called with the parsed arguments, returning the
-exit code). Results go to stdout as JSON; problems to stderr with exit code 2.
+exit code). Results go to stdout as JSON; problems to stderr with exit code 2. A closed
+output pipe (``stewart dynamics ... | head``) ends the command quietly with the status of
+a process ended by SIGPIPE (141), as Unix tools do.
 """
 
 import argparse
 import importlib
+import os
 import sys
+
+#: Exit status after the reader of the output went away (128 + SIGPIPE).
+CLOSED_PIPE = 141
 
 #: Modules of this package that provide subcommands, in help order.
 SUBCOMMAND_MODULES = ('ik', 'fk', 'dynamics', 'reach', 'workspace', 'check_config', 'params')
@@ -29,7 +35,14 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv=None) -> int:
     """Entry point of the ``stewart`` console script."""
     args = build_parser().parse_args(argv)
-    return args.func(args)
+    try:
+        code = args.func(args)
+        sys.stdout.flush()
+    except BrokenPipeError:
+        # Whatever is still buffered would fail again at exit: send it nowhere.
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return CLOSED_PIPE
+    return code
 
 
 if __name__ == '__main__':

@@ -8,7 +8,7 @@ import sys
 
 import numpy as np
 
-from stewart_ros.core.config import ConfigError, load_params_file
+from stewart_ros.core.config import ConfigError, LENGTH_BOUND, load_params_file
 from stewart_ros.core.pose import PoseError, validate_pose
 from stewart_ros.nodes.gate import check_parameters, UNKNOWN_HINT
 
@@ -50,12 +50,30 @@ def load_mechanism(path, node: str = 'ik_node'):
 
 
 def pose_or_fail(values, flag: str):
-    """Return ``(position, unit quaternion)`` of 7 values, or print why not and return None."""
+    """
+    Return ``(position, unit quaternion)`` of 7 values, or print why not and return None.
+
+    The position must lie within ``LENGTH_BOUND`` (1 km) of the base origin: farther is
+    finite but absurd, and would overflow the kinematics.
+    """
     try:
-        return validate_pose(values[:3], values[3:])
+        position, quaternion = validate_pose(values[:3], values[3:])
     except PoseError as err:
         fail(f'{flag}: {err}')
         return None
+    if np.any(np.abs(position) > LENGTH_BOUND):
+        fail(f'{flag}: position {position.tolist()} m is beyond {LENGTH_BOUND:g} m')
+        return None
+    return position, quaternion
+
+
+def bounded_or_fail(values, bound: float, flag: str, unit: str) -> bool:
+    """Tell whether every value is finite and within ``bound``; else print why not."""
+    bad = [v for v in values if not (math.isfinite(v) and abs(v) <= bound)]
+    if bad:
+        fail(f'{flag}: {bad[0]!r} {unit} is not finite or beyond {bound:g} {unit}')
+        return False
+    return True
 
 
 def mechanism_and_pose(args):

@@ -13,7 +13,8 @@ stdout, and prints the peak force of each actuator to stderr. For a 3-PRS
 its x, y and yaw are parasitic and follow from the constraints.
 Exit codes: 0 all well, 1 a sample is unreachable (nothing written) or a force exceeds
 the force limit (``leg_force_limit``, or ``actuator_force_limit`` of a 3-PRS; everything
-written), 2 bad input.
+written), 2 bad input, also when the result would not be finite (velocities too large for
+the model: refused, nothing written) or the output cannot be written.
 """
 
 import csv
@@ -22,8 +23,7 @@ import sys
 
 import numpy as np
 
-from stewart_ros.cli.common import fail, load_mechanism
-from stewart_ros.core.config import ConfigError, load_params_file
+from stewart_ros.cli.common import fail, load_checked
 from stewart_ros.core.dynamics_base import DynamicsError
 from stewart_ros.core.mechanism_dynamics import dynamics_from_parameters, MODEL_NAMES
 from stewart_ros.core.trajectory_csv import read_trajectory, TrajectoryFileError, write_csv
@@ -61,15 +61,14 @@ def _summary(names, t, forces, limits, limit_name) -> tuple:
 
 def run(args) -> int:
     """Compute, write the CSV and print the summary; see the module docstring for codes."""
-    mechanism = load_mechanism(args.config)
-    if mechanism is None:
+    checked = load_checked(args.config, 'dynamics_node')
+    if checked is None:
         return 2
+    mechanism = checked.mechanism
+    params = dict(checked.values, dynamics_model=args.model) if args.model else checked.values
     try:
-        params = load_params_file(args.config)
-        if args.model:
-            params = dict(params, dynamics_model=args.model)
         dynamics = dynamics_from_parameters(params, mechanism)
-    except (ConfigError, ValueError) as err:
+    except ValueError as err:
         return fail(f'{args.config}: {err}')
     try:
         table = read_trajectory(args.trajectory)
@@ -79,9 +78,11 @@ def run(args) -> int:
         return fail(f'{args.trajectory}: fx..mz: the {mechanism.name} models take no external '
                     'wrench')
     try:
-        out = dynamics.compute(table.positions, table.quaternions, table.twists,
-                               table.accelerations,
-                               table.wrenches if dynamics.accepts_wrench else None)
+        # Overflow is checked below, sample by sample: no numpy warnings on the way.
+        with np.errstate(over='ignore', invalid='ignore'):
+            out = dynamics.compute(table.positions, table.quaternions, table.twists,
+                                   table.accelerations,
+                                   table.wrenches if dynamics.accepts_wrench else None)
     except DynamicsError as err:
         return fail(f'{args.trajectory}: {err}')
     k = out.first_unreachable
@@ -89,10 +90,20 @@ def run(args) -> int:
         print(f'stewart: {args.trajectory}: sample {k} (t = {table.t[k]:.6g} s) is '
               'unreachable: ' + '; '.join(map(str, out.violations[k])), file=sys.stderr)
         return 1
+    values = np.c_[out.positions, out.rates, out.accelerations, out.forces]
+    unsafe = np.flatnonzero(~np.all(np.isfinite(values), axis=1))
+    if unsafe.size:
+        k = int(unsafe[0])
+        return fail(f'{args.trajectory}: sample {k} (t = {table.t[k]:.6g} s): the actuator '
+                    'rates, accelerations or forces are not finite (velocities, accelerations '
+                    'or wrench too large); nothing written')
     count = len(out.names)
     rows = np.c_[table.t, out.positions, out.forces]
     if args.out:
-        write_csv(args.out, header(count), rows)
+        try:
+            write_csv(args.out, header(count), rows)
+        except OSError as err:
+            return fail(f'--out {args.out}: cannot write: {err.strerror or err}')
     else:
         writer = csv.writer(sys.stdout)
         writer.writerow(header(count))

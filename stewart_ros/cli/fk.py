@@ -8,9 +8,18 @@ inside the delta-neighbourhood of that pose is selected, with the tracker's stat
 ambiguous, no_solution_in_delta). For general geometry Newton runs from ``--near`` (or from
 the home pose) and gives one solution. For a 3-PRS (three slider positions) every real mode
 comes from the elimination of Li & Xu, and ``--near`` selects as for the hexapod.
+
+``status`` is the outcome and agrees with the exit code (0 for ``ok``, ``converged`` or
+``ambiguous``, else 1): the solver's status, or with ``--near`` the selection's when the
+selection or the solver failed; ``solver_status`` is always the solver's own. Infinite
+distances (``next_distance`` with one mode) are written as ``null``.
 """
 
-from stewart_ros.cli.common import fail, load_mechanism, pose_or_fail, print_json
+import math
+
+from stewart_ros.cli.common import (bounded_or_fail, fail, load_mechanism, pose_or_fail,
+                                    print_json)
+from stewart_ros.core.config import LENGTH_BOUND
 from stewart_ros.core.fk_backends import make_backend, NoCandidates
 from stewart_ros.core.fk_closed_form import ClosedFormFK, FKInputError
 from stewart_ros.core.fk_newton import NewtonFK
@@ -43,10 +52,12 @@ def _mode(position, quaternion, residual) -> dict:
 
 def run(args) -> int:
     """Solve and print JSON; exit 0 on a solution, 1 on none, 2 on bad input."""
-    mechanism = load_mechanism(args.config)
+    mechanism = load_mechanism(args.config, 'fk_node')
     if mechanism is None:
         return 2
     geometry = mechanism.geometry
+    if not bounded_or_fail(args.lengths, LENGTH_BOUND, '--lengths', 'm'):
+        return 2
     backend = make_backend(geometry)
     try:
         lengths = backend.check(args.lengths)
@@ -57,8 +68,8 @@ def run(args) -> int:
         near = pose_or_fail(args.near, '--near')
         if near is None:
             return 2
-    if not (args.delta > 0.0):
-        return fail(f'--delta: {args.delta} m is not positive')
+    if not (math.isfinite(args.delta) and args.delta > 0.0):
+        return fail(f'--delta: {args.delta} m is not a finite positive distance')
     data = {'mechanism': mechanism.name, 'leg_names': list(geometry.leg_names),
             'lengths': [float(v) for v in lengths]}
     ok = True
@@ -93,6 +104,7 @@ def run(args) -> int:
         data['modes'] = [_mode(result.position, result.quaternion, result.residual)] \
             if result.converged else []
         ok = result.converged
+    data['solver_status'] = data['status']
     if near is not None:
         tracker = FKTracker(geometry, delta_floor=args.delta, delta_margin=0.0,
                             initial_pose=near)
@@ -104,6 +116,8 @@ def run(args) -> int:
         if chosen.reason:
             selected['reason'] = chosen.reason
         data['selected'] = selected
+        if not (ok and chosen.accepted):
+            data['status'] = chosen.status.value     # the outcome: agrees with the exit code
         ok = chosen.accepted
     print_json(data)
     return 0 if ok else 1

@@ -4,10 +4,14 @@
 
 import numpy as np
 
-from stewart_ros.cli.common import fail, mechanism_and_pose, print_json
+from stewart_ros.cli.common import bounded_or_fail, fail, mechanism_and_pose, print_json
 from stewart_ros.core import ik
 from stewart_ros.core.mechanism import STEWART
 from stewart_ros.core.pose import quaternion_to_matrix
+from stewart_ros.core.trajectory_csv import BOUNDS
+
+#: Largest |value| of --twist (m/s, rad/s), as in trajectory files.
+TWIST_BOUND = BOUNDS['vx'][0]
 
 
 def register(subparsers) -> None:
@@ -30,9 +34,11 @@ def run(args) -> int:
         return 2
     mechanism, position, quaternion = loaded
     twist = None if args.twist is None else tuple(args.twist)
-    if twist is not None and not np.all(np.isfinite(twist)):
-        return fail('--twist: values must be finite')
+    if twist is not None and not bounded_or_fail(twist, TWIST_BOUND, '--twist', 'm/s or rad/s'):
+        return 2
     answer = mechanism.ik(*position.tolist(), *quaternion.tolist(), twist)
+    if answer.rates is not None and not all(np.isfinite(answer.rates)):
+        return fail(f'--twist: the actuator rates are not finite for {list(twist)}')
     data = {
         'mechanism': mechanism.name,
         'leg_names': list(mechanism.actuator_names),

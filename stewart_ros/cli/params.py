@@ -6,6 +6,7 @@ import math
 from pathlib import Path
 import re
 
+from stewart_ros.cli.common import fail
 from stewart_ros.core.mechanism import parameter_specs, PRS3, STEWART
 from stewart_ros.nodes.specs import node_parameter_modules, SUITE_PARAMETERS
 
@@ -66,10 +67,22 @@ def readme_block() -> str:
 
 
 def run(args) -> int:
-    """Print the reference, or write it into a README."""
+    """Print the reference, or write it into a README (exit 2 when it cannot)."""
     if args.readme is None:
         print(reference())
         return 0
-    text = args.readme.read_text(encoding='utf-8')
-    args.readme.write_text(README_BLOCK.sub(lambda _: readme_block(), text), encoding='utf-8')
+    path = args.readme
+    try:
+        text = path.read_text(encoding='utf-8')
+    except OSError as err:
+        return fail(f'--readme {path}: cannot read: {err.strerror or err}')
+    except UnicodeDecodeError as err:
+        return fail(f'--readme {path}: not UTF-8 text (byte {err.start})')
+    if not README_BLOCK.search(text):
+        return fail(f'--readme {path}: no <!-- params:begin --> ... <!-- params:end --> '
+                    'block to fill')
+    try:
+        path.write_text(README_BLOCK.sub(lambda _: readme_block(), text), encoding='utf-8')
+    except OSError as err:
+        return fail(f'--readme {path}: cannot write: {err.strerror or err}')
     return 0

@@ -10,6 +10,7 @@ progress bar; a JSON summary goes to stdout and PNG plots to ``--out``.
 """
 
 from concurrent.futures import ProcessPoolExecutor
+import math
 import multiprocessing
 import os
 from pathlib import Path
@@ -17,6 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from stewart_ros.cli.common import fail, load_mechanism, print_json
+from stewart_ros.core.config import LENGTH_BOUND
 from stewart_ros.core.mechanism import mechanism_from_file
 
 
@@ -39,6 +41,29 @@ def register(subparsers) -> None:
                    help='parallel processes (default: all cores)')
     p.add_argument('--no-plots', action='store_true', help='skip the PNG plots')
     p.set_defaults(func=run)
+
+
+#: Bounds of the grid arguments (a finer grid or more slices takes minutes to hours).
+MAX_POINTS = 1001
+MAX_SLICES = 100
+MAX_JOBS = 256
+
+
+def _argument_problem(args) -> str | None:
+    """Return why the grid arguments cannot be used, or None."""
+    if not 3 <= args.points <= MAX_POINTS:
+        return f'--points: {args.points} is not in [3, {MAX_POINTS}]'
+    if not 1 <= args.jobs <= MAX_JOBS:
+        return f'--jobs: {args.jobs} is not in [1, {MAX_JOBS}]'
+    if args.z is not None:
+        if len(args.z) > MAX_SLICES:
+            return f'--z: {len(args.z)} heights, at most {MAX_SLICES}'
+        if not all(math.isfinite(z) and abs(z) <= LENGTH_BOUND for z in args.z):
+            return f'--z: every height must be finite and within +-{LENGTH_BOUND:g} m'
+    if args.extent is not None and not (math.isfinite(args.extent)
+                                        and 0.0 < args.extent <= LENGTH_BOUND):
+        return f'--extent: {args.extent} is not in (0, {LENGTH_BOUND:g}]'
+    return None
 
 
 def compute_slice(task):
@@ -107,8 +132,16 @@ def run(args) -> int:
     mechanism = load_mechanism(args.config)
     if mechanism is None:
         return 2
-    if args.points < 3 or args.jobs < 1:
-        return fail('--points must be >= 3 and --jobs >= 1')
+    problem = _argument_problem(args)
+    if problem:
+        return fail(problem)
+    if not args.no_plots:
+        try:
+            args.out.mkdir(parents=True, exist_ok=True)
+        except OSError as err:
+            return fail(f'--out {args.out}: cannot create the folder: {err.strerror or err}')
+        if not args.out.is_dir():
+            return fail(f'--out {args.out}: not a folder')
     g = mechanism.geometry
     home_z = float(g.home_position[2])
     half_stroke = 0.5 * float(np.mean(mechanism.actuator_max - mechanism.actuator_min))
@@ -118,8 +151,13 @@ def run(args) -> int:
     else:
         extent = args.extent or 1.2 * float(np.linalg.norm(g.base_joints[:, :2], axis=1).max())
     grid = np.linspace(-extent, extent, args.points)
-    quaternion = g.home_quaternion if args.orientation is None else np.asarray(
-        args.orientation) / np.linalg.norm(args.orientation)
+    quaternion = g.home_quaternion
+    if args.orientation is not None:
+        norm = float(np.linalg.norm(args.orientation))
+        if not (math.isfinite(norm) and norm > 1e-9):
+            return fail(f'--orientation: {args.orientation} is not a rotation (zero or not '
+                        'finite)')
+        quaternion = np.asarray(args.orientation) / norm
     tasks = [(str(args.config), float(z), quaternion, grid) for z in heights]
     if args.jobs == 1:
         slices = [compute_slice(t) for t in _progress(tasks, len(tasks))]
@@ -142,16 +180,18 @@ def run(args) -> int:
             'max_tilt_max': float(orientation.max_tilt.max()),
             'yaw_range': list(orientation.yaw_range)}
     if not args.no_plots:
-        args.out.mkdir(parents=True, exist_ok=True)
         files = []
-        for s in slices:
-            path = args.out / f'slice_z{s.level:+.4f}.png'
-            _plot_slice(s, path)
-            files.append(str(path))
-        if orientation is not None:
-            path = args.out / 'orientation_range.png'
-            _plot_orientation(orientation, path)
-            files.append(str(path))
+        try:
+            for s in slices:
+                path = args.out / f'slice_z{s.level:+.4f}.png'
+                _plot_slice(s, path)
+                files.append(str(path))
+            if orientation is not None:
+                path = args.out / 'orientation_range.png'
+                _plot_orientation(orientation, path)
+                files.append(str(path))
+        except OSError as err:
+            return fail(f'--out {args.out}: cannot write the plots: {err.strerror or err}')
         result['plots'] = files
     print_json(result)
     return 0

@@ -5,7 +5,9 @@ Trajectory files: CSV with a header row, SI units, base frame.
 
 Columns ``t,px,py,pz,qx,qy,qz,qw`` are required; ``vx,vy,vz,wx,wy,wz`` (twist of the
 platform origin), ``ax,ay,az,dwx,dwy,dwz`` (its derivative) and ``fx,fy,fz,mx,my,mz``
-(external wrench at the tool point) are optional groups: all or none of a group.
+(external wrench at the tool point) are optional groups: all or none of a group. Every
+value must be finite and inside :data:`BOUNDS` (far beyond any real motion: a value of
+1e308 is finite and absurd, and would make the models overflow).
 """
 
 import csv
@@ -13,10 +15,22 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from stewart_ros.core.config import FORCE_BOUND, LENGTH_BOUND
+
 POSE = ('t', 'px', 'py', 'pz', 'qx', 'qy', 'qz', 'qw')
 TWIST = ('vx', 'vy', 'vz', 'wx', 'wy', 'wz')
 ACCELERATION = ('ax', 'ay', 'az', 'dwx', 'dwy', 'dwz')
 WRENCH = ('fx', 'fy', 'fz', 'mx', 'my', 'mz')
+
+#: Largest magnitude of each column group, SI units: times (s), positions (m), quaternion
+#: components, velocities (m/s, rad/s), accelerations (m/s^2, rad/s^2), wrench (N, N m).
+BOUNDS = {'t': (1e9, 's'), 'px': (LENGTH_BOUND, 'm'), 'qx': (10.0, ''),
+          'vx': (1e3, 'm/s'), 'wx': (1e3, 'rad/s'), 'ax': (1e6, 'm/s^2'),
+          'dwx': (1e6, 'rad/s^2'), 'fx': (FORCE_BOUND, 'N'), 'mx': (FORCE_BOUND, 'N m')}
+_GROUPS = (('t',), ('px', 'py', 'pz'), ('qx', 'qy', 'qz', 'qw'), ('vx', 'vy', 'vz'),
+           ('wx', 'wy', 'wz'), ('ax', 'ay', 'az'), ('dwx', 'dwy', 'dwz'), ('fx', 'fy', 'fz'),
+           ('mx', 'my', 'mz'))
+_GROUP_OF = {name: group[0] for group in _GROUPS for name in group}
 
 
 class TrajectoryFileError(ValueError):
@@ -67,28 +81,45 @@ def read_trajectory(path, *, quaternion_tolerance: float = 1e-3) -> TrajectoryTa
 
     :raises TrajectoryFileError: naming the file, row and column of the first problem.
     """
+    table = []                        # (line number, fields) of each non-comment row
     try:
         with open(path, newline='', encoding='utf-8') as f:
-            table = [row for row in csv.reader(f) if row and not row[0].startswith('#')]
+            reader = csv.reader(f)
+            for row in reader:
+                if row and not row[0].startswith('#'):
+                    table.append((reader.line_num, row))
     except OSError as err:
-        raise TrajectoryFileError(f'{path}: cannot read: {err.strerror}') from err
+        raise TrajectoryFileError(f'{path}: cannot read: {err.strerror or err}') from err
     except UnicodeDecodeError as err:
         raise TrajectoryFileError(f'{path}: not UTF-8 text (byte {err.start})') from err
+    except csv.Error as err:
+        raise TrajectoryFileError(f'{path}: not a CSV file: {err}') from err
     if not table:
         raise TrajectoryFileError(f'{path}: empty file')
-    header = [h.strip() for h in table[0]]
+    header = [h.strip() for h in table[0][1]]
     if len(table) < 2:
         raise TrajectoryFileError(f'{path}: no samples after the header')
+    for line, row in table[1:]:
+        if len(row) != len(header):
+            raise TrajectoryFileError(f'{path}: line {line}: {len(row)} values, the header '
+                                      f'has {len(header)}')
     try:
-        rows = np.array([[float(v) for v in row] for row in table[1:]])
+        rows = np.array([[float(v) for v in row] for _, row in table[1:]])
     except ValueError as err:
         raise TrajectoryFileError(f'{path}: not a number: {err}') from err
-    if rows.ndim != 2 or rows.shape[1] != len(header):
-        raise TrajectoryFileError(f'{path}: every row needs {len(header)} values')
     bad = np.argwhere(~np.isfinite(rows))
     if bad.size:
         r, c = bad[0]
-        raise TrajectoryFileError(f'{path}: row {r + 2}, column {header[c]}: not finite')
+        raise TrajectoryFileError(f'{path}: line {table[r + 1][0]}, column {header[c]}: '
+                                  'not finite')
+    for c, name in enumerate(header):
+        bound, unit = BOUNDS.get(_GROUP_OF.get(name), (None, ''))
+        if bound is not None and np.any(np.abs(rows[:, c]) > bound):
+            r = int(np.flatnonzero(np.abs(rows[:, c]) > bound)[0])
+            unit = f' {unit}' if unit else ''
+            raise TrajectoryFileError(f'{path}: line {table[r + 1][0]}, column {name}: '
+                                      f'{rows[r, c]:g}{unit} is outside [-{bound:g}, '
+                                      f'{bound:g}]{unit}')
     pose = _group(header, rows, POSE, path, required=True)
     t = pose[:, 0]
     if np.any(np.diff(t) <= 0.0):
