@@ -83,7 +83,7 @@ def descriptor(spec) -> ParameterDescriptor:
     return d
 
 
-def parameter_overrides(node) -> dict:
+def given_parameters(node) -> dict:
     """
     Return the parameter values the node was started with: name -> Python value.
 
@@ -143,7 +143,7 @@ def declare_parameters(node, specs) -> dict:
     :raises StartupError: naming a value that cannot be used (when the gate of
         :func:`declare_mechanism` did not run first).
     """
-    overrides = parameter_overrides(node)
+    overrides = given_parameters(node)
     values = {}
     for spec in specs:
         empty = isinstance(spec.default, list) and not spec.default
@@ -188,7 +188,7 @@ def declare_mechanism(node):
     :returns: a :mod:`stewart_ros.core.mechanism` adapter.
     :raises StartupError: naming every problem.
     """
-    checked = check_parameters(parameter_overrides(node), default_node_name(type(node)))
+    checked = check_parameters(given_parameters(node), default_node_name(type(node)))
     if not checked.ok:
         raise StartupError(summary(checked), node)
     node.add_pre_set_parameters_callback(_integers_as_floats(node))
