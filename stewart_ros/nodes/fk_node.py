@@ -118,25 +118,9 @@ class FKNode(Node):
         return SetParametersResult(successful=True)
 
     def _make_tracker(self, p) -> FKTracker:
-        if p['fk_method'] not in fk_params.FK_METHODS:
-            raise StartupError(f'fk_method: {p["fk_method"]!r} is not one of '
-                               f'{", ".join(fk_params.FK_METHODS)}')
-        initial = p['fk_initial_pose']
-        if initial and len(initial) != 7:
-            raise StartupError(f'fk_initial_pose: expected 7 values (x, y, z, qx, qy, qz, qw) '
-                               f'or none, got {len(initial)}')
+        # The options the start-up gate has checked (fk_params.check builds the same).
         try:
-            return FKTracker(self.geometry, method=p['fk_method'],
-                             delta_floor=p['fk_delta_floor'],
-                             delta_margin=p['fk_delta_margin'],
-                             max_linear_speed=p['fk_max_linear_speed'],
-                             max_angular_speed=p['fk_max_angular_speed'],
-                             max_linear_acceleration=p['fk_max_linear_acceleration'],
-                             max_angular_acceleration=p['fk_max_angular_acceleration'],
-                             acquisition_margin=p['fk_acquisition_margin'],
-                             initial_pose=(initial[:3], initial[3:]) if initial else None,
-                             newton_tolerance=p['fk_newton_tolerance'],
-                             newton_max_iterations=p['fk_newton_max_iterations'])
+            return FKTracker(self.geometry, **fk_params.tracker_options(p))
         except (ValueError, PoseError) as err:
             raise StartupError(str(err)) from err
 
