@@ -178,10 +178,11 @@ def declare_mechanism(node):
     """
     Check every parameter the node was given, then declare the mechanism's.
 
-    The check is :func:`stewart_ros.nodes.gate.check_parameters`, the one ``stewart
-    check-config`` runs: a parameter that no node of the suite declares, a wrong type or
-    value of any node's parameter, an invalid geometry, invalid mass properties... stop
-    the node, naming every problem at once. ``allow_unknown_parameters`` and ``mechanism``
+    The check is :func:`stewart_ros.nodes.gate.check_parameters` for this node, the one
+    ``stewart check-config`` runs for every node: a parameter that no node of the suite
+    declares, a wrong type or value of the mechanism's or this node's parameters, an
+    invalid geometry, this node's own checks (``dynamics_node``: the mass properties...)
+    stop the node, naming every problem at once. ``allow_unknown_parameters`` and ``mechanism``
     (read-only, default ``stewart``, which chooses the parameter set that follows) are
     declared first. Integers given at runtime for float parameters are taken as floats.
 
