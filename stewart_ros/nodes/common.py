@@ -290,6 +290,25 @@ def _init_failure(err, argv) -> str:
     return re.sub(r', at [^,]*:[0-9]+', '', str(err)).strip()
 
 
+def init_or_fatal(args, name: str) -> bool:
+    """
+    Call ``rclpy.init(args=args)``; when rcl refuses the command line, log why and say so.
+
+    A params file that rcl cannot parse (a list mixing integers and floats, an alias...)
+    is explained by :func:`~stewart_ros.core.params_file.read_params_file`, with its line,
+    in one FATAL line under ``name``.
+
+    :returns: True when rclpy is initialised.
+    """
+    argv = sys.argv if args is None else args
+    try:
+        rclpy.init(args=args)
+    except _rclpy.RCLError as err:          # a params file or argument rcl cannot parse
+        rclpy.logging.get_logger(name).fatal(f'cannot start: {_init_failure(err, argv)}')
+        return False
+    return True
+
+
 def _create(node_class, name: str):
     """Construct the node, or log why it cannot start (one FATAL line) and return None."""
     try:
@@ -313,10 +332,7 @@ def run(node_class, args=None) -> int:
     if wants_help(argv):
         print(usage(name, sys.modules[node_class.__module__].__doc__ or ''))
         return 0
-    try:
-        rclpy.init(args=args)
-    except _rclpy.RCLError as err:          # a params file or argument rcl cannot parse
-        rclpy.logging.get_logger(name).fatal(f'cannot start: {_init_failure(err, argv)}')
+    if not init_or_fatal(args, name):
         return 1
     node = None
     try:
