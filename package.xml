@@ -21,6 +21,10 @@
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
+  <!-- ruckig: the Python module of the pip package "ruckig" (>= 0.19, setup.py installs it).
+       No rosdep key provides it: the key "ruckig" resolves to the ROS release of the C++
+       library, built without its Python module, so install it with pip. -->
+  <exec_depend>ruckig</exec_depend>
 
   <test_depend>ament_flake8</test_depend>
   <test_depend>ament_pep257</test_depend>

@@ -19,7 +19,10 @@ setup(
         ('share/' + PACKAGE + '/launch', sorted(glob('launch/*.launch.py'))),
     ],
     python_requires='>=3.11',
-    install_requires=['setuptools', 'numpy', 'scipy', 'PyYAML', 'matplotlib', 'tqdm'],
+    # ruckig: the jerk-limited trajectory generator of the move mode (0.19 exposes the
+    # trajectory's phase tables, which the pre-check samples).
+    install_requires=['setuptools', 'numpy', 'scipy', 'PyYAML', 'matplotlib', 'tqdm',
+                      'ruckig>=0.19'],
     extras_require={
         'ros': ['ros-jazzy-rclpy[fastrtps]', 'ros-jazzy-common-interfaces'],
         'test': ['pytest', 'hypothesis', 'flake8', 'flake8-builtins', 'flake8-comprehensions',

@@ -19,7 +19,8 @@ from stewart_ros.core import ik
 from stewart_ros.core.config import (check_types, ConfigError, GEOMETRY_PARAMETERS,
                                      load_params_file, stewart_geometry_from_parameters)
 from stewart_ros.core.limits import LimitViolation, REACH
-from stewart_ros.core.pose import quaternion_to_matrix
+from stewart_ros.core.pose import quaternion_to_matrix, quaternion_to_matrix_tuple
+from stewart_ros.core.rotation_vectors import columns
 
 STEWART = 'stewart'
 PRS3 = '3prs'
@@ -45,6 +46,24 @@ class IKAnswer:
     reached: tuple | None = None
 
 
+@dataclass(frozen=True)
+class ActuatorMotion:
+    """
+    Actuator positions, rates and accelerations of N platform motions.
+
+    :ivar positions: shape (N, n), m.
+    :ivar rates: shape (N, n), m/s.
+    :ivar accelerations: shape (N, n), m/s^2.
+    :ivar within: shape (N,) bool: every stroke and joint-cone limit holds (tightened by
+        the margin asked for).
+    """
+
+    positions: np.ndarray
+    rates: np.ndarray
+    accelerations: np.ndarray
+    within: np.ndarray
+
+
 class StewartMechanism:
     """Adapter of a Gough-Stewart hexapod (:class:`~stewart_ros.core.geometry.StewartGeometry`)."""
 
@@ -57,6 +76,8 @@ class StewartMechanism:
         self.actuator_min = geometry.leg_min_length
         self.actuator_max = geometry.leg_max_length
         self._fast = ik.FastIK(geometry)
+        self._joints = tuple((tuple(geometry.platform_joints[i].tolist()),
+                              tuple(geometry.base_joints[i].tolist())) for i in range(6))
 
     def ik(self, x, y, z, qx, qy, qz, qw, twist=None) -> IKAnswer:
         """Leg lengths, rates and violations of a pose (unit quaternion)."""
@@ -87,6 +108,82 @@ class StewartMechanism:
         g = self.geometry
         J = ik.jacobian(g, np.asarray(position), quaternion_to_matrix(np.asarray(quaternion)))
         return np.linalg.solve(J, np.asarray(rates, dtype=float))
+
+    def actuator_motion(self, positions, quaternions, twists, accelerations, *,
+                        margin: float = 0.0) -> ActuatorMotion:
+        """
+        Leg lengths, rates and accelerations of N platform motions, and their limits.
+
+        With ``s_i = p + R a_i - b_i``, ``s_dot_i = v + w x R a_i`` and
+        ``s_ddot_i = a + w_dot x R a_i + w x (w x R a_i)``: ``l_dot = n . s_dot`` and
+        ``l_ddot = n . s_ddot + (|s_dot|^2 - l_dot^2) / l``.
+
+        :param positions: platform origins in B, shape (N, 3), m.
+        :param quaternions: unit quaternions ``q_BP``, shape (N, 4).
+        :param twists: ``(v, w)`` of the platform origin in B, shape (N, 6).
+        :param accelerations: their derivatives, shape (N, 6).
+        :param margin: the strokes (m) and cone angles (rad) are tightened by this much
+            for ``within``, so that a pose passing it passes the single-pose check too.
+        """
+        g = self.geometry
+        R = quaternion_to_matrix_tuple(*columns(quaternions))
+        # Leg constants as (6, 1) columns against samples of shape (N,): results (6, N),
+        # every operation running over N in its inner loop.
+        a, b = (tuple(v[:, k:k + 1] for k in range(3))
+                for v in (g.platform_joints, g.base_joints))
+        sx, sy, sz, lengths, rates, acc = _leg_motion(columns(positions), R, columns(twists),
+                                                      columns(accelerations), a, b)
+        within = np.all((lengths >= g.leg_min_length[:, None] + margin)
+                        & (lengths <= g.leg_max_length[:, None] - margin), axis=0)
+        if g.base_joint_max_angle < math.pi:
+            u = g.base_joint_axes
+            cos_b = (sx * u[:, 0:1] + sy * u[:, 1:2] + sz * u[:, 2:3]) / lengths
+            within &= np.all(cos_b >= math.cos(g.base_joint_max_angle - margin), axis=0)
+        if g.platform_joint_max_angle < math.pi:
+            c0, c1, c2 = (g.platform_joint_axes[:, k:k + 1] for k in range(3))
+            cos_p = -(sx * (R[0] * c0 + R[1] * c1 + R[2] * c2)
+                      + sy * (R[3] * c0 + R[4] * c1 + R[5] * c2)
+                      + sz * (R[6] * c0 + R[7] * c1 + R[8] * c2)) / lengths
+            within &= np.all(cos_p >= math.cos(g.platform_joint_max_angle - margin), axis=0)
+        return ActuatorMotion(lengths.T, rates.T, acc.T, within)
+
+    def actuator_accelerations(self, x, y, z, qx, qy, qz, qw, twist, acceleration) -> list:
+        """
+        Leg accelerations (m/s^2) of one platform motion, in pure Python.
+
+        The formula of :meth:`actuator_motion` for one pose (unit quaternion), twist and
+        acceleration (6 values each, platform origin, base frame).
+        """
+        R = quaternion_to_matrix_tuple(qx, qy, qz, qw)
+        return [_leg_motion((x, y, z), R, twist, acceleration, a, b)[5]
+                for a, b in self._joints]
+
+
+def _leg_motion(p, R, twist, acceleration, a, b) -> tuple:
+    """
+    Leg vector, length, rate and acceleration of one leg, arithmetic only.
+
+    :param p: platform origin components; ``R``: the 9 row-major entries of ``R_BP``;
+        ``twist``, ``acceleration``: 6 components each; ``a``, ``b``: the leg's platform and
+        base joints. Floats for one sample, arrays (broadcast) for many.
+    :returns: ``(sx, sy, sz, length, rate, acceleration)``.
+    """
+    r0, r1, r2, r3, r4, r5, r6, r7, r8 = R
+    vx, vy, vz, wx, wy, wz = twist
+    ax, ay, az, dx, dy, dz = acceleration
+    rx = r0 * a[0] + r1 * a[1] + r2 * a[2]
+    ry = r3 * a[0] + r4 * a[1] + r5 * a[2]
+    rz = r6 * a[0] + r7 * a[1] + r8 * a[2]
+    sx, sy, sz = p[0] + rx - b[0], p[1] + ry - b[1], p[2] + rz - b[2]
+    length = (sx * sx + sy * sy + sz * sz) ** 0.5
+    cx, cy, cz = wy * rz - wz * ry, wz * rx - wx * rz, wx * ry - wy * rx    # w x Ra
+    ux, uy, uz = vx + cx, vy + cy, vz + cz                                  # s_dot
+    ex = ax + dy * rz - dz * ry + wy * cz - wz * cy                          # s_ddot
+    ey = ay + dz * rx - dx * rz + wz * cx - wx * cz
+    ez = az + dx * ry - dy * rx + wx * cy - wy * cx
+    rate = (sx * ux + sy * uy + sz * uz) / length
+    return (sx, sy, sz, length, rate,
+            (sx * ex + sy * ey + sz * ez + ux * ux + uy * uy + uz * uz - rate * rate) / length)
 
 
 class Prs3Mechanism:
