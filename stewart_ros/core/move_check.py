@@ -3,22 +3,32 @@
 """
 Planning a move or a stop with Ruckig, and checking every sample it will command.
 
-The pre-check samples the plan at the command times ``k / command_rate``, ``k = 1..K`` (the
-last, ``K``, at the end of the Ruckig trajectory, which is a whole number of periods), in
-one vectorised pass (:class:`~stewart_ros.core.ruckig_sampling.SampledTrajectory`, batch
-inverse kinematics with rates and accelerations). Position limits are checked with bounds
-tightened by :data:`MARGIN`; a sample that fails there is checked again by the exact
-single-sample code of the command cycle, which decides, so the pre-check and the cycle never
-disagree. Speeds and accelerations (actuators, tool magnitudes) are compared with their
-bounds; when one is exceeded by the ratio ``rho`` the move is planned again with its bounds
-scaled by ``s, s^2, s^3``, ``s <- s min(1 / rho_v, 1 / sqrt(rho_a)) (1 - 0.005)`` (from rest
-that is an exact time scaling: rates scale with ``s``, accelerations with ``s^2``), until
-they hold or ``s`` would fall below ``move_min_scale``.
+Two kinds of plan:
 
-Ruckig meets the target to about 1e-8 after a re-plan from a moving state (its profile
-tolerance); a move whose end misses the target by more than 1e-12 gets a second,
-from-rest Ruckig segment of that size (exact to rounding), so the stream reaches the target
-without a step.
+* **along a line** (a move from rest, and a stop of such a move): one Ruckig DOF, the path
+  parameter ``s`` from 0 to 1, and ``c(t) = c0 + s(t) (c1 - c0)``. The path is straight and
+  translation and rotation progress together exactly, and the magnitude bounds hold exactly:
+  ``s_dot <= V / |c1 - c0|`` per group (translation, rotation), likewise for acceleration
+  and jerk. This is phase synchronisation done exactly (Ruckig's own is straight to about
+  1e-9).
+* **free** (a re-plan from a moving state, and its stop): one Ruckig DOF per coordinate, the
+  per-axis bounds of :func:`~stewart_ros.core.move_spaces.axis_bounds` (a box inscribed in
+  each magnitude bound), phase synchronisation when possible, else time synchronisation.
+  Ruckig meets the target to about 1e-8 then (its profile tolerance); a move whose end
+  misses the target by more than 1e-12 gets a second, from-rest segment of that size.
+
+The pre-check samples the plan at the command times ``k / command_rate``, ``k = 1..K`` (the
+last at the end of the Ruckig trajectory, a whole number of periods, and exactly the
+target), :data:`CHUNK` cycles at a time, in one vectorised pass each
+(:class:`~stewart_ros.core.ruckig_sampling.SampledTrajectory`, batch kinematics with rates
+and accelerations). Position limits are checked with bounds tightened by :data:`MARGIN`; a
+sample failing there is checked again by the exact single-sample code of the command cycle,
+which decides, so the pre-check and the cycle never disagree. Speeds and accelerations
+(actuators; magnitudes of the tool's velocity and acceleration) exceeding their bounds by
+the ratio ``rho`` make the move planned again with its bounds scaled by ``s, s^2, s^3``,
+``s <- 0.995 s min(1 / rho_v, 1 / sqrt(rho_a))`` (from rest an exact time scaling: rates
+scale with ``s``, accelerations with ``s^2``), until they hold or ``s`` would fall below
+``move_min_scale``.
 """
 
 from dataclasses import dataclass
@@ -40,9 +50,9 @@ CYCLE_TOLERANCE = 1e-6
 #: Largest distance (m or rad) of Ruckig's end from the target left to rounding.
 EXACT = 1e-12
 MAX_ITERATIONS = 12
+SHRINK = 0.995
 #: Cycles evaluated at once by the pre-check.
 CHUNK = 8192
-SHRINK = 0.995
 
 MAX_SPEED = 'max_speed'
 MAX_ACCELERATION = 'max_acceleration'
@@ -78,11 +88,12 @@ class MovePlan:
         or ``cartesian.angular_acceleration``; empty when ``scale`` is 1.
     :ivar first_failure_time: time of the first sample violating a position limit, s.
     :ivar failure_tool_pose: tool pose ``(p_WT, q_WT)`` of that sample.
-    :ivar violations: the limits it violates.
+    :ivar violations: the limits it (or the target) violates.
     :ivar target: tool pose ``(p_WT, q_WT)`` asked for (moves).
     :ivar reached: tool pose the mechanism reaches at the end (differs from ``target`` for a
         3-PRS, whose x, y and yaw follow from its constraints).
     :ivar tool_error: ``(distance m, angle rad)`` from ``target`` to ``reached``.
+    :ivar straight: True for a plan along a line (from rest, or the stop of one).
     :ivar peak_actuator_speed: largest actuator speed of the motion, m/s.
     :ivar peak_actuator_acceleration: largest actuator acceleration, m/s^2.
     :ivar iterations: plans computed (more than 1 when slowed down).
@@ -100,6 +111,7 @@ class MovePlan:
     target: tuple | None = None
     reached: tuple | None = None
     tool_error: tuple = (0.0, 0.0)
+    straight: bool = False
     peak_actuator_speed: float = 0.0
     peak_actuator_acceleration: float = 0.0
     iterations: int = 0
@@ -110,49 +122,99 @@ class MovePlan:
                 'duration': self.duration, 'scale': self.scale, 'limiting': self.limiting,
                 'first_failure_time': self.first_failure_time,
                 'violations': [v.as_dict() for v in self.violations],
-                'tool_error': list(self.tool_error),
+                'tool_error': list(self.tool_error), 'straight': self.straight,
                 'peak_actuator_speed': self.peak_actuator_speed,
                 'peak_actuator_acceleration': self.peak_actuator_acceleration}
 
 
+@dataclass(frozen=True)
+class Line:
+    """
+    A straight plan's line: ``c = origin + s direction``, with the bounds on ``s``.
+
+    :ivar bounds: ``(s_dot, s_ddot, s_dddot)`` bounds at scale 1.
+    """
+
+    origin: tuple
+    direction: tuple
+    bounds: tuple
+
+    def coordinates(self, s, s_dot, s_ddot) -> tuple:
+        """Coordinates ``(c, c_dot, c_ddot)`` of a path state, tuples."""
+        o, d = self.origin, self.direction
+        return (tuple(a + s * b for a, b in zip(o, d)), tuple(s_dot * b for b in d),
+                tuple(s_ddot * b for b in d))
+
+
+class Segment:
+    """One Ruckig trajectory of a plan: cycles ``first + 1 .. first + steps``."""
+
+    def __init__(self, trajectory, first: int, period: float, line: Line | None):
+        self.trajectory = trajectory
+        self.first = first
+        self.steps = int(round(trajectory.duration / period))
+        self.line = line
+        self.sampled = SampledTrajectory(trajectory)
+
+    def at(self, t: float) -> tuple:
+        """Coordinates ``(c, c_dot, c_ddot)`` at time ``t`` of the segment, tuples."""
+        p, v, a = self.trajectory.at_time(t)[:3]
+        if self.line is None:
+            return tuple(p), tuple(v), tuple(a)
+        return self.line.coordinates(p[0], v[0], a[0])
+
+    def sample(self, times) -> tuple:
+        """Coordinates at N times, arrays of shape (dofs, N)."""
+        P, V, A = (x.T for x in self.sampled.sample(times))
+        if self.line is None:
+            return P, V, A
+        o, d = (np.asarray(x, dtype=float)[:, None] for x in (self.line.origin,
+                                                               self.line.direction))
+        return o + d * P, d * V, d * A
+
+
 class Plan:
     """
-    A planned motion: one or two Ruckig segments, sampled at the command period.
+    A planned motion: one or two segments, sampled at the command period.
 
     :ivar kind: ``'move'`` or ``'stop'``.
     :ivar steps: number of command cycles to the end; the last gives :attr:`final`.
     :ivar final: coordinates ``(c, c_dot, c_ddot)`` at the end (target, at rest).
     :ivar final_tool_quaternion: exact tool orientation at the end (hexapod moves), or None.
+    :ivar line: the :class:`Line` of a straight plan, else None.
     """
 
-    def __init__(self, kind, trajectories, period, anchor, final, final_tool_quaternion,
-                 scale, result=None):
+    def __init__(self, kind, segments, period, anchor, final, final_tool_quaternion, scale,
+                 line=None):
         self.kind = kind
         self.anchor = anchor
         self.period = period
         self.scale = scale
         self.final = final
         self.final_tool_quaternion = final_tool_quaternion
-        self.segments = []
-        first = 0
-        for traj in trajectories:
-            steps = int(round(traj.duration / period))
-            self.segments.append((traj, first, steps))
-            first += steps
-        self.steps = first
-        self.duration = first * period
-        self._sampled = [SampledTrajectory(traj) for traj in trajectories]
-        self.result = result
+        self.line = line
+        self.segments = segments
+        self.steps = sum(s.steps for s in segments)
+        self.duration = self.steps * period
+        self.result = None
 
     def coordinates(self, k: int) -> tuple:
         """Coordinates ``(c, c_dot, c_ddot)`` of command cycle ``k`` (1-based), as tuples."""
         if k >= self.steps:
             return self.final
-        for traj, first, steps in self.segments:
-            if k <= first + steps:
-                p, v, a = traj.at_time((k - first) * self.period)[:3]
-                return tuple(p), tuple(v), tuple(a)
+        for seg in self.segments:
+            if k <= seg.first + seg.steps:
+                return seg.at((k - seg.first) * self.period)
         return self.final
+
+    def path_state(self, k: int) -> tuple:
+        """``(s, s_dot, s_ddot)`` of cycle ``k`` of a straight plan (1, 0, 0 at the end)."""
+        if k >= self.steps:
+            seg = self.segments[-1]
+            p, v, a = final_state(seg.trajectory)
+            return (p[0], 0.0, 0.0)
+        seg = next(s for s in self.segments if k <= s.first + s.steps)
+        return tuple(x[0] for x in seg.trajectory.at_time((k - seg.first) * self.period)[:3])
 
     def tool_quaternion(self, k: int):
         """Return the exact tool orientation of cycle ``k`` when it is the target's, else None."""
@@ -169,26 +231,25 @@ class Plan:
         n = last - first + 1
         dofs = len(self.final[0])
         out = [np.empty((dofs, n)) for _ in range(3)]
-        for (traj, seg_first, steps), sampled in zip(self.segments, self._sampled):
-            lo, hi = max(first, seg_first + 1), min(last, seg_first + steps)
+        for seg in self.segments:
+            lo, hi = max(first, seg.first + 1), min(last, seg.first + seg.steps)
             if lo > hi:
                 continue
-            times = np.arange(lo - seg_first, hi - seg_first + 1) * self.period
-            for o, values in zip(out, sampled.sample(times)):
-                o[:, lo - first:hi - first + 1] = values.T
+            times = np.arange(lo - seg.first, hi - seg.first + 1) * self.period
+            for o, values in zip(out, seg.sample(times)):
+                o[:, lo - first:hi - first + 1] = values
         if last == self.steps and n > 0:
             for o, values in zip(out, self.final):
                 o[:, -1] = values
         return tuple(o.T for o in out)
 
 
-def _ruckig_trajectory(generator, kind, c0, v0, a0, target, bounds):
-    dofs = generator.space.dofs
+def _ruckig(generator, dofs, kind, c0, v0, a0, target, bounds):
     otg = ruckig.Ruckig(dofs, generator.period)
     inp = ruckig.InputParameter(dofs)
     inp.current_position, inp.current_velocity = list(c0), list(v0)
     inp.current_acceleration = list(a0)
-    inp.target_position = list(target) if target is not None else list(c0)
+    inp.target_position = list(c0 if target is None else target)
     inp.target_velocity = [0.0] * dofs
     inp.target_acceleration = [0.0] * dofs
     inp.max_velocity, inp.max_acceleration, inp.max_jerk = (list(b) for b in bounds)
@@ -200,23 +261,46 @@ def _ruckig_trajectory(generator, kind, c0, v0, a0, target, bounds):
     try:
         result = otg.calculate(inp, traj)
     except ruckig.RuckigError as err:
-        raise ValueError(f'trajectory generation failed: {str(err).strip().splitlines()[0]}') \
-            from err
+        message = str(err).strip().splitlines()[0] if str(err).strip() else 'error'
+        raise ValueError(f'trajectory generation failed: {message}') from err
     if result not in (ruckig.Result.Working, ruckig.Result.Finished):
         raise ValueError(f'trajectory generation failed: {result}')
     return traj
 
 
-def _trajectories(generator, kind, coords, target, bounds) -> list:
+def line_bounds(groups, delta) -> tuple:
+    """Bounds on the path parameter of the line ``delta`` (per group: magnitude / length)."""
+    out = [math.inf] * 3
+    for axes, magnitudes in groups:
+        length = math.sqrt(sum(delta[i] * delta[i] for i in axes))
+        if length > 0.0:
+            out = [min(o, m / length) for o, m in zip(out, magnitudes)]
+    return tuple(out)
+
+
+def _segments(generator, kind, coords, goal, scale, line, path):
+    """The Ruckig segments of a plan at ``scale``."""
+    period = generator.period
+    if line is not None:
+        bounds = [[b * scale ** (k + 1)] for k, b in enumerate(line.bounds)]
+        s0, sd, sdd = path
+        traj = _ruckig(generator, 1, kind, [s0], [sd], [sdd], None if goal is None else [1.0],
+                       bounds)
+        return [Segment(traj, 0, period, line)]
     c0, v0, a0 = coords
-    first = _ruckig_trajectory(generator, kind, c0, v0, a0, target, bounds)
+    delta = [g - c for g, c in zip(goal, c0)] if goal is not None else list(v0)
+    bounds = axis_bounds(generator.space.groups, delta, v0, a0, generator.config.kinematic,
+                         scale)
+    dofs = generator.space.dofs
+    first = Segment(_ruckig(generator, dofs, kind, c0, v0, a0, goal, bounds), 0, period, None)
     if kind == 'stop':
         return [first]
-    end = final_state(first)[0]
-    if max(abs(e - t) for e, t in zip(end, target)) <= EXACT:
+    end = final_state(first.trajectory)[0]
+    if max(abs(e - t) for e, t in zip(end, goal)) <= EXACT:
         return [first]
-    zero = [0.0] * len(end)
-    return [first, _ruckig_trajectory(generator, kind, end, zero, zero, target, bounds)]
+    zero = [0.0] * dofs
+    return [first, Segment(_ruckig(generator, dofs, kind, end, zero, zero, goal, bounds),
+                           first.steps, period, None)]
 
 
 def check_setpoint(generator, out) -> tuple:
@@ -270,6 +354,10 @@ def _ratios(generator, samples) -> tuple:
     return max(candidates_v), max(candidates_a)
 
 
+def _position_violations(violations) -> tuple:
+    return tuple(v for v in violations if not isinstance(v, MotionViolation))
+
+
 def _position_failure(generator, plan, samples, first: int):
     """
     First cycle of a chunk (cycles ``first..``) violating a position limit, or None.
@@ -283,16 +371,12 @@ def _position_failure(generator, plan, samples, first: int):
                                        margin=MARGIN)
     for index in np.flatnonzero(~ok):
         k = int(index) + first
-        sp = generator._make(plan.coordinates(k), plan.anchor, 'check',
-                             tool_quaternion=plan.tool_quaternion(k))
+        sp = generator.evaluate(plan.coordinates(k), plan.anchor,
+                                tool_quaternion=plan.tool_quaternion(k))
         position = _position_violations(sp.violations)
         if position:
             return k, sp, position
     return None
-
-
-def _position_violations(violations) -> tuple:
-    return tuple(v for v in violations if not isinstance(v, MotionViolation))
 
 
 def _evaluate(generator, plan) -> tuple:
@@ -313,41 +397,42 @@ def _evaluate(generator, plan) -> tuple:
             return failure, rho_v, rho_a, peaks
         r_v, r_a = _ratios(generator, samples)
         rho_v, rho_a = max(rho_v, r_v), max(rho_a, r_a)
-        peaks = tuple(max(a, b) for a, b in zip(peaks, _peaks(samples)))
+        peaks = (max(peaks[0], float(np.max(np.abs(samples.rates)))),
+                 max(peaks[1], float(np.max(np.abs(samples.accelerations)))))
     return None, rho_v, rho_a, peaks
 
 
-def _peaks(samples) -> tuple:
-    if not len(samples.rates):
-        return 0.0, 0.0
-    return float(np.max(np.abs(samples.rates))), float(np.max(np.abs(samples.accelerations)))
+class _TooSlow(Exception):
+    def __init__(self, plan, limiting, scale, peaks):
+        super().__init__(limiting)
+        self.plan, self.limiting, self.scale, self.peaks = plan, limiting, scale, peaks
 
 
-def _plan(generator, kind, coords, anchor, target, scale):
+def _plan(generator, kind, coords, anchor, target, scale, line=None, path=None):
     """
     Plan, check and slow down.
 
+    :param line: the :class:`Line` of a straight plan (``path``: its start ``(s, s_dot,
+        s_ddot)``), or None for a free plan.
     :returns: ``(plan, failure or None, limiting, iterations, (peak speed, peak
         acceleration))``.
     :raises _TooSlow: when the bounds would have to be scaled below ``move_min_scale``.
-    :raises ValueError: when Ruckig fails.
+    :raises ValueError: when Ruckig fails or the move is too long.
     """
-    space = generator.space
-    c0, v0, a0 = coords
-    goal = target.coordinates if target is not None else None
-    delta = [g - c for g, c in zip(goal, c0)] if goal is not None else list(v0)
+    dofs = generator.space.dofs
+    zero = (0.0,) * dofs
+    goal = None if target is None else target.coordinates
     limiting = ''
     for iteration in range(1, MAX_ITERATIONS + 1):
-        bounds = axis_bounds(space.groups, delta, v0, a0, generator.config.kinematic, scale)
-        trajectories = _trajectories(generator, kind, coords, goal, bounds)
+        segments = _segments(generator, kind, coords, goal, scale, line, path)
         if kind == 'stop':
-            end = final_state(trajectories[-1])[0]
-            final = (tuple(end), (0.0,) * space.dofs, (0.0,) * space.dofs)
-            quaternion = None
+            end = (segments[-1].at(segments[-1].trajectory.duration)[0] if line is not None
+                   else tuple(final_state(segments[-1].trajectory)[0]))
+            final, quaternion = (tuple(end), zero, zero), None
         else:
-            final = (tuple(goal), (0.0,) * space.dofs, (0.0,) * space.dofs)
+            final = (tuple(goal), zero, zero)
             quaternion = target.requested[1] if target.anchor is not None else None
-        plan = Plan(kind, trajectories, generator.period, anchor, final, quaternion, scale)
+        plan = Plan(kind, segments, generator.period, anchor, final, quaternion, scale, line)
         if kind == 'move' and plan.duration > generator.config.max_duration:
             raise ValueError(f'the move would take {plan.duration:.6g} s, longer than '
                              f'move_max_duration {generator.config.max_duration:g} s')
@@ -365,32 +450,42 @@ def _plan(generator, kind, coords, anchor, target, scale):
     raise _TooSlow(plan, limiting, scale, peaks)
 
 
-class _TooSlow(Exception):
-    def __init__(self, plan, limiting, scale, peaks):
-        super().__init__(limiting)
-        self.plan, self.limiting, self.scale, self.peaks = plan, limiting, scale, peaks
-
-
 def plan_move(generator, coords, anchor, target) -> Plan:
     """
     Plan a move from ``coords`` to ``target``; ``Plan.result`` says whether it may run.
 
+    From rest the move is planned along the line to the target, else freely. A target
+    outside a position limit is refused at once (no path is planned).
+
     :param coords: current ``(c, c_dot, c_ddot)`` (re-anchored).
     :param target: a :class:`~stewart_ros.core.move_spaces.Target`.
     """
-    info = {'target': target.requested, 'reached': target.reached,
-            'tool_error': target.error}
+    info = {'target': target.requested, 'reached': target.reached, 'tool_error': target.error}
     dofs = generator.space.dofs
-    at_target = generator._make((target.coordinates, (0.0,) * dofs, (0.0,) * dofs),
-                                target.anchor, 'check',
-                                tool_quaternion=target.requested[1] if target.anchor else None)
+    zero = (0.0,) * dofs
+    with np.errstate(over='ignore', invalid='ignore'):      # a far target overflows: refused
+        at_target = generator.evaluate((target.coordinates, zero, zero), target.anchor,
+                                       tool_quaternion=target.requested[1] if target.anchor
+                                       else None)
     violations = _position_violations(at_target.violations)
     if violations:
         return _refused(f'the target violates {"; ".join(map(str, violations))}',
                         violations=violations, **info)
+    c0, v0, a0 = coords
+    line = path = None
+    if not any(v0) and not any(a0):
+        delta = tuple(g - c for g, c in zip(target.coordinates, c0))
+        line = Line(tuple(c0), delta, line_bounds(generator.space.groups, delta))
+        path = (0.0, 0.0, 0.0)
+        if max(abs(d) for d in delta) <= EXACT:          # already there
+            plan = Plan('move', [], generator.period, anchor,
+                        (tuple(target.coordinates), zero, zero),
+                        target.requested[1] if target.anchor else None, 1.0, line)
+            plan.result = MovePlan(True, 'move', straight=True, **info)
+            return plan
     try:
         plan, failure, limiting, iterations, peaks = _plan(generator, 'move', coords, anchor,
-                                                           target, 1.0)
+                                                           target, 1.0, line, path)
     except ValueError as err:
         return _refused(str(err), **info)
     except _TooSlow as slow:
@@ -403,10 +498,12 @@ def plan_move(generator, coords, anchor, target) -> Plan:
         return _refused(f'the move would violate {"; ".join(map(str, violations))} at '
                         f't = {t:.6g} s', first_failure_time=t, violations=violations,
                         failure_tool_pose=(sp.tool_position, sp.tool_quaternion),
-                        scale=plan.scale, iterations=iterations, **info)
+                        scale=plan.scale, iterations=iterations, straight=line is not None,
+                        **info)
     plan.result = MovePlan(True, 'move', duration=plan.duration, scale=plan.scale,
-                           limiting=limiting, peak_actuator_speed=peaks[0],
-                           peak_actuator_acceleration=peaks[1], iterations=iterations, **info)
+                           limiting=limiting, straight=line is not None,
+                           peak_actuator_speed=peaks[0], peak_actuator_acceleration=peaks[1],
+                           iterations=iterations, **info)
     return plan
 
 
@@ -416,16 +513,20 @@ def _refused(reason, **fields) -> Plan:
     return plan
 
 
-def plan_stop(generator, coords, anchor, scale) -> Plan:
+def plan_stop(generator, coords, anchor, running: Plan, k: int) -> Plan:
     """
-    Plan a stop from ``coords`` at the bounds of the running motion (scaled by ``scale``).
+    Plan a stop from cycle ``k`` of the running plan, at its bounds (and scale).
 
-    A stop always runs. If its path would violate a position limit (possible only after a
-    re-plan turned the motion), the result names it: the cycle before it holds the pose.
+    A straight plan stops along its line, a free one with Ruckig's velocity interface in
+    every coordinate. A stop always runs. If its path would violate a position limit
+    (possible only after a re-plan turned the motion), the result names it: the cycle before
+    it holds the pose.
     """
+    line = running.line
+    path = running.path_state(k) if line is not None else None
     try:
-        plan, failure, limiting, iterations, peaks = _plan(generator, 'stop', coords, anchor,
-                                                           None, scale)
+        plan, failure, limiting, iterations, peaks = _plan(
+            generator, 'stop', coords, anchor, None, running.scale, line, path)
         reason = ''
     except _TooSlow as slow:
         plan, failure, limiting, iterations = slow.plan, None, slow.limiting, MAX_ITERATIONS
@@ -440,7 +541,7 @@ def plan_stop(generator, coords, anchor, scale) -> Plan:
         fields = {'first_failure_time': t, 'violations': violations,
                   'failure_tool_pose': (sp.tool_position, sp.tool_quaternion)}
     plan.result = MovePlan(True, 'stop', reason=reason, duration=plan.duration,
-                           scale=plan.scale, limiting=limiting, peak_actuator_speed=peaks[0],
-                           peak_actuator_acceleration=peaks[1], iterations=iterations,
-                           **fields)
+                           scale=plan.scale, limiting=limiting, straight=line is not None,
+                           peak_actuator_speed=peaks[0], peak_actuator_acceleration=peaks[1],
+                           iterations=iterations, **fields)
     return plan

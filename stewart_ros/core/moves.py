@@ -165,7 +165,7 @@ class MotionGenerator:
         """
         p, q = validate_pose(position, quaternion)
         coords, anchor = self.space.rest(p.tolist(), q.tolist())
-        sp = self._make(coords, anchor, IDLE)
+        sp = self.evaluate(coords, anchor)
         if sp.violations:
             raise MotionError('the pose violates ' + '; '.join(map(str, sp.violations)))
         self._coords, self._anchor, self._current = coords, anchor, sp
@@ -210,12 +210,16 @@ class MotionGenerator:
 
         :returns: the plan of the stop; ``duration`` is the time to rest (0 when idle).
         """
-        if self._plan is None:
+        running = self._plan
+        if running is None:
             result = MovePlan(True, 'stop')
             self._last_plan = result
             return result
-        coords, anchor = self.space.reanchor(self._coords, self._anchor)
-        plan = plan_stop(self, coords, anchor, self._plan.scale)
+        if running.line is None:
+            coords, anchor = self.space.reanchor(self._coords, self._anchor)
+        else:                                   # along the line, in the line's coordinates
+            coords, anchor = self._coords, self._anchor
+        plan = plan_stop(self, coords, anchor, running, self._k)
         self._last_plan = plan.result
         self._begin(plan, coords, anchor)
         return plan.result
@@ -236,8 +240,10 @@ class MotionGenerator:
         else:
             state = STOPPING if plan.kind == 'stop' else MOVING
         coords = plan.coordinates(k)
-        sp = self._make(coords, plan.anchor, state, plan=plan, k=k,
-                        tool_quaternion=plan.tool_quaternion(k))
+        elapsed = k * self.period
+        sp = self.evaluate(coords, plan.anchor, tool_quaternion=plan.tool_quaternion(k),
+                           state=state, elapsed=elapsed,
+                           remaining=max(0.0, plan.duration - elapsed), scale=plan.scale)
         if sp.violations:
             return self._abort(sp.violations)
         self._coords, self._anchor, self._current = coords, plan.anchor, sp
@@ -268,18 +274,19 @@ class MotionGenerator:
         self._fault = tuple(violations)
         return sp
 
-    def _make(self, coords, anchor, state, *, plan=None, k=0, tool_quaternion=None) -> Setpoint:
+    def evaluate(self, coords, anchor, *, tool_quaternion=None, state: str = IDLE,
+                 elapsed: float = 0.0, remaining: float = 0.0,
+                 scale: float = 1.0) -> Setpoint:
+        """
+        Compute the setpoint of plan coordinates, with every limit it violates.
+
+        The command cycle's computation (also what the pre-check asks about a sample it
+        flags). ``tool_quaternion`` replaces the orientation of the coordinates (the exact
+        target at the end of a move).
+        """
         c, cd, cdd = coords
         out = self.space.setpoint(c, cd, cdd, anchor, tool_quaternion)
-        violations = out[11] + check_setpoint(self, out)
-        if plan is None:
-            elapsed = remaining = 0.0
-            scale = 1.0
-        else:
-            elapsed = k * self.period
-            remaining = max(0.0, plan.duration - elapsed)
-            scale = plan.scale
         return Setpoint(tuple(out[0]), tuple(out[1]), tuple(out[2]), tuple(out[3]),
                         tuple(out[4]), tuple(out[5]), tuple(out[6]), tuple(out[7]),
                         tuple(out[8]), tuple(out[9]), tuple(out[10]), state, elapsed,
-                        remaining, scale, violations)
+                        remaining, scale, out[11] + check_setpoint(self, out))

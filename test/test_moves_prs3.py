@@ -1,0 +1,188 @@
+# Copyright 2026 stewart_ros contributors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Moves of a 3-PRS: planned in (z, psi, theta), tool targets by their tilt and height.
+
+A 3-PRS follows three of a tool pose's six coordinates: the direction of the tool z axis
+(two tilts) and the height of the tool origin along the work z axis. The tool origin's
+other two coordinates and the yaw follow from the constraints; the plan reports how far
+the reached tool pose is from the requested one.
+"""
+
+from conftest import CONFIG_DIR
+import numpy as np
+import pytest
+from scipy.spatial.transform import Rotation
+
+from stewart_ros.core import prs3
+from stewart_ros.core.frames import BASE, WORK
+from stewart_ros.core.mechanism import mechanism_from_file
+from stewart_ros.core.motion_params import motion_config_from_parameters
+from stewart_ros.core.moves import IDLE, MotionGenerator
+from stewart_ros.core.prs3.fast_motion import fast_motion
+
+PRS3 = CONFIG_DIR / 'prs3_li_xu2005.yaml'
+DT = 1e-3
+
+
+def generator(**params):
+    mechanism = mechanism_from_file(PRS3)
+    return MotionGenerator(mechanism, motion_config_from_parameters(params, 3))
+
+
+def run(gen):
+    out = []
+    while True:
+        out.append(gen.step())
+        if out[-1].state == IDLE:
+            return out
+
+
+def homogeneous(p, q):
+    M = np.eye(4)
+    M[:3, :3] = Rotation.from_quat(q).as_matrix()
+    M[:3, 3] = p
+    return M
+
+
+def tilt_quat(psi, theta):
+    return tuple(Rotation.from_euler('xy', [psi, theta]).as_quat())
+
+
+def test_single_sample_motion_agrees_with_the_vectorised_kinematics():
+    g = mechanism_from_file(PRS3).geometry
+    rng = np.random.default_rng(4)
+    fast = fast_motion(g)
+    for _ in range(40):
+        x = np.array(g.home) + rng.normal(0.0, [0.01, 0.05, 0.05])
+        xd, xdd = rng.normal(0.0, 0.2, 3), rng.normal(0.0, 2.0, 3)
+        ref = prs3.platform_motion(g, x, xd, xdd)
+        p, q, twist, acc, d, dd, ddd = fast.evaluate(tuple(x), tuple(xd), tuple(xdd))
+        np.testing.assert_allclose(p, ref.position[0], atol=1e-15)
+        assert (Rotation.from_quat(q).inv() * Rotation.from_matrix(ref.R[0])).magnitude() < 1e-14
+        np.testing.assert_allclose(twist, np.r_[ref.velocity[0], ref.omega[0]], atol=1e-14)
+        np.testing.assert_allclose(acc, np.r_[ref.acceleration[0], ref.omega_dot[0]],
+                                   atol=1e-13)
+        np.testing.assert_allclose(d, ref.sliders[0], atol=1e-15)
+        np.testing.assert_allclose(dd, ref.slider_rates[0], atol=1e-14)
+        np.testing.assert_allclose(ddd, ref.slider_accelerations[0], atol=1e-13)
+    far = fast.evaluate((2.0, 0.0, 0.0), (0.0,) * 3, (0.0,) * 3)
+    assert far is None
+
+
+def test_platform_target_moves_the_height_and_tilts_and_reports_the_parasitic_rest():
+    gen = generator()
+    psi, theta, z = 0.06, -0.04, 0.48
+    plan = gen.start((0.0, 0.0, z), tilt_quat(psi, theta), BASE)
+    assert plan.accepted, plan.reason
+    assert plan.straight
+    stream = run(gen)
+    last = stream[-1]
+    # independently: the constrained pose of the same height and tilts (servo mode's answer)
+    x = prs3.coordinates_from_pose((0.0, 0.0, z), tilt_quat(psi, theta))
+    p, q = prs3.constrained_pose(gen.mechanism.geometry, *x)
+    np.testing.assert_allclose(last.position, p, atol=1e-15)
+    assert (Rotation.from_quat(last.quaternion).inv() * Rotation.from_quat(q)).magnitude() < 1e-15
+    answer = gen.mechanism.ik(0.0, 0.0, z, *tilt_quat(psi, theta))
+    np.testing.assert_allclose(last.actuator_positions, answer.commands, atol=1e-15)
+    assert last.twist == (0.0,) * 6 and last.actuator_rates == (0.0, 0.0, 0.0)
+    # the requested x = y = 0 is not reached: the parasitic shift is what is reported
+    distance = np.linalg.norm(np.array(p) - (0.0, 0.0, z))
+    assert distance > 1e-4
+    assert plan.tool_error[0] == pytest.approx(distance, abs=1e-15)
+    # straight in (z, psi, theta)
+    X = np.array([prs3.coordinates_from_pose(s.position, s.quaternion) for s in stream])
+    x0 = np.array(gen.mechanism.geometry.home)
+    d = (np.array(x) - x0) / np.linalg.norm(np.array(x) - x0)
+    assert np.max(np.linalg.norm((X - x0) - np.outer((X - x0) @ d, d), axis=1)) < 1e-12
+
+
+def test_tool_target_fixes_the_tool_axis_and_height():
+    tool = [0.03, -0.02, 0.1, *Rotation.from_euler('x', 0.2).as_quat()]
+    work = [0.05, 0.0, 0.2, *Rotation.from_euler('xz', [0.1, 0.7]).as_quat()]
+    gen = generator(tool_frame_pose=tool, work_frame_pose=work)
+    p_req = (0.01, 0.02, 0.35)
+    q_req = tuple((Rotation.from_euler('y', 0.05) * Rotation.from_euler('x', 0.15)).as_quat())
+    plan = gen.start(p_req, q_req, WORK)
+    assert plan.accepted, plan.reason
+    last = run(gen)[-1]
+    reached = homogeneous(last.tool_position, last.tool_quaternion)
+    requested = homogeneous(p_req, q_req)
+    # followed: the tool z axis (in W) and the height of the tool origin along W's z
+    np.testing.assert_allclose(reached[:3, 2], requested[:3, 2], atol=1e-12)
+    assert reached[2, 3] == pytest.approx(p_req[2], abs=1e-12)
+    # the rest is the mechanism's: reported, by the independent distance and angle
+    assert plan.tool_error[0] == pytest.approx(np.linalg.norm(reached[:3, 3] - p_req),
+                                               abs=1e-12)
+    angle = Rotation.from_matrix(reached[:3, :3].T @ requested[:3, :3]).magnitude()
+    assert plan.tool_error[1] == pytest.approx(angle, abs=1e-12)
+    assert plan.tool_error[0] > 1e-3
+    # the platform pose is a constrained one (limb-plane residuals zero)
+    residual = prs3.constraint_residuals(gen.mechanism.geometry, last.position, last.quaternion)
+    np.testing.assert_allclose(residual, 0.0, atol=1e-15)
+    # a tool pose the mechanism can reach is reached exactly
+    gen2 = generator(tool_frame_pose=tool, work_frame_pose=work)
+    p, q = prs3.constrained_pose(gen2.mechanism.geometry, 0.47, -0.05, 0.08)
+    target = gen2.config.frames.tool_pose(tuple(p), tuple(q))
+    plan2 = gen2.start(*target, WORK)
+    assert plan2.accepted and plan2.tool_error[0] < 1e-12 and plan2.tool_error[1] < 1e-12
+    last2 = run(gen2)[-1]
+    np.testing.assert_allclose(last2.tool_position, target[0], atol=1e-12)
+
+
+def test_slider_speed_limit_slows_the_move_and_the_stream_keeps_it():
+    target = ((0.0, 0.0, 0.5), tilt_quat(0.1, 0.05))
+    free = generator()
+    free_plan = free.start(*target, BASE)
+    gen = generator(leg_max_speed=[0.01])
+    plan = gen.start(*target, BASE)
+    assert plan.accepted and plan.scale < 0.5 and plan.limiting.endswith('.max_speed')
+    assert plan.duration > free_plan.duration
+    stream = run(gen)
+    D = np.array([gen.mechanism.home_actuators()] + [s.actuator_positions for s in stream])
+    speed = np.abs(np.diff(D, axis=0)) / DT
+    tolerance = np.max(np.abs(np.diff(D, 2, axis=0))) / DT ** 2 * DT / 2
+    assert np.max(speed) <= 0.01 + tolerance
+    assert np.max(speed) >= 0.97 * 0.01
+    # the setpoint rates and accelerations are the derivatives of the slider stream
+    Dd = np.array([s.actuator_rates for s in stream])
+    Ddd = np.array([s.actuator_accelerations for s in stream])
+    np.testing.assert_allclose(Dd[1:-1], (D[3:] - D[1:-2]) / (2 * DT), atol=1e-6)
+    np.testing.assert_allclose(Ddd[1:-1], (Dd[2:] - Dd[:-2]) / (2 * DT), atol=2e-3)
+
+
+def test_tool_speed_bound_is_kept_by_slowing_down():
+    """A tool far above the platform moves faster than the tilts: the magnitude is checked."""
+    gen = generator(tool_frame_pose=[0.0, 0.0, 0.5, 0.0, 0.0, 0.0, 1.0],
+                    max_linear_velocity=0.02, max_angular_velocity=0.5)
+    plan = gen.start((0.0, 0.0, 0.47), tilt_quat(0.12, 0.0), BASE)
+    assert plan.accepted and plan.scale < 1.0
+    assert plan.limiting == 'cartesian.linear_velocity'
+    stream = run(gen)
+    P = np.array([s.tool_position for s in stream])
+    speed = np.linalg.norm(np.diff(P, axis=0), axis=1) / DT
+    accel = np.linalg.norm(np.diff(P, 2, axis=0), axis=1) / DT ** 2
+    assert np.max(speed) <= 0.02 + np.max(accel) * DT / 2
+    assert np.max(speed) >= 0.95 * 0.02
+
+
+def test_stop_and_cartesian_limits():
+    gen = generator(cartesian_max_tilt=0.08)
+    refused = gen.start((0.0, 0.0, 0.47), tilt_quat(0.1, 0.0), BASE)
+    assert not refused.accepted and [v.limit for v in refused.violations] == ['tilt']
+    assert gen.start((0.0, 0.0, 0.5), tilt_quat(0.05, 0.0), BASE).accepted
+    [gen.step() for _ in range(150)]
+    plan = gen.stop()
+    assert plan.accepted and plan.straight and plan.duration > 0.0
+    stream = run(gen)
+    assert stream[-1].actuator_rates == (0.0, 0.0, 0.0) and stream[-1].state == IDLE
+    assert len(stream) == round(plan.duration / DT)
+
+
+def test_a_horizontal_work_z_axis_is_refused():
+    mechanism = mechanism_from_file(PRS3)
+    config = motion_config_from_parameters(
+        {'work_frame_pose': [0.0, 0.0, 0.0, *Rotation.from_euler('x', np.pi / 2).as_quat()]},
+        3)
+    with pytest.raises(ValueError, match='work_frame_pose: the work z axis is horizontal'):
+        MotionGenerator(mechanism, config)
