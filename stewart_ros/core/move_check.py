@@ -168,8 +168,8 @@ class Segment:
         P, V, A = (x.T for x in self.sampled.sample(times))
         if self.line is None:
             return P, V, A
-        o, d = (np.asarray(x, dtype=float)[:, None] for x in (self.line.origin,
-                                                               self.line.direction))
+        o = np.asarray(self.line.origin, dtype=float)[:, None]
+        d = np.asarray(self.line.direction, dtype=float)[:, None]
         return o + d * P, d * V, d * A
 
 
@@ -279,7 +279,7 @@ def line_bounds(groups, delta) -> tuple:
 
 
 def _segments(generator, kind, coords, goal, scale, line, path):
-    """The Ruckig segments of a plan at ``scale``."""
+    """Compute the Ruckig segments of a plan at ``scale``."""
     period = generator.period
     if line is not None:
         bounds = [[b * scale ** (k + 1)] for k, b in enumerate(line.bounds)]
