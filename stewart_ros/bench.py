@@ -22,6 +22,7 @@ SUITES = {
     'fk': None,
     'dynamics': None,
     'prs3': None,
+    'motion': 'hexapod.yaml',
     'nodes': 'hexapod.yaml',
     'soak': 'hexapod.yaml',
     'rate': 'hexapod.yaml',

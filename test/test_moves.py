@@ -403,3 +403,23 @@ def test_reset_refuses_a_pose_outside_the_limits_and_status_reports_progress():
     assert status.elapsed == pytest.approx(0.1) and status.remaining == pytest.approx(
         plan.duration - 0.1)
     assert gen.setpoint.remaining == pytest.approx(status.remaining)
+
+
+def test_configuration_changes_only_while_idle_and_keeps_the_pose():
+    gen = generator()
+    pose = (gen.setpoint.position, gen.setpoint.quaternion)
+    tool = motion_config_from_parameters({'tool_frame_pose': [0.0, 0.0, 0.1, 0.0, 0.0, 0.0,
+                                                              1.0]}, 6)
+    gen.configure(tool)
+    assert (gen.setpoint.position, gen.setpoint.quaternion) == pose
+    assert gen.setpoint.tool_position == pytest.approx((0.0, 0.0, 0.65), abs=1e-15)
+    tight = motion_config_from_parameters({'cartesian_z_range': [0.7, 0.8]}, 6)
+    with pytest.raises(MotionError, match='z_min'):
+        gen.configure(tight)
+    assert gen.config is tool
+    gen.start((0.02, 0.0, 0.56), (0.0, 0.0, 0.0, 1.0), BASE)
+    gen.step()
+    with pytest.raises(MotionError, match='only while idle'):
+        gen.configure(tool)
+    status = gen.status().as_dict()
+    assert status['state'] == MOVING and status['last_plan']['accepted']

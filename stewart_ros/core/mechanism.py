@@ -76,8 +76,16 @@ class StewartMechanism:
         self.actuator_min = geometry.leg_min_length
         self.actuator_max = geometry.leg_max_length
         self._fast = ik.FastIK(geometry)
-        self._joints = tuple((tuple(geometry.platform_joints[i].tolist()),
-                              tuple(geometry.base_joints[i].tolist())) for i in range(6))
+        # per leg: (a_i, b_i), base axis, platform axis, stroke, for actuator_state
+        self._legs = tuple(
+            ((tuple(geometry.platform_joints[i].tolist()),
+              tuple(geometry.base_joints[i].tolist())),
+             tuple(geometry.base_joint_axes[i].tolist()),
+             tuple(geometry.platform_joint_axes[i].tolist()),
+             float(geometry.leg_min_length[i]), float(geometry.leg_max_length[i]))
+            for i in range(6))
+        self._cos_base = math.cos(geometry.base_joint_max_angle)
+        self._cos_platform = math.cos(geometry.platform_joint_max_angle)
 
     def ik(self, x, y, z, qx, qy, qz, qw, twist=None) -> IKAnswer:
         """Leg lengths, rates and violations of a pose (unit quaternion)."""
@@ -147,25 +155,47 @@ class StewartMechanism:
             within &= np.all(cos_p >= math.cos(g.platform_joint_max_angle - margin), axis=0)
         return ActuatorMotion(lengths.T, rates.T, acc.T, within)
 
-    def actuator_accelerations(self, x, y, z, qx, qy, qz, qw, twist, acceleration) -> list:
+    def actuator_state(self, x, y, z, qx, qy, qz, qw, twist, acceleration) -> tuple:
         """
-        Leg accelerations (m/s^2) of one platform motion, in pure Python.
+        Leg lengths, rates, accelerations and violated limits of one motion, pure Python.
 
-        The formula of :meth:`actuator_motion` for one pose (unit quaternion), twist and
-        acceleration (6 values each, platform origin, base frame).
+        The formulas of :meth:`actuator_motion` for one pose (unit quaternion), twist and
+        acceleration (6 values each, platform origin, base frame), in one pass; the stroke
+        and cone test is the one of :meth:`ik` (the same expressions), which names the
+        violations when it fails.
+
+        :returns: ``(lengths, rates, accelerations, violations)``, lists and a tuple.
         """
         R = quaternion_to_matrix_tuple(qx, qy, qz, qw)
-        return [_leg_motion((x, y, z), R, twist, acceleration, a, b)[5]
-                for a, b in self._joints]
+        r0, r1, r2, r3, r4, r5, r6, r7, r8 = R
+        p = (x, y, z)
+        lengths, rates, accelerations = [], [], []
+        ok = True
+        cb, cp = self._cos_base, self._cos_platform
+        for (a, b), (ux, uy, uz), (cx, cy, cz), lo, hi in self._legs:
+            sx, sy, sz, length, rate, acc = _leg_motion(p, R, twist, acceleration, a, b,
+                                                        math.sqrt)
+            lengths.append(length)
+            rates.append(rate)
+            accelerations.append(acc)
+            if not (lo <= length <= hi):
+                ok = False
+            elif (sx * ux + sy * uy + sz * uz < cb * length
+                  or -(sx * (r0 * cx + r1 * cy + r2 * cz) + sy * (r3 * cx + r4 * cy + r5 * cz)
+                       + sz * (r6 * cx + r7 * cy + r8 * cz)) < cp * length):
+                ok = False
+        violations = () if ok else self.ik(x, y, z, qx, qy, qz, qw).violations
+        return lengths, rates, accelerations, violations
 
 
-def _leg_motion(p, R, twist, acceleration, a, b) -> tuple:
+def _leg_motion(p, R, twist, acceleration, a, b, sqrt=np.sqrt) -> tuple:
     """
     Leg vector, length, rate and acceleration of one leg, arithmetic only.
 
     :param p: platform origin components; ``R``: the 9 row-major entries of ``R_BP``;
         ``twist``, ``acceleration``: 6 components each; ``a``, ``b``: the leg's platform and
-        base joints. Floats for one sample, arrays (broadcast) for many.
+        base joints. Floats for one sample (``sqrt``: ``math.sqrt``), arrays (broadcast)
+        for many.
     :returns: ``(sx, sy, sz, length, rate, acceleration)``.
     """
     r0, r1, r2, r3, r4, r5, r6, r7, r8 = R
@@ -175,7 +205,7 @@ def _leg_motion(p, R, twist, acceleration, a, b) -> tuple:
     ry = r3 * a[0] + r4 * a[1] + r5 * a[2]
     rz = r6 * a[0] + r7 * a[1] + r8 * a[2]
     sx, sy, sz = p[0] + rx - b[0], p[1] + ry - b[1], p[2] + rz - b[2]
-    length = (sx * sx + sy * sy + sz * sz) ** 0.5
+    length = sqrt(sx * sx + sy * sy + sz * sz)
     cx, cy, cz = wy * rz - wz * ry, wz * rx - wx * rz, wx * ry - wy * rx    # w x Ra
     ux, uy, uz = vx + cx, vy + cy, vz + cz                                  # s_dot
     ex = ax + dy * rz - dz * ry + wy * cz - wz * cy                          # s_ddot

@@ -313,21 +313,25 @@ def check_setpoint(generator, out) -> tuple:
     """
     cfg = generator.config
     found = cfg.cartesian.check(out[7], out[8]) if cfg.cartesian.active else ()
-    names = generator.mechanism.actuator_names
     slack = 1.0 + CYCLE_TOLERANCE
-    for limit, values, bounds in ((MAX_SPEED, out[5], cfg.leg_max_speed),
-                                  (MAX_ACCELERATION, out[6], cfg.leg_max_acceleration)):
-        for i, (v, bound) in enumerate(zip(values, bounds)):
-            if abs(v) > bound * slack:
-                found += (MotionViolation(i, names[i], limit, abs(v), bound),)
+    speed, acceleration = cfg.leg_max_speed, cfg.leg_max_acceleration
+    for i, (v, a) in enumerate(zip(out[5], out[6])):
+        if abs(v) > speed[i] * slack:
+            found += (MotionViolation(i, generator.mechanism.actuator_names[i], MAX_SPEED,
+                                      abs(v), speed[i]),)
+        if abs(a) > acceleration[i] * slack:
+            found += (MotionViolation(i, generator.mechanism.actuator_names[i],
+                                      MAX_ACCELERATION, abs(a), acceleration[i]),)
     k = cfg.kinematic
-    for limit, vector, bound in ((LINEAR_VELOCITY, out[9][:3], k.linear[0]),
-                                 (ANGULAR_VELOCITY, out[9][3:], k.angular[0]),
-                                 (LINEAR_ACCELERATION, out[10][:3], k.linear[1]),
-                                 (ANGULAR_ACCELERATION, out[10][3:], k.angular[1])):
-        value = math.sqrt(vector[0] ** 2 + vector[1] ** 2 + vector[2] ** 2)
-        if value > bound * slack:
-            found += (MotionViolation(-1, 'cartesian', limit, value, bound),)
+    vx, vy, vz, wx, wy, wz = out[9]
+    ax, ay, az, bx, by, bz = out[10]
+    for limit, square, bound in ((LINEAR_VELOCITY, vx * vx + vy * vy + vz * vz, k.linear[0]),
+                                 (ANGULAR_VELOCITY, wx * wx + wy * wy + wz * wz, k.angular[0]),
+                                 (LINEAR_ACCELERATION, ax * ax + ay * ay + az * az, k.linear[1]),
+                                 (ANGULAR_ACCELERATION, bx * bx + by * by + bz * bz,
+                                  k.angular[1])):
+        if square > (bound * slack) ** 2:
+            found += (MotionViolation(-1, 'cartesian', limit, math.sqrt(square), bound),)
     return found
 
 

@@ -121,8 +121,7 @@ class HexapodSpace:
         self.frames = config.frames
         k = config.kinematic
         self.groups = (((0, 1, 2), k.linear), ((3, 4, 5), k.angular))
-        self._solve = mechanism.ik
-        self._accelerations = mechanism.actuator_accelerations
+        self._actuators = mechanism.actuator_state
 
     def rest(self, position, quaternion) -> tuple:
         """Coordinates and anchor of the platform pose ``X_BP`` at rest."""
@@ -155,10 +154,9 @@ class HexapodSpace:
         q = tool_quaternion or rotate_by_vector(*c[3:], *anchor)
         w, dw = angular_motion(c[3:], cd[3:], cdd[3:])
         p_BP, q_BP, twist, acc = self.frames.platform_motion(p, q, cd[:3], w, cdd[:3], dw)
-        answer = self._solve(*p_BP, *q_BP, twist)
-        accelerations = self._accelerations(*p_BP, *q_BP, twist, acc)
-        return (p_BP, q_BP, twist, acc, answer.commands, answer.rates, accelerations, p, q,
-                tuple(cd[:3]) + w, tuple(cdd[:3]) + dw, answer.violations)
+        lengths, rates, accelerations, violations = self._actuators(*p_BP, *q_BP, twist, acc)
+        return (p_BP, q_BP, twist, acc, lengths, rates, accelerations, p, q,
+                tuple(cd[:3]) + w, tuple(cdd[:3]) + dw, violations)
 
     def evaluate(self, C, CD, CDD, anchor, *, margin: float) -> Samples:
         """Evaluate N coordinate states (arrays (N, 6)) for the pre-check."""

@@ -104,6 +104,16 @@ class MotionStatus:
     last_plan: MovePlan | None
     fault: tuple
 
+    def as_dict(self) -> dict:
+        """Plain-data form for diagnostics (key ``violation.<leg>.<limit>`` per fault)."""
+        out = {'state': self.state, 'elapsed': self.elapsed, 'remaining': self.remaining,
+               'duration': self.duration, 'scale': self.scale}
+        if self.last_plan is not None:
+            out['last_plan'] = self.last_plan.as_dict()
+        for v in self.fault:
+            out[f'violation.{v.leg_name}.{v.limit}'] = v.value
+        return out
+
 
 def _zero(values) -> tuple:
     return (0.0,) * len(values)
@@ -172,6 +182,29 @@ class MotionGenerator:
         self._plan = None
         self._fault = ()
         return sp
+
+    def configure(self, config) -> None:
+        """
+        Take a new configuration (frames, limits, bounds) while idle.
+
+        The commanded pose stays where it is (the platform does not move); its tool pose
+        follows the new frames.
+
+        :raises MotionError: while a motion runs, or when the commanded pose violates the
+            new limits (the configuration is then unchanged).
+        """
+        if self._plan is not None:
+            raise MotionError('the configuration can change only while idle')
+        old = self.config, self.space, self.period
+        cur = self._current
+        self.config = config
+        self.space = type(self.space)(self.mechanism, config)
+        self.period = config.period
+        try:
+            self.reset(cur.position, cur.quaternion)
+        except (MotionError, ValueError):
+            self.config, self.space, self.period = old
+            raise
 
     # --- requests ------------------------------------------------------------------------
 

@@ -102,17 +102,20 @@ def _coefficient_arrays(t2) -> tuple:
 
 def _angular(r, r_dot, r_ddot, coefficients) -> tuple:
     rx, ry, rz = r
+    dx, dy, dz = r_dot
+    ex, ey, ez = r_ddot
     a, b, ap, bp = coefficients(rx * rx + ry * ry + rz * rz)
-    c1 = cross(r, r_dot)
-    c2 = cross(r, c1)
-    f1 = cross(r, r_ddot)
-    f2 = cross(r, f1)
-    g = cross(r_dot, c1)
-    k = rx * r_dot[0] + ry * r_dot[1] + rz * r_dot[2]
-    w = tuple(r_dot[i] + a * c1[i] + b * c2[i] for i in range(3))
-    w_dot = tuple(r_ddot[i] + a * f1[i] + b * f2[i] + k * (ap * c1[i] + bp * c2[i]) + b * g[i]
-                  for i in range(3))
-    return w, w_dot
+    (c1x, c1y, c1z) = c1 = cross(r, r_dot)
+    c2x, c2y, c2z = cross(r, c1)
+    (f1x, f1y, f1z) = f1 = cross(r, r_ddot)
+    f2x, f2y, f2z = cross(r, f1)
+    gx, gy, gz = cross(r_dot, c1)
+    k = rx * dx + ry * dy + rz * dz
+    ka, kb = k * ap, k * bp
+    return ((dx + a * c1x + b * c2x, dy + a * c1y + b * c2y, dz + a * c1z + b * c2z),
+            (ex + a * f1x + b * f2x + ka * c1x + kb * c2x + b * gx,
+             ey + a * f1y + b * f2y + ka * c1y + kb * c2y + b * gy,
+             ez + a * f1z + b * f2z + ka * c1z + kb * c2z + b * gz))
 
 
 def angular_motion(r, r_dot, r_ddot) -> tuple:
