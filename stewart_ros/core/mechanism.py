@@ -132,28 +132,30 @@ class StewartMechanism:
         :param accelerations: their derivatives, shape (N, 6).
         :param margin: the strokes (m) and cone angles (rad) are tightened by this much
             for ``within``, so that a pose passing it passes the single-pose check too.
+
+        Each argument may also be a tuple of its components (arrays of shape (N,)).
         """
         g = self.geometry
+        p, t, acc = columns(positions), columns(twists), columns(accelerations)
         R = quaternion_to_matrix_tuple(*columns(quaternions))
-        # Leg constants as (6, 1) columns against samples of shape (N,): results (6, N),
-        # every operation running over N in its inner loop.
-        a, b = (tuple(v[:, k:k + 1] for k in range(3))
-                for v in (g.platform_joints, g.base_joints))
-        sx, sy, sz, lengths, rates, acc = _leg_motion(columns(positions), R, columns(twists),
-                                                      columns(accelerations), a, b)
-        within = np.all((lengths >= g.leg_min_length[:, None] + margin)
-                        & (lengths <= g.leg_max_length[:, None] - margin), axis=0)
-        if g.base_joint_max_angle < math.pi:
-            u = g.base_joint_axes
-            cos_b = (sx * u[:, 0:1] + sy * u[:, 1:2] + sz * u[:, 2:3]) / lengths
-            within &= np.all(cos_b >= math.cos(g.base_joint_max_angle - margin), axis=0)
-        if g.platform_joint_max_angle < math.pi:
-            c0, c1, c2 = (g.platform_joint_axes[:, k:k + 1] for k in range(3))
-            cos_p = -(sx * (R[0] * c0 + R[1] * c1 + R[2] * c2)
-                      + sy * (R[3] * c0 + R[4] * c1 + R[5] * c2)
-                      + sz * (R[6] * c0 + R[7] * c1 + R[8] * c2)) / lengths
-            within &= np.all(cos_p >= math.cos(g.platform_joint_max_angle - margin), axis=0)
-        return ActuatorMotion(lengths.T, rates.T, acc.T, within)
+        r0, r1, r2, r3, r4, r5, r6, r7, r8 = R
+        n = len(p[0])
+        lengths, rates, accs = np.empty((6, n)), np.empty((6, n)), np.empty((6, n))
+        within = np.ones(n, dtype=bool)
+        # One leg at a time on contiguous arrays of the N samples, its constants as floats:
+        # numpy runs these without broadcasting, several times faster than (6, N) arrays.
+        cb = math.cos(g.base_joint_max_angle - margin)
+        cp = math.cos(g.platform_joint_max_angle - margin)
+        for i, ((a, b), (ux, uy, uz), (cx, cy, cz), lo, hi) in enumerate(self._legs):
+            sx, sy, sz, length, rate, leg_acc = _leg_motion(p, R, t, acc, a, b)
+            lengths[i], rates[i], accs[i] = length, rate, leg_acc
+            within &= (length >= lo + margin) & (length <= hi - margin)
+            if g.base_joint_max_angle < math.pi:
+                within &= sx * ux + sy * uy + sz * uz >= cb * length
+            if g.platform_joint_max_angle < math.pi:
+                within &= -(sx * (r0 * cx + r1 * cy + r2 * cz) + sy * (r3 * cx + r4 * cy + r5 * cz)
+                            + sz * (r6 * cx + r7 * cy + r8 * cz)) >= cp * length
+        return ActuatorMotion(lengths.T, rates.T, accs.T, within)
 
     def actuator_state(self, x, y, z, qx, qy, qz, qw, twist, acceleration) -> tuple:
         """

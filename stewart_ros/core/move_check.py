@@ -473,8 +473,8 @@ def plan_move(generator, coords, anchor, target) -> Plan:
                                        else None)
     violations = _position_violations(at_target.violations)
     if violations:
-        return _refused(f'the target violates {"; ".join(map(str, violations))}',
-                        violations=violations, **info)
+        return refused(f'the target violates {"; ".join(map(str, violations))}',
+                       violations=violations, **info)
     c0, v0, a0 = coords
     line = path = None
     if not any(v0) and not any(a0):
@@ -491,19 +491,19 @@ def plan_move(generator, coords, anchor, target) -> Plan:
         plan, failure, limiting, iterations, peaks = _plan(generator, 'move', coords, anchor,
                                                            target, 1.0, line, path)
     except ValueError as err:
-        return _refused(str(err), **info)
+        return refused(str(err), **info)
     except _TooSlow as slow:
-        return _refused(f'the move would need slowing below move_min_scale '
-                        f'{generator.config.min_scale:g} (to {slow.scale:.3g}) to respect '
-                        f'{slow.limiting}', limiting=slow.limiting, scale=slow.scale, **info)
+        return refused(f'the move would need slowing below move_min_scale '
+                       f'{generator.config.min_scale:g} (to {slow.scale:.3g}) to respect '
+                       f'{slow.limiting}', limiting=slow.limiting, scale=slow.scale, **info)
     if failure is not None:
         k, sp, violations = failure
         t = k * generator.period
-        return _refused(f'the move would violate {"; ".join(map(str, violations))} at '
-                        f't = {t:.6g} s', first_failure_time=t, violations=violations,
-                        failure_tool_pose=(sp.tool_position, sp.tool_quaternion),
-                        scale=plan.scale, iterations=iterations, straight=line is not None,
-                        **info)
+        return refused(f'the move would violate {"; ".join(map(str, violations))} at '
+                       f't = {t:.6g} s', first_failure_time=t, violations=violations,
+                       failure_tool_pose=(sp.tool_position, sp.tool_quaternion),
+                       scale=plan.scale, iterations=iterations, straight=line is not None,
+                       **info)
     plan.result = MovePlan(True, 'move', duration=plan.duration, scale=plan.scale,
                            limiting=limiting, straight=line is not None,
                            peak_actuator_speed=peaks[0], peak_actuator_acceleration=peaks[1],
@@ -511,7 +511,8 @@ def plan_move(generator, coords, anchor, target) -> Plan:
     return plan
 
 
-def _refused(reason, **fields) -> Plan:
+def refused(reason, **fields) -> Plan:
+    """Return a plan that does not run, with the reason and what else is known."""
     plan = Plan('move', [], 1.0, None, ((), (), ()), None, 1.0)
     plan.result = MovePlan(False, 'move', reason=reason, **fields)
     return plan

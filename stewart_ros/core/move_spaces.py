@@ -164,7 +164,7 @@ class HexapodSpace:
         q = quaternion_product(quaternions_from_rotation_vectors(c[3:]), anchor)
         w, dw = angular_motions(c[3:], cd[3:], cdd[3:])
         motion = self.frames.platform_motion(c[:3], q, cd[:3], w, cdd[:3], dw)
-        m = self.mechanism.actuator_motion(*(rows(x) for x in motion), margin=margin)
+        m = self.mechanism.actuator_motion(*motion, margin=margin)
         return Samples(m.within, C[:, :3], rows(q), rows(cd[:3] + w), rows(cdd[:3] + dw),
                        m.rates, m.accelerations)
 

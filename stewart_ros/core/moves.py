@@ -27,7 +27,7 @@ from dataclasses import dataclass, replace
 
 from stewart_ros.core.frames import WORK
 from stewart_ros.core.mechanism import STEWART
-from stewart_ros.core.move_check import check_setpoint, MovePlan, plan_move, plan_stop
+from stewart_ros.core.move_check import check_setpoint, MovePlan, plan_move, plan_stop, refused
 from stewart_ros.core.move_spaces import HexapodSpace, Prs3Space
 from stewart_ros.core.pose import validate_pose
 
@@ -221,6 +221,21 @@ class MotionGenerator:
             accepted nothing changes (the running motion, if any, goes on).
         :raises PoseError: on a non-finite target or a non-unit quaternion.
         """
+        plan, coords, anchor = self._plan_to(position, quaternion, frame)
+        self._last_plan = plan.result
+        if plan.result.accepted:
+            self._begin(plan, coords, anchor)
+        return plan.result
+
+    def check(self, position, quaternion, frame: str = WORK) -> MovePlan:
+        """
+        Answer what :meth:`start` would (plan and pre-check), changing nothing.
+
+        :raises PoseError: on a non-finite target or a non-unit quaternion.
+        """
+        return self._plan_to(position, quaternion, frame)[0].result
+
+    def _plan_to(self, position, quaternion, frame) -> tuple:
         p, q = validate_pose(position, quaternion)
         coords, anchor = self.space.reanchor(self._coords, self._anchor)
         cur = self._current
@@ -228,14 +243,8 @@ class MotionGenerator:
             target = self.space.target(frame, tuple(p.tolist()), tuple(q.tolist()),
                                        (cur.tool_position, cur.tool_quaternion), anchor)
         except ValueError as err:
-            result = MovePlan(False, 'move', reason=str(err))
-            self._last_plan = result
-            return result
-        plan = plan_move(self, coords, anchor, target)
-        self._last_plan = plan.result
-        if plan.result.accepted:
-            self._begin(plan, coords, anchor)
-        return plan.result
+            return refused(str(err)), coords, anchor
+        return plan_move(self, coords, anchor, target), coords, anchor
 
     def stop(self) -> MovePlan:
         """

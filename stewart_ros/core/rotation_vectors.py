@@ -147,7 +147,13 @@ def quaternions_from_rotation_vectors(r) -> tuple:
 
 
 def columns(a) -> tuple:
-    """Components of the rows of ``a`` (shape (N, k)) as k contiguous arrays of shape (N,)."""
+    """
+    Components of the rows of ``a`` (shape (N, k)) as k contiguous arrays of shape (N,).
+
+    A tuple (already components) is returned as it is.
+    """
+    if isinstance(a, tuple):
+        return a
     return tuple(np.ascontiguousarray(np.asarray(a, dtype=float).T))
 
 
