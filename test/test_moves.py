@@ -12,6 +12,8 @@ bound between samples by their next derivative times ``dt / 2``.
 """
 
 import math
+import threading
+import time
 
 from conftest import CONFIG_DIR
 import numpy as np
@@ -423,3 +425,45 @@ def test_configuration_changes_only_while_idle_and_keeps_the_pose():
         gen.configure(tool)
     status = gen.status().as_dict()
     assert status['state'] == MOVING and status['last_plan']['accepted']
+
+
+def test_a_move_prepared_ahead_takes_over_at_its_cycle():
+    """prepare() in a worker thread while step() runs; adopt() switches at the cycle."""
+    target = ((-0.03, 0.05, 0.57), quat([0.0, 0.05, 0.1]))
+    gen, twin = generator(max_linear_velocity=0.02), generator(max_linear_velocity=0.02)
+    for g in (gen, twin):
+        assert g.start((0.06, 0.0, 0.58), (0.0, 0.0, 0.0, 1.0), BASE).accepted
+        for _ in range(300):
+            g.step()
+    box = {}
+    worker = threading.Thread(target=lambda: box.setdefault(
+        'prepared', gen.prepare(*target, BASE, lead=1000)))
+    worker.start()
+    before = []
+    while worker.is_alive():                    # the command timer goes on meanwhile
+        before.append(gen.step())
+        time.sleep(2e-4)
+    worker.join()
+    prepared = box['prepared']
+    takeover = prepared.takeover
+    assert prepared.result.accepted and 1300 <= takeover < 300 + len(before) + 1000
+    assert gen.adopt(prepared)
+    stream = before + run(gen)
+    assert all(s.state == MOVING for s in stream[:takeover - 300])
+    # the same as starting the move at that cycle (a second generator)
+    for _ in range(takeover - 300):
+        twin.step()
+    assert twin.start(*target, BASE).accepted
+    expected = run(twin)
+    after = stream[takeover - 300:]
+    assert len(after) == len(expected)
+    assert all(a.position == b.position and a.twist == b.twist for a, b in zip(after, expected))
+    assert stream[-1].position == pytest.approx(target[0], abs=1e-15)
+    # outdated: another start came in between; too late: its cycle has passed
+    outdated = gen.prepare((0.0, 0.0, 0.56), (0.0, 0.0, 0.0, 1.0), BASE)
+    assert gen.start((0.02, 0.0, 0.56), (0.0, 0.0, 0.0, 1.0), BASE).accepted
+    assert not gen.adopt(outdated)
+    late = gen.prepare((0.0, 0.0, 0.56), (0.0, 0.0, 0.0, 1.0), BASE, lead=5)
+    for _ in range(10):
+        gen.step()
+    assert not gen.adopt(late) and gen.state == MOVING

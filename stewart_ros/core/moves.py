@@ -5,114 +5,41 @@ Moves: a target pose becomes a smooth, limit-respecting stream of setpoints.
 
 A node holds one :class:`MotionGenerator` and calls :meth:`~MotionGenerator.start` when a
 target arrives, :meth:`~MotionGenerator.step` on each tick of its command timer (publishing
-the :class:`Setpoint` it returns) and :meth:`~MotionGenerator.stop` on a stop request.
+the :class:`~stewart_ros.core.setpoints.Setpoint` it returns) and
+:meth:`~MotionGenerator.stop` on a stop request.
 
 * A move goes from the commanded state (position, velocity and acceleration of the tool
   frame in W) to the target at rest, time-optimal under jerk, acceleration and velocity
-  bounds (Ruckig, phase-synchronised: from rest the tool origin moves on a straight line
-  and the tool turns about a fixed axis through the pivot). A new target during a move is
-  planned from the current state, without a jump in velocity or acceleration.
-* Before a move starts, every sample it will command (one per ``1 / command_rate``, the
-  last exactly the target) is checked (:mod:`stewart_ros.core.move_check`): strokes, joint
-  cones, Cartesian soft limits, actuator speed and acceleration, and the magnitudes of the
-  tool's velocity and acceleration. A position limit anywhere refuses the move (first
-  failing time, limits, pose), and the running move, if any, goes on. If only speeds or
-  accelerations fail, the bounds are scaled by ``s, s^2, s^3`` until they hold (``s`` is
-  reported). Each cycle's setpoint is checked again as it is computed.
-* :meth:`~MotionGenerator.stop` brings the motion to rest with Ruckig's velocity interface
-  (target velocity zero) within the same bounds; its path is checked as well.
+  bounds (Ruckig): from rest along the straight line (the tool origin on a line, the tool
+  turning about a fixed axis through the pivot); a new target during a move is planned
+  from the current state, without a jump in velocity or acceleration.
+* Before a move starts, every sample it will command is checked
+  (:mod:`stewart_ros.core.move_check`); a position limit anywhere refuses it (the running
+  move goes on), speeds and accelerations alone slow it down uniformly. Each cycle's
+  setpoint is checked again as it is computed.
+* :meth:`~MotionGenerator.stop` brings the motion to rest within the same bounds.
+
+Threads: the pre-check of a move takes milliseconds, so a node can run
+:meth:`~MotionGenerator.prepare` in a worker thread for a move that takes over some cycles
+ahead, while its timer thread keeps calling :meth:`~MotionGenerator.step`, then hand the
+result to :meth:`~MotionGenerator.adopt`. Every other method is for one thread (the
+timer's).
 """
 
-from dataclasses import dataclass, replace
+from dataclasses import replace
+import threading
 
 from stewart_ros.core.frames import WORK
 from stewart_ros.core.mechanism import STEWART
-from stewart_ros.core.move_check import check_setpoint, MovePlan, plan_move, plan_stop, refused
+from stewart_ros.core.move_check import (check_setpoint, MovePlan, plan_move, plan_stop,
+                                         refused)
 from stewart_ros.core.move_spaces import HexapodSpace, Prs3Space
 from stewart_ros.core.pose import validate_pose
+from stewart_ros.core.setpoints import (IDLE, MotionError, MotionStatus, MOVING,
+                                        PreparedMove, Setpoint, STOPPING)
 
-IDLE = 'idle'
-MOVING = 'moving'
-STOPPING = 'stopping'
-
-
-class MotionError(ValueError):
-    """A request the motion generator cannot take (e.g. a start pose outside the limits)."""
-
-
-@dataclass(frozen=True)
-class Setpoint:
-    """
-    What one command cycle commands.
-
-    :ivar position, quaternion: platform pose ``X_BP`` (m; x, y, z, w).
-    :ivar twist: ``(v, w)`` of the platform origin in B, m/s and rad/s.
-    :ivar acceleration: its derivative, m/s^2 and rad/s^2 (feed-forward).
-    :ivar actuator_positions, actuator_rates, actuator_accelerations: per actuator, m,
-        m/s, m/s^2.
-    :ivar tool_position, tool_quaternion: tool pose ``X_WT``.
-    :ivar tool_twist, tool_acceleration: velocity of the tool origin and angular velocity,
-        in W, and their derivatives.
-    :ivar state: :data:`IDLE`, :data:`MOVING` or :data:`STOPPING`.
-    :ivar elapsed: time since the running move (or stop) began, s.
-    :ivar remaining: time until it is at rest, s (0 when idle).
-    :ivar scale: uniform slow-down of the running move (1.0: none).
-    :ivar violations: empty, except when the motion was aborted because its next sample
-        would violate these limits; the setpoint then holds the last commanded pose.
-    """
-
-    position: tuple
-    quaternion: tuple
-    twist: tuple
-    acceleration: tuple
-    actuator_positions: tuple
-    actuator_rates: tuple
-    actuator_accelerations: tuple
-    tool_position: tuple
-    tool_quaternion: tuple
-    tool_twist: tuple
-    tool_acceleration: tuple
-    state: str = IDLE
-    elapsed: float = 0.0
-    remaining: float = 0.0
-    scale: float = 1.0
-    violations: tuple = ()
-
-    @property
-    def at_rest(self) -> bool:
-        """Tell whether nothing moves (idle)."""
-        return self.state == IDLE
-
-
-@dataclass(frozen=True)
-class MotionStatus:
-    """
-    Progress of the motion, for diagnostics.
-
-    :ivar state: :data:`IDLE`, :data:`MOVING` or :data:`STOPPING`.
-    :ivar elapsed, remaining, duration: s.
-    :ivar scale: uniform slow-down of the running motion.
-    :ivar last_plan: the answer to the last start or stop, or None.
-    :ivar fault: limits whose violation aborted the last motion (empty: none).
-    """
-
-    state: str
-    elapsed: float
-    remaining: float
-    duration: float
-    scale: float
-    last_plan: MovePlan | None
-    fault: tuple
-
-    def as_dict(self) -> dict:
-        """Plain-data form for diagnostics (key ``violation.<leg>.<limit>`` per fault)."""
-        out = {'state': self.state, 'elapsed': self.elapsed, 'remaining': self.remaining,
-               'duration': self.duration, 'scale': self.scale}
-        if self.last_plan is not None:
-            out['last_plan'] = self.last_plan.as_dict()
-        for v in self.fault:
-            out[f'violation.{v.leg_name}.{v.limit}'] = v.value
-        return out
+__all__ = ['IDLE', 'MOVING', 'STOPPING', 'MotionError', 'MotionGenerator', 'MotionStatus',
+           'MovePlan', 'PreparedMove', 'Setpoint']
 
 
 def _zero(values) -> tuple:
@@ -137,7 +64,11 @@ class MotionGenerator:
         self.space = space(mechanism, config)
         self.period = config.period
         g = mechanism.geometry
+        self._lock = threading.Lock()
         self._plan = None
+        self._pending = None
+        self._version = 0
+        self._k = 0
         self._last_plan = None
         self._fault = ()
         self.reset(g.home_position if position is None else position,
@@ -178,8 +109,11 @@ class MotionGenerator:
         sp = self.evaluate(coords, anchor)
         if sp.violations:
             raise MotionError('the pose violates ' + '; '.join(map(str, sp.violations)))
-        self._coords, self._anchor, self._current = coords, anchor, sp
-        self._plan = None
+        with self._lock:
+            self._coords, self._anchor, self._current = coords, anchor, sp
+            self._plan = self._pending = None
+            self._k = 0
+            self._version += 1
         self._fault = ()
         return sp
 
@@ -221,11 +155,9 @@ class MotionGenerator:
             accepted nothing changes (the running motion, if any, goes on).
         :raises PoseError: on a non-finite target or a non-unit quaternion.
         """
-        plan, coords, anchor = self._plan_to(position, quaternion, frame)
-        self._last_plan = plan.result
-        if plan.result.accepted:
-            self._begin(plan, coords, anchor)
-        return plan.result
+        prepared = self.prepare(position, quaternion, frame)
+        self.adopt(prepared)
+        return prepared.result
 
     def check(self, position, quaternion, frame: str = WORK) -> MovePlan:
         """
@@ -233,26 +165,73 @@ class MotionGenerator:
 
         :raises PoseError: on a non-finite target or a non-unit quaternion.
         """
-        return self._plan_to(position, quaternion, frame)[0].result
+        return self.prepare(position, quaternion, frame).result
 
-    def _plan_to(self, position, quaternion, frame) -> tuple:
+    def prepare(self, position, quaternion, frame: str = WORK, *, lead: int = 0
+                ) -> PreparedMove:
+        """
+        Plan and pre-check a move that takes over ``lead`` cycles from now; change nothing.
+
+        The move starts from the state the running motion will have then (the tool pose
+        of that cycle is also the reference of a :data:`~stewart_ros.core.frames.TOOL`
+        target). Safe to call from another thread while :meth:`step` runs; give the result
+        to :meth:`adopt` before that cycle.
+
+        :param lead: command cycles until the takeover (0: from the current state).
+        :raises PoseError: on a non-finite target or a non-unit quaternion.
+        """
         p, q = validate_pose(position, quaternion)
-        coords, anchor = self.space.reanchor(self._coords, self._anchor)
-        cur = self._current
+        with self._lock:
+            base, k, version = self._plan, self._k, self._version
+            coords, anchor, cur = self._coords, self._anchor, self._current
+        takeover = k
+        if base is not None and lead > 0:
+            takeover = k + int(lead)
+            coords, anchor = base.coordinates(takeover), base.anchor
+            cur = self.evaluate(coords, anchor, tool_quaternion=base.tool_quaternion(takeover))
+        coords, anchor = self.space.reanchor(coords, anchor)
         try:
             target = self.space.target(frame, tuple(p.tolist()), tuple(q.tolist()),
                                        (cur.tool_position, cur.tool_quaternion), anchor)
         except ValueError as err:
-            return refused(str(err)), coords, anchor
-        return plan_move(self, coords, anchor, target), coords, anchor
+            plan = refused(str(err))
+        else:
+            plan = plan_move(self, coords, anchor, target)
+        return PreparedMove(plan.result, takeover, plan, coords, anchor, base, version)
+
+    def adopt(self, prepared: PreparedMove) -> bool:
+        """
+        Make a prepared move the running motion from its takeover cycle.
+
+        :returns: True when it will run (now, or when :meth:`step` reaches its cycle);
+            False, changing nothing, when it was refused or the motion has moved on since
+            it was prepared (another start, stop or reset, or its cycle has passed).
+        """
+        self._last_plan = prepared.result
+        if not prepared.result.accepted or prepared.version != self._version:
+            return False
+        base = prepared.base
+        if self._plan is base and (base is None or self._k <= prepared.takeover):
+            if base is None or self._k == prepared.takeover:
+                self._begin(prepared.plan, prepared.coords, prepared.anchor)
+            else:
+                self._pending = prepared
+            return True
+        if self._plan is None and base is not None and prepared.takeover >= base.steps:
+            self._begin(prepared.plan, prepared.coords, prepared.anchor)    # base finished
+            return True
+        return False
 
     def stop(self) -> MovePlan:
         """
         Bring the motion to rest within the bounds (Ruckig's velocity interface, v = 0).
 
+        A straight move stops on its line. A prepared move not yet taken over is dropped.
+
         :returns: the plan of the stop; ``duration`` is the time to rest (0 when idle).
         """
         running = self._plan
+        self._pending = None
         if running is None:
             result = MovePlan(True, 'stop')
             self._last_plan = result
@@ -272,11 +251,13 @@ class MotionGenerator:
 
         Idle: the commanded pose, at rest. The last sample of a move is exactly the target.
         """
+        pending = self._pending
+        if pending is not None and (self._plan is None or self._k >= pending.takeover):
+            self._begin(pending.plan, pending.coords, pending.anchor)
         plan = self._plan
         if plan is None:
             return self._current
-        self._k += 1
-        k = self._k
+        k = self._k + 1
         if k >= plan.steps:
             state = IDLE
         else:
@@ -287,34 +268,38 @@ class MotionGenerator:
                            state=state, elapsed=elapsed,
                            remaining=max(0.0, plan.duration - elapsed), scale=plan.scale)
         if sp.violations:
-            return self._abort(sp.violations)
-        self._coords, self._anchor, self._current = coords, plan.anchor, sp
-        if state == IDLE:
-            self._plan = None
+            return self._abort(sp)
+        with self._lock:
+            self._k, self._coords, self._anchor, self._current = k, coords, plan.anchor, sp
+            if state == IDLE:
+                self._plan = None
         return sp
 
     # --- internals -----------------------------------------------------------------------
 
     def _begin(self, plan, coords, anchor) -> None:
-        self._plan = plan
-        self._k = 0
-        self._coords, self._anchor = coords, anchor
+        with self._lock:
+            self._plan, self._pending = plan, None
+            self._k = 0
+            self._coords, self._anchor = coords, anchor
+            self._version += 1
         self._fault = ()
 
-    def _abort(self, violations) -> Setpoint:
+    def _abort(self, failed: Setpoint) -> Setpoint:
+        """Hold the last commanded pose at rest; the setpoint names what the next violated."""
         cur = self._current
-        sp = replace(cur, twist=_zero(cur.twist), acceleration=_zero(cur.acceleration),
-                     actuator_rates=_zero(cur.actuator_rates),
-                     actuator_accelerations=_zero(cur.actuator_accelerations),
-                     tool_twist=_zero(cur.tool_twist),
-                     tool_acceleration=_zero(cur.tool_acceleration), state=IDLE, elapsed=0.0,
-                     remaining=0.0, scale=1.0, violations=tuple(violations))
+        hold = Setpoint(cur.position, cur.quaternion, _zero(cur.twist), _zero(cur.acceleration),
+                        cur.actuator_positions, _zero(cur.actuator_rates),
+                        _zero(cur.actuator_accelerations), cur.tool_position,
+                        cur.tool_quaternion, _zero(cur.tool_twist), _zero(cur.tool_acceleration))
         c = self._coords[0]
-        self._coords = (c, (0.0,) * len(c), (0.0,) * len(c))
-        self._current = replace(sp, violations=())
-        self._plan = None
-        self._fault = tuple(violations)
-        return sp
+        with self._lock:
+            self._coords = (c, _zero(c), _zero(c))
+            self._current = hold
+            self._plan = self._pending = None
+            self._version += 1
+        self._fault = failed.violations
+        return replace(hold, violations=failed.violations)
 
     def evaluate(self, coords, anchor, *, tool_quaternion=None, state: str = IDLE,
                  elapsed: float = 0.0, remaining: float = 0.0,
