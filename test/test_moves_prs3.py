@@ -186,3 +186,18 @@ def test_a_horizontal_work_z_axis_is_refused():
         3)
     with pytest.raises(ValueError, match='work_frame_pose: the work z axis is horizontal'):
         MotionGenerator(mechanism, config)
+
+
+def test_hostile_targets_are_refused_without_an_exception():
+    gen = generator(tool_frame_pose=[0.0, 0.0, 0.05, 0.0, 0.0, 0.0, 1.0])
+    home = gen.setpoint
+    for frame in (BASE, WORK, 'tool'):
+        for p, q in (((0.0, 0.0, 0.46), (1.0, 0.0, 0.0, 0.0)),       # turned over
+                     ((0.0, 0.0, 0.46), (0.0, 1.0, 0.0, 0.0)),
+                     ((0.0, 0.0, 1e308), (0.0, 0.0, 0.0, 1.0)),
+                     ((0.0, 0.0, -1e300), (0.0, 0.0, 0.0, 1.0)),
+                     ((0.0, 0.0, 5.0), (0.0, 0.0, 0.0, 1.0))):
+            with np.errstate(all='ignore'):
+                plan = gen.start(p, q, frame)
+            assert not plan.accepted and plan.violations, (frame, p, q)
+            assert gen.state == IDLE and gen.step() == home

@@ -266,21 +266,31 @@ class Prs3Space:
         if out is None:
             return self._unreachable(c)
         p_BP, q_BP, twist, acc, sliders, rates, accelerations = out
-        violations = ()
-        for i, d in enumerate(sliders):
-            if d < self._min[i]:
-                violations += (LimitViolation(i, self._names[i], SLIDER_MIN, d, self._min[i]),)
-            elif d > self._max[i]:
-                violations += (LimitViolation(i, self._names[i], SLIDER_MAX, d, self._max[i]),)
+        violations = self._strokes(sliders)
         p_WT, q_WT, tool_twist, tool_acc = self.frames.tool_motion(p_BP, q_BP, twist, acc)
         return (p_BP, q_BP, twist, acc, list(sliders), list(rates), list(accelerations), p_WT,
                 q_WT, tool_twist, tool_acc, violations)
 
+    def _strokes(self, sliders) -> tuple:
+        """Stroke violations of slider positions, and ``reach`` for a leg that cannot."""
+        out = ()
+        for i, d in enumerate(sliders):
+            if not math.isfinite(d):
+                out += (LimitViolation(i, self._names[i], REACH, math.nan,
+                                       self.geometry.leg_length),)
+            elif d < self._min[i]:
+                out += (LimitViolation(i, self._names[i], SLIDER_MIN, d, self._min[i]),)
+            elif d > self._max[i]:
+                out += (LimitViolation(i, self._names[i], SLIDER_MAX, d, self._max[i]),)
+        return out
+
     def _unreachable(self, c) -> tuple:
+        """Refuse a sample without second-order motion (a leg cannot reach, or turned over)."""
         p_BP, q_BP, _, _, sliders, _, _ = self._pose(*c)
-        violations = tuple(LimitViolation(i, self._names[i], REACH, math.nan,
-                                          self.geometry.leg_length)
-                           for i in range(3) if not math.isfinite(sliders[i]))
+        violations = self._strokes(sliders)
+        if not violations:      # the platform turned over: no leg holds it in this assembly
+            violations = tuple(LimitViolation(i, self._names[i], REACH, math.nan,
+                                              self.geometry.leg_length) for i in range(3))
         p_WT, q_WT = self.frames.tool_pose(p_BP, q_BP)
         nan3 = [math.nan] * 3
         return (p_BP, q_BP, (0.0,) * 6, (0.0,) * 6, list(sliders), nan3, nan3, p_WT, q_WT,

@@ -46,7 +46,9 @@ class Prs3FastMotion:
         :param x_ddot: their second derivatives.
         :returns: ``(position, quaternion, twist, acceleration, sliders, rates,
             accelerations)`` as tuples (m; x, y, z, w; (v, w) of the origin in B; its
-            derivative; m; m/s; m/s^2), or None when a leg cannot reach.
+            derivative; m; m/s; m/s^2), or None when a leg cannot reach or the tilts are a
+            half turn (``cos psi + cos theta = sin psi sin theta = 0``: the platform turned
+            over, where the parasitic yaw has no derivative).
         """
         z, psi, theta = x
         zd, pd, td = x_dot
@@ -55,6 +57,8 @@ class Prs3FastMotion:
         if not all(math.isfinite(d) for d in sliders):
             return None
         sp, cp, st, ct = math.sin(psi), math.cos(psi), math.sin(theta), math.cos(theta)
+        if sp * st == 0.0 and cp + ct == 0.0:
+            return None
         (f_p, f_t), (f_pp, f_pt, f_tt) = yaw_partials(sp, cp, st, ct)
         fd = f_p * pd + f_t * td
         fdd = f_pp * pd * pd + 2.0 * f_pt * pd * td + f_tt * td * td + f_p * pdd + f_t * tdd
