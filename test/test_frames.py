@@ -4,6 +4,7 @@
 
 import math
 
+from motion_cases import homogeneous
 import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
@@ -13,14 +14,6 @@ from stewart_ros.core.frames import (BASE, Frames, frames_from_values, pose_from
 from stewart_ros.core.pose import PoseError
 from stewart_ros.core.rotation_vectors import (angular_motion, angular_motions,
                                                quaternions_from_rotation_vectors)
-
-
-def homogeneous(p, q):
-    """4x4 transform of a pose, from scipy (independent of the code under test)."""
-    M = np.eye(4)
-    M[:3, :3] = Rotation.from_quat(q).as_matrix()
-    M[:3, 3] = p
-    return M
 
 
 def random_frames(seed) -> Frames:

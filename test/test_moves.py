@@ -16,6 +16,7 @@ import threading
 import time
 
 from conftest import CONFIG_DIR
+from motion_cases import homogeneous, make_generator, run
 import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
@@ -33,31 +34,11 @@ DT = 1e-3
 
 
 def generator(config_file=HEXAPOD, **params):
-    mechanism = mechanism_from_file(config_file)
-    return MotionGenerator(mechanism, motion_config_from_parameters(
-        params, len(mechanism.actuator_names)))
-
-
-def run(gen, limit=200000):
-    """Step until idle; the setpoints of the cycles."""
-    out = []
-    for _ in range(limit):
-        sp = gen.step()
-        out.append(sp)
-        if sp.state == IDLE:
-            return out
-    raise AssertionError('the motion did not end')
+    return make_generator(config_file, **params)
 
 
 def quat(rotvec):
     return tuple(Rotation.from_rotvec(rotvec).as_quat())
-
-
-def homogeneous(p, q):
-    M = np.eye(4)
-    M[:3, :3] = Rotation.from_quat(q).as_matrix()
-    M[:3, 3] = p
-    return M
 
 
 def differences(x, order):

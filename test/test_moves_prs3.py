@@ -10,6 +10,7 @@ the reached tool pose is from the requested one.
 """
 
 from conftest import CONFIG_DIR
+from motion_cases import homogeneous, make_generator, run
 import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
@@ -26,23 +27,7 @@ DT = 1e-3
 
 
 def generator(**params):
-    mechanism = mechanism_from_file(PRS3)
-    return MotionGenerator(mechanism, motion_config_from_parameters(params, 3))
-
-
-def run(gen):
-    out = []
-    while True:
-        out.append(gen.step())
-        if out[-1].state == IDLE:
-            return out
-
-
-def homogeneous(p, q):
-    M = np.eye(4)
-    M[:3, :3] = Rotation.from_quat(q).as_matrix()
-    M[:3, 3] = p
-    return M
+    return make_generator(PRS3, **params)
 
 
 def tilt_quat(psi, theta):

@@ -84,8 +84,6 @@ class StewartMechanism:
              tuple(geometry.platform_joint_axes[i].tolist()),
              float(geometry.leg_min_length[i]), float(geometry.leg_max_length[i]))
             for i in range(6))
-        self._cos_base = math.cos(geometry.base_joint_max_angle)
-        self._cos_platform = math.cos(geometry.platform_joint_max_angle)
 
     def ik(self, x, y, z, qx, qy, qz, qw, twist=None) -> IKAnswer:
         """Leg lengths, rates and violations of a pose (unit quaternion)."""
@@ -162,31 +160,18 @@ class StewartMechanism:
         Leg lengths, rates, accelerations and violated limits of one motion, pure Python.
 
         The formulas of :meth:`actuator_motion` for one pose (unit quaternion), twist and
-        acceleration (6 values each, platform origin, base frame), in one pass; the stroke
-        and cone test is the one of :meth:`ik` (the same expressions), which names the
-        violations when it fails.
+        acceleration (6 values each, platform origin, base frame); lengths and the stroke
+        and cone test are those of :meth:`ik`.
 
         :returns: ``(lengths, rates, accelerations, violations)``, lists and a tuple.
         """
+        lengths, _, violations = self._fast.solve(x, y, z, qx, qy, qz, qw)
         R = quaternion_to_matrix_tuple(qx, qy, qz, qw)
-        r0, r1, r2, r3, r4, r5, r6, r7, r8 = R
-        p = (x, y, z)
-        lengths, rates, accelerations = [], [], []
-        ok = True
-        cb, cp = self._cos_base, self._cos_platform
-        for (a, b), (ux, uy, uz), (cx, cy, cz), lo, hi in self._legs:
-            sx, sy, sz, length, rate, acc = _leg_motion(p, R, twist, acceleration, a, b,
-                                                        math.sqrt)
-            lengths.append(length)
-            rates.append(rate)
-            accelerations.append(acc)
-            if not (lo <= length <= hi):
-                ok = False
-            elif (sx * ux + sy * uy + sz * uz < cb * length
-                  or -(sx * (r0 * cx + r1 * cy + r2 * cz) + sy * (r3 * cx + r4 * cy + r5 * cz)
-                       + sz * (r6 * cx + r7 * cy + r8 * cz)) < cp * length):
-                ok = False
-        violations = () if ok else self.ik(x, y, z, qx, qy, qz, qw).violations
+        rates, accelerations = [], []
+        for (a, b), _, _, _, _ in self._legs:
+            motion = _leg_motion((x, y, z), R, twist, acceleration, a, b, math.sqrt)
+            rates.append(motion[4])
+            accelerations.append(motion[5])
         return lengths, rates, accelerations, violations
 
 
