@@ -308,7 +308,7 @@ def test_stop_brings_the_motion_to_rest_within_the_bounds():
     gen = generator()
     start = gen.setpoint.tool_position
     target = (0.07, -0.04, 0.58)
-    assert gen.start(target, (0.0, 0.0, 0.0, 1.0), BASE).accepted
+    assert gen.start(target, quat([0.0, 0.0, 0.3]), BASE).accepted
     moving = [gen.step() for _ in range(400)]
     assert np.linalg.norm(moving[-1].tool_twist[:3]) > 0.05
     plan = gen.stop()
@@ -320,13 +320,16 @@ def test_stop_brings_the_motion_to_rest_within_the_bounds():
     last = stopping[-1]
     assert last.tool_twist == (0.0,) * 6 and last.actuator_rates == (0.0,) * 6
     stream = moving + stopping
-    assert_tool_stream_within(stream, gen.config, start=start, rotation=False)
+    assert_tool_stream_within(stream, gen.config, start=start)
     # at rest on the straight path, short of the target
     p = np.array(last.tool_position)
     d = np.array(target) - np.array(start)
     s = (p - start) @ d / (d @ d)
     assert 0.0 < s < 1.0
-    np.testing.assert_allclose(p, np.array(start) + s * d, atol=1e-9)
+    np.testing.assert_allclose(p, np.array(start) + s * d, atol=1e-12)
+    # and turned about the move's axis by the same fraction
+    angle = Rotation.from_quat(last.tool_quaternion).as_rotvec()
+    np.testing.assert_allclose(angle, [0.0, 0.0, 0.3 * s], atol=1e-12)
     assert gen.status().state == IDLE
     assert gen.stop().duration == 0.0
 

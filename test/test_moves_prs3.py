@@ -53,6 +53,16 @@ def test_single_sample_motion_agrees_with_the_vectorised_kinematics():
         np.testing.assert_allclose(ddd, ref.slider_accelerations[0], atol=1e-13)
     far = fast.evaluate((2.0, 0.0, 0.0), (0.0,) * 3, (0.0,) * 3)
     assert far is None
+    # the same formulas over arrays of samples (the pre-check)
+    X = np.array(g.home) + rng.normal(0.0, [0.01, 0.05, 0.05], (200, 3))
+    X[0] = (2.0, 0.0, 0.0)                                          # cannot reach
+    XD, XDD = rng.normal(0.0, 0.2, (200, 3)), rng.normal(0.0, 2.0, (200, 3))
+    arrays, regular = fast.evaluate_arrays(tuple(X.T), tuple(XD.T), tuple(XDD.T))
+    assert not regular[0] and regular[1:].all()
+    for k in range(1, 200):
+        one = fast.evaluate(tuple(X[k]), tuple(XD[k]), tuple(XDD[k]))
+        for a, b in zip(arrays, one):
+            np.testing.assert_allclose([c[k] for c in a], b, rtol=0.0, atol=1e-14)
 
 
 def test_platform_target_moves_the_height_and_tilts_and_reports_the_parasitic_rest():

@@ -25,7 +25,7 @@ import numpy as np
 from stewart_ros.core import prs3
 from stewart_ros.core.frames import BASE, pose_error
 from stewart_ros.core.limits import LimitViolation, REACH, SLIDER_MAX, SLIDER_MIN
-from stewart_ros.core.pose import matrix_to_quaternion, rotate_by_vector, rotation_vector_between
+from stewart_ros.core.pose import rotate_by_vector, rotation_vector_between
 from stewart_ros.core.prs3.fast import fast_kinematics
 from stewart_ros.core.prs3.fast_motion import fast_motion
 from stewart_ros.core.prs3.orientation import euler_to_matrix, parasitic_yaw
@@ -298,12 +298,9 @@ class Prs3Space:
 
     def evaluate(self, C, CD, CDD, anchor=None, *, margin: float) -> Samples:
         """Evaluate N coordinate states (arrays (N, 3)) for the pre-check."""
-        g = self.geometry
-        m = prs3.platform_motion(g, C, CD, CDD)
-        Q_BP = matrix_to_quaternion(m.R)
-        P, Q, T, A = self.frames.tool_motions(m.position, Q_BP, np.hstack((m.velocity, m.omega)),
-                                              np.hstack((m.acceleration, m.omega_dot)))
-        with np.errstate(invalid='ignore'):
-            within = np.all((m.sliders >= g.slider_min + margin)
-                            & (m.sliders <= g.slider_max - margin), axis=1)
-        return Samples(within, P, Q, T, A, m.slider_rates, m.slider_accelerations)
+        (p, q, twist, acc, sliders, rates, accs), within = self._fast.evaluate_arrays(
+            columns(C), columns(CD), columns(CDD))
+        for d, lo, hi in zip(sliders, self._min, self._max):
+            within &= (d >= lo + margin) & (d <= hi - margin)
+        tool = self.frames.tool_motion(p, q, twist, acc)
+        return Samples(within, *(rows(x) for x in tool), rows(rates), rows(accs))
