@@ -141,9 +141,9 @@ class Line:
 
     def coordinates(self, s, s_dot, s_ddot) -> tuple:
         """Coordinates ``(c, c_dot, c_ddot)`` of a path state, tuples."""
-        o, d = self.origin, self.direction
-        return (tuple(a + s * b for a, b in zip(o, d)), tuple(s_dot * b for b in d),
-                tuple(s_ddot * b for b in d))
+        d = self.direction
+        return (tuple([a + s * b for a, b in zip(self.origin, d)]),
+                tuple([s_dot * b for b in d]), tuple([s_ddot * b for b in d]))
 
 
 class Segment:
