@@ -31,8 +31,8 @@ import threading
 
 from stewart_ros.core.frames import WORK
 from stewart_ros.core.mechanism import STEWART
-from stewart_ros.core.move_check import (check_setpoint, MovePlan, plan_move, plan_stop,
-                                         refused)
+from stewart_ros.core.move_check import check_setpoint, plan_move, plan_stop, refused
+from stewart_ros.core.move_plans import MovePlan
 from stewart_ros.core.move_spaces import HexapodSpace, Prs3Space
 from stewart_ros.core.pose import validate_pose
 from stewart_ros.core.setpoints import (IDLE, MotionError, MotionStatus, MOVING,
@@ -151,7 +151,7 @@ class MotionGenerator:
         :param frame: :data:`~stewart_ros.core.frames.WORK` (tool pose in W),
             :data:`~stewart_ros.core.frames.BASE` (platform pose in B) or
             :data:`~stewart_ros.core.frames.TOOL` (relative to the commanded tool frame).
-        :returns: the :class:`~stewart_ros.core.move_check.MovePlan`; when it is not
+        :returns: the :class:`~stewart_ros.core.move_plans.MovePlan`; when it is not
             accepted nothing changes (the running motion, if any, goes on).
         :raises PoseError: on a non-finite target or a non-unit quaternion.
         """

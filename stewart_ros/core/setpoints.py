@@ -4,7 +4,7 @@
 
 from dataclasses import dataclass
 
-from stewart_ros.core.move_check import MovePlan
+from stewart_ros.core.move_plans import MovePlan
 
 IDLE = 'idle'
 MOVING = 'moving'
@@ -95,7 +95,7 @@ class PreparedMove:
     """
     A move planned to take over at a given command cycle (see ``MotionGenerator.prepare``).
 
-    :ivar result: its :class:`~stewart_ros.core.move_check.MovePlan`.
+    :ivar result: its :class:`~stewart_ros.core.move_plans.MovePlan`.
     :ivar takeover: the cycle of the running motion from whose state it starts.
     """
 
