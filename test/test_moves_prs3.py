@@ -20,6 +20,7 @@ from stewart_ros.core.frames import BASE, WORK
 from stewart_ros.core.mechanism import mechanism_from_file
 from stewart_ros.core.motion_params import motion_config_from_parameters
 from stewart_ros.core.moves import IDLE, MotionGenerator
+from stewart_ros.core.prs3.fast import fast_kinematics
 from stewart_ros.core.prs3.fast_motion import fast_motion
 
 PRS3 = CONFIG_DIR / 'prs3_li_xu2005.yaml'
@@ -196,3 +197,18 @@ def test_hostile_targets_are_refused_without_an_exception():
                 plan = gen.start(p, q, frame)
             assert not plan.accepted and plan.violations, (frame, p, q)
             assert gen.state == IDLE and gen.step() == home
+
+
+def test_array_kinematics_of_large_tilts_agree_with_the_single_sample():
+    """Tilts beyond what the direct quaternion formula handles (1 + trace(R) < 1/4)."""
+    fast = fast_motion(mechanism_from_file(PRS3).geometry)
+    X = np.array([[0.46, 2.8, 0.2], [0.46, 2.9, -0.3], [0.46, 0.1, 0.05]])
+    Z = np.zeros_like(X)
+    (p, q, *_), _ = fast.evaluate_arrays(tuple(X.T), tuple(Z.T), tuple(Z.T))
+    traces = []
+    for k, x in enumerate(X):
+        one = fast_kinematics(fast.geometry).pose(*x)
+        traces.append(one[2][0][0] + one[2][1][1] + one[2][2][2])
+        np.testing.assert_allclose([c[k] for c in q], one[1], atol=1e-15)
+        np.testing.assert_allclose([c[k] for c in p], one[0], atol=1e-15)
+    assert min(traces) < -0.75 < max(traces)

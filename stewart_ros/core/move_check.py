@@ -294,6 +294,13 @@ def plan_stop(generator, coords, anchor, running: Plan, k: int) -> Plan:
         plan, failure, limiting, iterations = slow.plan, None, slow.limiting, MAX_ITERATIONS
         peaks = slow.peaks
         reason = f'the stop exceeds {slow.limiting} even slowed to {slow.scale:.3g}'
+    except ValueError as err:                   # no trajectory to rest: hold at once
+        zero = (0.0,) * generator.space.dofs
+        plan = Plan('stop', [], generator.period, anchor, (tuple(coords[0]), zero, zero),
+                    None, running.scale, line)
+        plan.result = MovePlan(True, 'stop', reason=f'{err}: the motion is held',
+                               scale=running.scale, straight=line is not None)
+        return plan
     fields = {}
     if failure is not None:
         k, sp, violations = failure

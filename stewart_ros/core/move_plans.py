@@ -202,6 +202,14 @@ class Plan:
 
 
 def ruckig_trajectory(generator, dofs, kind, c0, v0, a0, target, bounds):
+    """
+    Compute one Ruckig trajectory (phase-synchronised when possible, discrete duration).
+
+    :param kind: ``'move'`` (to ``target`` at rest) or ``'stop'`` (velocity interface: to
+        zero velocity).
+    :param bounds: ``(max_velocity, max_acceleration, max_jerk)``, one list each.
+    :raises ValueError: when Ruckig refuses the input or finds no trajectory.
+    """
     otg = ruckig.Ruckig(dofs, generator.period)
     inp = ruckig.InputParameter(dofs)
     inp.current_position, inp.current_velocity = list(c0), list(v0)

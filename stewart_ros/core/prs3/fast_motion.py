@@ -22,7 +22,7 @@ import math
 
 import numpy as np
 
-from stewart_ros.core.pose import matrix_to_quaternion_tuple
+from stewart_ros.core.pose import matrix_to_quaternion, matrix_to_quaternion_tuple
 from stewart_ros.core.prs3.orientation import yaw_partials
 
 
@@ -88,10 +88,9 @@ class Prs3FastMotion:
         :meth:`evaluate` of N samples: components are arrays of shape (N,).
 
         :returns: the tuple of :meth:`evaluate`, each entry a tuple of arrays, and a bool
-            array of the samples computed without a special case: a leg that cannot reach
-            (NaN sliders), a tilt far from a plain one (the quaternion by the direct formula
-            needs ``1 + trace(R) >= 1/4``) or a singular one (non-finite values). The
-            pre-check asks :meth:`evaluate` about the others.
+            array of the samples computed without a special case: not a leg that cannot
+            reach (NaN sliders) or a singular sample (non-finite values). The pre-check
+            asks :meth:`evaluate` about the others.
         """
         with np.errstate(invalid='ignore', divide='ignore', over='ignore'):
             position, R, twist, acc, sliders, rates, accelerations = self._motion(
@@ -99,7 +98,14 @@ class Prs3FastMotion:
             t = 1.0 + R[0] + R[4] + R[8]
             w4 = 2.0 * np.sqrt(t)
             q = ((R[7] - R[5]) / w4, (R[2] - R[6]) / w4, (R[3] - R[1]) / w4, 0.25 * w4)
-        regular = t >= 0.25
+        far = np.flatnonzero(~(t >= 0.25))          # far from a plain tilt: Shepperd's
+        if far.size:
+            matrices = np.stack([np.asarray(r, dtype=float)[far] for r in R], axis=-1)
+            exact = matrix_to_quaternion(matrices.reshape(-1, 3, 3))
+            q = tuple(np.array(c, dtype=float) for c in q)
+            for i in range(4):
+                q[i][far] = exact[:, i]
+        regular = np.ones(len(np.atleast_1d(t)), dtype=bool)
         for values in (twist, acc, sliders, rates, accelerations):
             for v in values:
                 regular &= np.isfinite(v)
