@@ -128,6 +128,12 @@ class HexapodSpace:
         p, q = self.frames.tool_pose(tuple(position), tuple(quaternion))
         return (p + (0.0, 0.0, 0.0), (0.0,) * 6, (0.0,) * 6), q
 
+    def settled(self, coords, anchor, setpoint) -> tuple:
+        """Return the state at rest at a setpoint's exact tool pose (the end of a move)."""
+        zero = (0.0,) * 6
+        coords = (tuple(setpoint.tool_position) + (0.0, 0.0, 0.0), zero, zero)
+        return coords, setpoint.tool_quaternion
+
     def reanchor(self, coords, anchor) -> tuple:
         """Re-express the state with ``r = 0``: the anchor becomes the current orientation."""
         c, cd, cdd = coords
@@ -204,6 +210,10 @@ class Prs3Space:
 
     def reanchor(self, coords, anchor) -> tuple:
         """Return the state unchanged: the coordinates need no anchor."""
+        return coords, anchor
+
+    def settled(self, coords, anchor, setpoint) -> tuple:
+        """Return the state at the end of a move: its coordinates, at rest."""
         return coords, anchor
 
     def target(self, kind, position, quaternion, current_tool_pose, anchor) -> Target:

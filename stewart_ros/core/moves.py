@@ -269,8 +269,11 @@ class MotionGenerator:
                            remaining=max(0.0, plan.duration - elapsed), scale=plan.scale)
         if sp.violations:
             return self._abort(sp)
+        anchor = plan.anchor
+        if state == IDLE:
+            coords, anchor = self.space.settled(coords, anchor, sp)
         with self._lock:
-            self._k, self._coords, self._anchor, self._current = k, coords, plan.anchor, sp
+            self._k, self._coords, self._anchor, self._current = k, coords, anchor, sp
             if state == IDLE:
                 self._plan = None
         return sp
