@@ -262,8 +262,8 @@ class Prs3Space:
             raise ValueError(f'the 3-PRS cannot point its tool z axis along {n.tolist()} '
                              '(base frame)')
         psi, theta = float(x[0]), float(x[1])
-        px, py = 0.5 * self.geometry.platform_radius * (R[0, 0] - R[1, 1]), \
-            -self.geometry.platform_radius * R[1, 0]
+        b = self.geometry.platform_radius
+        px, py = 0.5 * b * (R[0, 0] - R[1, 1]), -b * R[1, 0]          # parasitic, eqs. 21-22
         e = self._work_z
         offset = R @ np.array(f.tool_position) - np.array(f.work_position)
         # height of the tool origin along the work z axis: e . (p_BP + R p_PT - p_BW)
@@ -298,7 +298,7 @@ class Prs3Space:
         """Refuse a sample without second-order motion (a leg cannot reach, or turned over)."""
         p_BP, q_BP, _, _, sliders, _, _ = self._pose(*c)
         violations = self._strokes(sliders)
-        if not violations:      # the platform turned over: no leg holds it in this assembly
+        if not violations:      # turned over, or a leg square to its rail: singular
             violations = tuple(LimitViolation(i, self._names[i], REACH, math.nan,
                                               self.geometry.leg_length) for i in range(3))
         p_WT, q_WT = self.frames.tool_pose(p_BP, q_BP)
