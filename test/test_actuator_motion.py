@@ -58,3 +58,14 @@ def test_margin_only_tightens_the_batch_test():
     tight = mechanism.actuator_motion(P, Q, T, A, margin=1e-9).within
     assert not np.any(tight & ~exact)
     np.testing.assert_array_equal(exact, ik.batch_solve(mechanism.geometry, P, Q)[1])
+
+
+def test_a_zero_length_leg_has_no_rate_and_violates_its_stroke():
+    mechanism = mechanism_from_file(CONFIG_DIR / 'hexapod.yaml')
+    g = mechanism.geometry
+    p = (g.base_joints[0] - g.platform_joints[0]).tolist()    # joint 1 on base joint 1
+    with np.errstate(invalid='ignore'):     # the IK's own naming of the violation divides
+        lengths, rates, accelerations, violations = mechanism.actuator_state(
+            *p, 0.0, 0.0, 0.0, 1.0, (0.1,) * 6, (1.0,) * 6)
+    assert lengths[0] == 0.0 and np.isnan(rates[0]) and np.isnan(accelerations[0])
+    assert ('leg_1', 'min_length') in {(v.leg_name, v.limit) for v in violations}

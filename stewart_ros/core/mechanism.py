@@ -169,7 +169,10 @@ class StewartMechanism:
         R = quaternion_to_matrix_tuple(qx, qy, qz, qw)
         rates, accelerations = [], []
         for (a, b), _, _, _, _ in self._legs:
-            motion = _leg_motion((x, y, z), R, twist, acceleration, a, b, math.sqrt)
+            try:
+                motion = _leg_motion((x, y, z), R, twist, acceleration, a, b, math.sqrt)
+            except ZeroDivisionError:       # a zero-length leg (violates its stroke anyway)
+                motion = (math.nan,) * 6
             rates.append(motion[4])
             accelerations.append(motion[5])
         return lengths, rates, accelerations, violations
