@@ -145,7 +145,8 @@ class StewartMechanism:
         cb = math.cos(g.base_joint_max_angle - margin)
         cp = math.cos(g.platform_joint_max_angle - margin)
         for i, ((a, b), (ux, uy, uz), (cx, cy, cz), lo, hi) in enumerate(self._legs):
-            sx, sy, sz, length, rate, leg_acc = _leg_motion(p, R, t, acc, a, b)
+            with np.errstate(divide='ignore', invalid='ignore'):    # a zero-length leg
+                sx, sy, sz, length, rate, leg_acc = _leg_motion(p, R, t, acc, a, b)
             lengths[i], rates[i], accs[i] = length, rate, leg_acc
             within &= (length >= lo + margin) & (length <= hi - margin)
             if g.base_joint_max_angle < math.pi:
