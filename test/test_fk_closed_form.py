@@ -14,7 +14,7 @@ from stewart_ros.core import ik
 from stewart_ros.core.config import geometry_from_file
 from stewart_ros.core.fk_closed_form import (ClosedFormFK, FKInputError, FKStatus,
                                              solve_closed_form)
-from stewart_ros.core.fk_polynomial import _newton_on_polynomial, pair_circle, side_coefficients
+from stewart_ros.core.fk_polynomial import pair_circle, side_coefficients
 from stewart_ros.core.geometry import make_stewart_geometry
 from stewart_ros.core.pose import matrix_to_quaternion_tuple
 
@@ -337,15 +337,3 @@ def test_eliminant_vanishes_at_every_mode(seed):
         value = np.polynomial.polynomial.polyval(u_r, poly)
         slope = np.polynomial.polynomial.polyval(u_r, dpoly)
         assert abs(value) <= 1e-10 * scale or abs(value / slope) <= 1e-8 * (1 + abs(u_r))
-
-
-def test_clustered_root_refinement_keeps_each_root():
-    """Two roots 1e-6 apart and one far off: small Newton steps refine, never jump."""
-    roots = [0.5, 0.5 + 1e-6, -2.0]
-    poly = np.polynomial.polynomial.polyfromroots(roots + [3.0 + 1j, 3.0 - 1j]).real
-    estimates = [0.5 - 2e-7, 0.5 + 1.2e-6, -2.0 + 1e-5, 2e3]
-    refined = _newton_on_polynomial(estimates, poly.tolist())
-    assert refined[0] == pytest.approx(0.5, abs=1e-7)
-    assert refined[1] == pytest.approx(0.5 + 1e-6, abs=1e-7)
-    assert refined[2] == pytest.approx(-2.0, abs=1e-12)
-    assert refined[3] == 2e3                      # beyond 1e3: left to the angle polishing

@@ -5,20 +5,20 @@ Closed-form forward kinematics of the 6-3 Gough-Stewart platform: every assembly
 
 Geng, Haynes, Lee and Carroll (1992), section 3. The three platform points R, S, T (pairs
 0, 1, 2 of ``geometry.pairs``) lie on circles about their base-joint axes; the three side
-lengths of the platform triangle give three biquadratics in the tangent half-angles, whose
+lengths of the platform triangle give three bilinear forms in the circle angles, whose
 eliminant is a polynomial of degree 16 in ``u_r`` (:mod:`stewart_ros.core.fk_polynomial`).
-Its real roots are found as companion-matrix eigenvalues. For each one, S and T follow from
-the sphere-circle intersections ``|R S| = G_RS`` and ``|R T| = G_RT`` solved in angle form
-(``A cos + B sin = C``, so a half-angle of pi needs no special case), the pair of branches
-with ``|S T| = G_ST`` is kept, a few Newton steps polish the three angles on the original
-constraints, and the platform pose follows from R, S, T (:mod:`stewart_ros.core.fk_modes`).
-Every candidate is verified against the three sides and all six leg lengths; spurious roots
-(complex modes whose real parts come close to the axis, and branches that do not close) are
-discarded and double roots merged.
+Every root candidate is back-substituted on every branch, refined by Newton in the three
+angles and certified (:mod:`stewart_ros.core.fk_modes`, where the robustness at multiple
+roots, folds and half-angles of pi is explained); the platform pose follows from R, S, T
+(the frames of the triangle in B and in P), and all six leg lengths are checked on it.
 
-A root of the eliminant at infinity is a half-angle of pi: a vanishing leading coefficient
-is detected and ``theta_r = pi`` added as a candidate; large finite roots map to angles
-near pi through ``theta = 2 atan(u)``, which is well conditioned there.
+**What is resolved.** Each mode is a certified root of the side equations; two modes are
+reported as two when their existence balls are disjoint, which holds down to a distance of
+a few times ``sqrt(eps)`` (about 1e-8 rad of the circle angles, 1e-9 m of the platform
+joints for the paper's example) because the roots of a near-double pair move by
+``eps / s`` under rounding. Two modes 3e-5 rad apart, at lengths 5e-11 relative from the
+fold where they meet (8 -> 6 modes), are reported as two; closer than 1e-7 rad without a
+certificate (a double root within rounding), as one.
 """
 
 from dataclasses import dataclass
@@ -28,10 +28,11 @@ import math
 
 import numpy as np
 
-from stewart_ros.core.fk_modes import ModeRecovery
-from stewart_ros.core.fk_polynomial import (circle_frame, eliminant, root_angles,
-                                            side_coefficients)
+from stewart_ros.core.fk_modes import solve_modes, ThreeCircles, triangle_frame
+from stewart_ros.core.fk_polynomial import (circle_frame, eliminant, root_candidates,
+                                            side_form)
 from stewart_ros.core.geometry import StewartGeometry
+from stewart_ros.core.pose import matrix_to_quaternion_tuple
 from stewart_ros.core.shapes import FloatArray, LegLengths
 
 
@@ -155,61 +156,56 @@ class ClosedFormFK:
         self.geometry = geometry
         self._pairs = np.array(geometry.pairs)                    # (3, 2)
         b = geometry.base_joints
-        self._b_i = b[self._pairs[:, 0]]
-        d_vec = b[self._pairs[:, 1]] - self._b_i
-        self._d = np.linalg.norm(d_vec, axis=1)
-        self._e = d_vec / self._d[:, None]
-        frames = [circle_frame(e) for e in self._e]
-        self._u = np.array([f[0] for f in frames])
-        self._v = np.array([f[1] for f in frames])
+        b_i = b[self._pairs[:, 0]]
+        d_vec = b[self._pairs[:, 1]] - b_i
+        d = np.linalg.norm(d_vec, axis=1)
+        e = d_vec / d[:, None]
+        frames = [circle_frame(x) for x in e]
+        u = np.array([f[0] for f in frames])
+        v = np.array([f[1] for f in frames])
         pts = geometry.platform_joints[self._pairs[:, 0]]         # R, S, T in P
-        # Sides RS, ST, RT join circles c and d.
-        c, d = np.array([0, 1, 0]), np.array([1, 2, 2])
-        self._side_frames = np.stack((self._u[c], self._v[c], self._u[d], self._v[d]), axis=1)
-        self._frame_dots = np.einsum('sij,skj->sik', self._side_frames[:, 0:2],
-                                     self._side_frames[:, 2:4])
-        self._sides = np.linalg.norm(pts[c] - pts[d], axis=1)
-        self._recovery = ModeRecovery(self._u, self._v, pts, self._sides,
-                                      geometry.platform_joints, geometry.base_joints)
+        # Sides RS, ST, RT join circles c and d (the order of the eliminant's sides 01, 12,
+        # 02).
+        c, d2 = np.array([0, 1, 0]), np.array([1, 2, 2])
+        side_frames = np.stack((u[c], v[c], u[d2], v[d2]), axis=1)
+        frame_dots = np.einsum('sij,skj->sik', side_frames[:, 0:2], side_frames[:, 2:4])
+        self._sides = tuple(np.linalg.norm(pts[c] - pts[d2], axis=1).tolist())
         self._scale = max(float(np.abs(b).max()), geometry.characteristic_length)
         # The same data as Python floats for the per-solve arithmetic.
         self._pair_data = tuple(
-            (tuple(int(x) for x in pair), tuple(self._b_i[k].tolist()), float(self._d[k]),
-             tuple(self._e[k].tolist())) for k, pair in enumerate(self._pairs))
+            (tuple(int(x) for x in pair), tuple(b_i[k].tolist()), float(d[k]),
+             tuple(e[k].tolist()), tuple(u[k].tolist()), tuple(v[k].tolist()))
+            for k, pair in enumerate(self._pairs))
         self._side_data = tuple(
-            (int(c[k]), int(d[k]), tuple(tuple(f) for f in self._side_frames[k].tolist()),
-             self._frame_dots[k].tolist(), float(self._sides[k])) for k in range(3))
+            (int(c[k]), int(d2[k]), tuple(tuple(f) for f in side_frames[k].tolist()),
+             frame_dots[k].tolist(), self._sides[k]) for k in range(3))
+        self._a_R = tuple(pts[0].tolist())
+        self._frame_P = triangle_frame(*(tuple(p) for p in pts.tolist()))
+        self._legs = tuple((tuple(a), tuple(bb)) for a, bb in
+                           zip(geometry.platform_joints.tolist(), b.tolist()))
 
     def solve(self, lengths, **tolerances) -> ClosedFormResult:
         """
         Every real assembly mode for six leg lengths.
 
         :param lengths: six leg lengths, m, in leg order.
-        :param tolerances: keyword arguments of :meth:`solve_checked`, which defaults to:
-        :param imag_tolerance: largest ``|Im u| / (1 + |u|)`` of a root taken as real (nearly
-            double real roots split into complex pairs; the verification decides).
-        :param polish_steps: largest number of Newton steps on the three side constraints
-            for candidates whose relative side error exceeds 1e-13.
-        :param side_tolerance: largest relative side error ``| |XY|^2 / G^2 - 1 |`` accepted.
-        :param length_tolerance: largest leg length error of an accepted mode, m.
-        :param duplicate_tolerance: modes whose platform joints are all closer than this (m)
-            are merged.
-        :param branch_tolerance: largest relative error ``| |ST|^2 / G^2 - 1 |`` of a branch
-            pair kept for polishing (loose: roots in a cluster are only accurate to about
-            the cube root of the rounding error).
+        :param tolerances: keyword arguments of :meth:`solve_checked`.
         :raises FKInputError: for lengths that are not six finite positive numbers.
         """
         return self.solve_checked(check_lengths_list(lengths), **tolerances)
 
-    def solve_checked(self, lengths_list: list, *, imag_tolerance: float = 1e-2,
-                      polish_steps: int = 6, side_tolerance: float = 1e-9,
-                      length_tolerance: float = 1e-7, duplicate_tolerance: float = 1e-7,
-                      branch_tolerance: float = 1e-2) -> ClosedFormResult:
-        """Return :meth:`solve` for lengths already validated (six positive Python floats)."""
-        # Per-pair circles and per-side coefficients in pure Python: three circles and three
-        # sides, where numpy's per-call overhead would cost more than the arithmetic.
-        centers, radii = [], []
-        for k, ((i, j), (bx, by, bz), d, (ex, ey, ez)) in enumerate(self._pair_data):
+    def circles(self, lengths_list: list) -> ThreeCircles | ClosedFormResult:
+        """
+        Return the circles of R, S, T for validated lengths, or a result saying why not.
+
+        :param lengths_list: six positive leg lengths as Python floats, m.
+        :returns: a :class:`~stewart_ros.core.fk_modes.ThreeCircles` (circle angles measured
+            from the per-geometry in-plane frames, which do not change with the lengths), or
+            a :class:`ClosedFormResult` with status ``NO_REAL_SOLUTION`` or ``DEGENERATE``.
+        """
+        centers, mu, mv = [], [], []
+        for (i, j), (bx, by, bz), d, (ex, ey, ez), (ux, uy, uz), (vx, vy, vz) in \
+                self._pair_data:
             li, lj = lengths_list[i], lengths_list[j]
             r = (li * li - lj * lj + d * d) / (2.0 * d)
             m2 = li * li - r * r
@@ -218,34 +214,113 @@ class ClosedFormFK:
                               f'legs {i + 1} and {j + 1} cannot meet: lengths {li:.6g} m and '
                               f'{lj:.6g} m do not close a triangle over their base '
                               f'joints {d:.6g} m apart')
+            m = math.sqrt(m2)
+            if m <= 1e-9 * self._scale:
+                return _empty(FKStatus.DEGENERATE, f'legs {i + 1} and {j + 1} are collinear '
+                              '(singular configuration): their common point has no circle')
             centers.append((bx + r * ex, by + r * ey, bz + r * ez))
-            radii.append(math.sqrt(m2))
-        m_min = min(radii)
-        if m_min <= 1e-9 * self._scale:
-            i, j = self._pairs[radii.index(m_min)]
-            return _empty(FKStatus.DEGENERATE, f'legs {i + 1} and {j + 1} are collinear '
-                          '(singular configuration): their common point has no circle')
-        C = []
+            mu.append((m * ux, m * uy, m * uz))
+            mv.append((m * vx, m * vy, m * vz))
+        return ThreeCircles(centers, mu, mv, self._sides)
+
+    def solve_checked(self, lengths_list: list, *, imag_tolerance: float = 0.02,
+                      cluster_radius: float = 0.02, polish_steps: int = 12,
+                      side_tolerance: float = 1e-13, length_tolerance: float = 1e-9,
+                      duplicate_tolerance: float = 1e-7,
+                      branch_tolerance: float = 2e-2) -> ClosedFormResult:
+        """
+        Return :meth:`solve` for lengths already validated (six positive Python floats).
+
+        :param imag_tolerance: largest ``|Im theta|`` (rad) of a root of the eliminant, read
+            as a complex angle, that is tried (nearly multiple real roots split into complex
+            groups; the certificate decides).
+        :param cluster_radius: eigenvalues closer than this (rad) form a group whose mean is
+            tried too (a root shared by several modes).
+        :param polish_steps: largest number of Newton steps in the three circle angles.
+        :param side_tolerance: largest relative side error ``| |XY|^2 / G^2 - 1 |`` of a point
+            that cannot be certified (a double root within rounding) and is still accepted.
+        :param length_tolerance: largest leg length error of a reported mode, m (a last
+            check of the pose, far above the error of a certified mode).
+        :param duplicate_tolerance: two uncertified points closer than this (rad, circle
+            angles) are one mode; certified modes are told apart by their certificates.
+        :param branch_tolerance: largest relative error ``| |ST|^2 / G^2 - 1 |`` of a branch
+            pair refined (loose: roots in a group are only accurate to about the cube root
+            of the rounding error).
+        """
+        problem = self.circles(lengths_list)
+        if isinstance(problem, ClosedFormResult):
+            return problem
+        (o0, o1, o2), radii = problem.centers, problem.radii
+        centers = (o0, o1, o2)
+        forms = []
         for c, d, frames, dots, side in self._side_data:
             (cx, cy, cz), (dx, dy, dz) = centers[c], centers[d]
             delta = (cx - dx, cy - dy, cz - dz)
             projections = [delta[0] * fx + delta[1] * fy + delta[2] * fz
                            for fx, fy, fz in frames]
-            C.append(side_coefficients(delta, radii[c], radii[d], projections, dots, side))
-        poly = eliminant(C[0], C[1], C[2])
-        thetas = root_angles(poly, imag_tolerance=imag_tolerance)
-        if thetas.size == 0:
+            forms.append(side_form(delta, radii[c], radii[d], projections, dots, side))
+        poly = eliminant(*forms)
+        candidates = root_candidates(poly, imag_tolerance=imag_tolerance,
+                                     cluster_radius=cluster_radius)
+        if not candidates:
             return _empty(FKStatus.NO_REAL_SOLUTION, 'the eliminant has no real root: no '
                           'real assembly mode for these lengths', poly)
-        modes = self._recovery.modes(
-            thetas, centers, radii, lengths_list, branch_tolerance=branch_tolerance,
-            polish_steps=polish_steps, side_tolerance=side_tolerance,
-            length_tolerance=length_tolerance, duplicate_tolerance=duplicate_tolerance)
+        found = solve_modes(problem, candidates, branch_tolerance=branch_tolerance,
+                            resolution=duplicate_tolerance, max_steps=polish_steps,
+                            uncertified_residual=side_tolerance)
+        modes = []
+        for mode in found:
+            row = self._pose(*mode.points, lengths_list)
+            if row[16] <= length_tolerance:
+                modes.append(row)
         if not modes:
             return _empty(FKStatus.NO_REAL_SOLUTION, 'no real root of the eliminant closes '
                           'the platform triangle with all six lengths: no real assembly mode',
                           poly)
+        modes.sort(key=lambda m: (-m[2], m[0], m[1]))
         return ClosedFormResult(FKStatus.OK, tuple(modes), poly)
+
+    def _pose(self, R, S, T, lengths):
+        """
+        Pose whose platform points are R, S, T, and its largest leg length error.
+
+        :returns: ``position (3), quaternion (4), rotation rows (9), residual`` as one tuple.
+        """
+        # Frame of the triangle in B (columns e1 = RS, e2, e3 = RS x RT), inlined.
+        x1, y1, z1 = S[0] - R[0], S[1] - R[1], S[2] - R[2]
+        n = math.sqrt(x1 * x1 + y1 * y1 + z1 * z1)
+        x1, y1, z1 = x1 / n, y1 / n, z1 / n
+        tx, ty, tz = T[0] - R[0], T[1] - R[1], T[2] - R[2]
+        x3, y3, z3 = y1 * tz - z1 * ty, z1 * tx - x1 * tz, x1 * ty - y1 * tx
+        n = math.sqrt(x3 * x3 + y3 * y3 + z3 * z3)
+        x3, y3, z3 = x3 / n, y3 / n, z3 / n
+        x2, y2, z2 = y3 * z1 - z3 * y1, z3 * x1 - x3 * z1, x3 * y1 - y3 * x1
+        (p00, p01, p02), (p10, p11, p12), (p20, p21, p22) = self._frame_P
+        # rot = F_B F_P^T
+        m00 = x1 * p00 + x2 * p01 + x3 * p02
+        m01 = x1 * p10 + x2 * p11 + x3 * p12
+        m02 = x1 * p20 + x2 * p21 + x3 * p22
+        m10 = y1 * p00 + y2 * p01 + y3 * p02
+        m11 = y1 * p10 + y2 * p11 + y3 * p12
+        m12 = y1 * p20 + y2 * p21 + y3 * p22
+        m20 = z1 * p00 + z2 * p01 + z3 * p02
+        m21 = z1 * p10 + z2 * p11 + z3 * p12
+        m22 = z1 * p20 + z2 * p21 + z3 * p22
+        ax, ay, az = self._a_R
+        px = R[0] - (m00 * ax + m01 * ay + m02 * az)
+        py = R[1] - (m10 * ax + m11 * ay + m12 * az)
+        pz = R[2] - (m20 * ax + m21 * ay + m22 * az)
+        residual = 0.0
+        for ((ax, ay, az), (bx, by, bz)), target in zip(self._legs, lengths):
+            sx = px + m00 * ax + m01 * ay + m02 * az - bx
+            sy = py + m10 * ax + m11 * ay + m12 * az - by
+            sz = pz + m20 * ax + m21 * ay + m22 * az - bz
+            error = abs(math.sqrt(sx * sx + sy * sy + sz * sz) - target)
+            if error > residual:
+                residual = error
+        rot = ((m00, m01, m02), (m10, m11, m12), (m20, m21, m22))
+        return ((px, py, pz) + matrix_to_quaternion_tuple(rot)
+                + (m00, m01, m02, m10, m11, m12, m20, m21, m22, residual))
 
 
 def solve_closed_form(geometry: StewartGeometry, lengths, **tolerances) -> ClosedFormResult:

@@ -1,256 +1,416 @@
 # Copyright 2026 stewart_ros contributors
 # SPDX-License-Identifier: Apache-2.0
 """
-From the real roots of the 6-3 eliminant to verified assembly modes (pure Python).
+Verified modes of three points on three circles (pure Python; both closed forms use it).
 
-For each angle ``theta_r`` of R on its circle, S and T follow from the sphere-circle
-intersections ``|R S| = G_RS`` and ``|R T| = G_RT``, each written ``A cos + B sin = C`` and
-solved with atan2 and acos (two branches each, no special case at a half-angle of pi). The
-branch pairs with ``|S T|`` close to ``G_ST`` are polished by damped Newton steps on the three
-side constraints in the three angles, verified (sides, then all six leg lengths through the
-pose), converted to poses and merged when they coincide (double roots).
+The problem is that of :mod:`stewart_ros.core.fk_polynomial`: points ``X_c(theta_c)`` on
+circles c = 0, 1, 2 with ``|X_0 X_1| = G_01``, ``|X_1 X_2| = G_12``, ``|X_0 X_2| = G_02``.
+The unknowns are the three angles; the equations ``f = (|X_c - X_d|^2 - G^2) / G^2``.
 
-This is the measured hot path of the all-modes solve: there are at most a few dozen
-candidates of three angles each, where numpy's per-call overhead would cost several times
-the arithmetic; rotations are therefore built and converted here without scipy (the tests
-compare the quaternions with scipy's).
+**Back-substitution on every branch.** From a candidate ``theta_0``, ``X_1`` and ``X_2``
+follow from ``|X_0 X_1| = G_01`` and ``|X_0 X_2| = G_02``, each ``A cos + B sin = C`` on its
+circle: two branches each, solved without trigonometry through the unit vector
+``(A, B) / rho`` turned by ``+-acos(C / rho)``, with ``C / rho`` clamped where a candidate's
+rounding pushes a tangency past 1. Every pair of branches that nearly closes ``G_12`` is
+kept: modes that share ``theta_0`` (a multiple root of the eliminant) differ in the other
+angles, so one pair per root would lose them.
+
+**Newton in all three angles, certified.** Each start is refined by damped Newton steps on
+the three equations (the Jacobian is sparse: each equation involves two angles), and each
+accepted mode carries a Newton-Kantorovich certificate in the max-norm: with
+``beta = |J^-1|``, ``eta = |J^-1 f|`` at the point and ``K`` a Lipschitz bound of ``J`` on a
+ball of :data:`REACH` about it (:meth:`ThreeCircles.lipschitz`, from the radii and sides),
+``h = beta K eta <= 1/2`` proves a real root within ``r_exist = 2 eta / (1 + sqrt(1 - 2 h))``
+and no other within ``r_unique = (1 + sqrt(1 - 2 h)) / (beta K)``. That is what decides:
+
+* a start within half the uniqueness radius of a mode already found is not refined (it
+  can only lead there: every other root is farther than ``r_unique / 2`` from it);
+* a refined point is the same mode as another when its root lies in the other's uniqueness
+  ball, and a distinct mode when the two existence balls are disjoint; so two distinct
+  modes are never merged, however close, as long as both are certified;
+* a mode whose uniqueness radius is small (near a fold, where two real modes meet and
+  become complex) is searched for a partner: along the near-null vector ``v`` of ``J``
+  (left null vector ``l``) the partner sits at ``t = -2 (l . J v) / (l . f''(v, v))``,
+  from where Newton converges to it. Two modes that one eigenvalue of the eliminant stands
+  for (a near-double root split into a complex pair) are both found this way.
+
+**Resolution.** Near a fold at distance ``s`` apart, ``J`` has a singular value of order
+``K s``; rounding ``eps`` of ``f`` moves each root by ``eps / (K s)`` and ``h`` is of order
+``eps / s^2``. Pairs are certified, hence kept apart, down to ``s`` of a few times
+``sqrt(eps) ~ 1e-8`` rad; closer than that (no certificate: ``h > 1/2``) two points whose
+residuals are at rounding level are one double mode when within ``resolution`` (1e-7 rad).
+Two modes 3e-5 rad apart (lengths 5e-11 relative from the fold) are far inside it.
 """
 
+from collections import namedtuple
 import math
 
-from stewart_ros.core.pose import matrix_to_quaternion_tuple
+#: Largest angle step (rad) of one damped Newton iteration.
+MAX_STEP = 0.2
+#: Radius (rad, max-norm) of the ball on which certificates bound the Jacobian's variation;
+#: uniqueness radii are at most this.
+REACH = 0.5
 
-#: Candidates whose largest relative side error exceeds this are polished.
-POLISH_THRESHOLD = 1e-13
+CircleMode = namedtuple('CircleMode', 'angles cs points residual existence uniqueness')
+CircleMode.__doc__ = """
+One verified solution.
 
-
-def _circle_cs(center, mu, mv, c, s):
-    """Return the circle point of the angle with cosine c and sine s."""
-    return (center[0] + c * mu[0] + s * mv[0], center[1] + c * mu[1] + s * mv[1],
-            center[2] + c * mu[2] + s * mv[2])
-
-
-def _sub(a, b):
-    return a[0] - b[0], a[1] - b[1], a[2] - b[2]
-
-
-def _dot(a, b):
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-
-
-def _cross(a, b):
-    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
-
-
-def _unit(a):
-    n = math.sqrt(_dot(a, a))
-    return a[0] / n, a[1] / n, a[2] / n
+:ivar angles: ``(theta_0, theta_1, theta_2)`` in (-pi, pi], rad.
+:ivar cs: their cosines and sines ``(c0, s0, c1, s1, c2, s2)``.
+:ivar points: ``(X_0, X_1, X_2)``, three tuples, m.
+:ivar residual: largest relative side error ``| |X_c X_d|^2 / G^2 - 1 |`` before the last
+    Newton step (the step itself is below the existence radius).
+:ivar existence: radius (rad, max-norm over the angles) within which the certified root
+    lies; 0 when uncertified (a double root within rounding).
+:ivar uniqueness: radius within which it is the only root; 0 when uncertified.
+"""
 
 
 def triangle_frame(R, S, T):
     """Rows of the frame with columns ``e1 = RS``, ``e2``, ``e3 = RS x RT`` (3 tuples)."""
-    e1 = _unit(_sub(S, R))
-    e3 = _unit(_cross(e1, _sub(T, R)))
-    e2 = _cross(e3, e1)
+    e1 = _unit([s - r for s, r in zip(S, R)])
+    t = [x - r for x, r in zip(T, R)]
+    e3 = _unit((e1[1] * t[2] - e1[2] * t[1], e1[2] * t[0] - e1[0] * t[2],
+                e1[0] * t[1] - e1[1] * t[0]))
+    e2 = (e3[1] * e1[2] - e3[2] * e1[1], e3[2] * e1[0] - e3[0] * e1[2],
+          e3[0] * e1[1] - e3[1] * e1[0])
     return ((e1[0], e2[0], e3[0]), (e1[1], e2[1], e3[1]), (e1[2], e2[2], e3[2]))
 
 
-def _near_any(flat, seen, tolerance) -> bool:
-    """Tell whether the 9 coordinates ``flat`` are all within ``tolerance`` of one in ``seen``."""
-    for other in seen:
-        # The first coordinate rejects almost every distinct mode at once.
-        if (abs(flat[0] - other[0]) <= tolerance
-                and max(map(abs, map(float.__sub__, flat, other))) <= tolerance):
-            return True
-    return False
+def _unit(a):
+    n = math.sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2])
+    return a[0] / n, a[1] / n, a[2] / n
 
 
-class ModeRecovery:
+class ThreeCircles:
     """
-    Per-geometry data for turning roots into poses.
+    One measurement's circles and sides: the data of the all-modes solve.
 
-    :param u: in-plane unit vectors ``u_c`` of the three circles (angle reference).
-    :param v: in-plane unit vectors ``v_c = e_c x u_c``.
-    :param points_P: R, S, T in the platform frame (3 points).
-    :param sides: ``(G_RS, G_ST, G_RT)``, m.
-    :param platform_joints: a_1..a_6 in P.
-    :param base_joints: b_1..b_6 in B.
+    Every argument is a sequence of three Python floats or of three such triples.
+
+    :param centers: ``O_c``, m.
+    :param mu: ``m_c u_c`` (radius times the first in-plane unit vector), m.
+    :param mv: ``m_c v_c``, m (orthogonal to ``mu``, of the same length).
+    :param sides: ``(G_01, G_12, G_02)``, m.
     """
 
-    def __init__(self, u, v, points_P, sides, platform_joints, base_joints):
-        self._u = tuple(tuple(float(x) for x in row) for row in u)
-        self._v = tuple(tuple(float(x) for x in row) for row in v)
-        self._g2 = tuple(float(g) ** 2 for g in sides)
-        self._a_R = tuple(float(x) for x in points_P[0])
-        self._frame_P = triangle_frame(*(tuple(float(x) for x in p) for p in points_P))
-        self._legs = tuple((tuple(float(x) for x in a), tuple(float(x) for x in b))
-                           for a, b in zip(platform_joints, base_joints))
+    __slots__ = ('centers', 'mu', 'mv', 'g2', 'radii', '_reach')
 
-    def modes(self, thetas, centers, radii, lengths, *, branch_tolerance: float,
-              polish_steps: int, side_tolerance: float, length_tolerance: float,
-              duplicate_tolerance: float) -> list:
+    def __init__(self, centers, mu, mv, sides):
+        self.centers, self.mu, self.mv = tuple(centers), tuple(mu), tuple(mv)
+        self.g2 = tuple(g * g for g in sides)
+        self.radii = m = tuple(math.sqrt(x * x + y * y + z * z) for x, y, z in self.mu)
+        self._reach = (m[0] + m[1], m[1] + m[2], m[0] + m[2])
+
+    def lipschitz(self, side_lengths) -> float:
         """
-        Verify, merge and sort the modes of the root angles ``thetas`` (rad).
+        Lipschitz constant of the Jacobian (max-norm) on the ball of :data:`REACH` rad.
 
-        A candidate whose three points all lie within ``duplicate_tolerance`` of an accepted
-        mode's is merged with it: before polishing (the roots of a cluster, which a double
-        root splits into, lead to the same modes) and again after, before its pose is formed.
+        ``|d2 f / d theta_c^2| <= 2 m_c (m_c + |X_c - X_d|) / G^2``, the mixed derivative
+        ``2 m_c m_d / G^2``; a row's constant is their sum, and ``|X_c - X_d|`` grows by at
+        most ``(m_c + m_d) REACH`` from its value at the centre of the ball.
 
-        :returns: list of 17-tuples ``position (3), quaternion (4), rotation rows (9),
-            residual``, highest platform origin first, then by x and y.
+        :param side_lengths: ``|X_0 X_1|, |X_1 X_2|, |X_0 X_2|`` at the centre, m.
         """
-        ctr = tuple(tuple(float(x) for x in c) for c in centers)
-        mu = tuple(tuple(float(m) * x for x in u) for m, u in zip(radii, self._u))
-        mv = tuple(tuple(float(m) * x for x in v) for m, v in zip(radii, self._v))
-        found = []
-        seen = []
-        for theta in dict.fromkeys(map(float, thetas)):    # equal roots: once
-            for angles, trig, points in self._branches(theta, ctr, mu, mv,
-                                                       branch_tolerance):
-                if _near_any(points[0] + points[1] + points[2], seen, duplicate_tolerance):
-                    continue
-                (R, S, T), err = self._polish(angles, ctr, mu, mv, polish_steps,
-                                              (trig, points))
-                if err > side_tolerance:
-                    continue
-                flat = R + S + T
-                if not _near_any(flat, seen, duplicate_tolerance):
-                    mode = self._pose(R, S, T, lengths)
-                    if mode[16] <= length_tolerance:
-                        found.append(mode)
-                        seen.append(flat)
-        found.sort(key=lambda m: (-m[2], m[0], m[1]))
-        return found
+        return max(2.0 * r * (r * (1.0 + REACH) + length) / g2
+                   for r, length, g2 in zip(self._reach, side_lengths, self.g2))
 
-    def _branches(self, theta, ctr, mu, mv, tolerance):
-        """Angle triples of R, S, T with RS and RT closed and ST within the tolerance."""
-        c0, s0 = math.cos(theta), math.sin(theta)
-        R = _circle_cs(ctr[0], mu[0], mv[0], c0, s0)
-        rx, ry, rz = R
+    def angle_of(self, c: int, point) -> float:
+        """Angle (rad) of the projection of a point onto the plane of circle c."""
+        o, u, v = self.centers[c], self.mu[c], self.mv[c]
+        w = (point[0] - o[0], point[1] - o[1], point[2] - o[2])
+        return math.atan2(w[0] * v[0] + w[1] * v[1] + w[2] * v[2],
+                          w[0] * u[0] + w[1] * u[1] + w[2] * u[2])
+
+    def branches(self, c0: float, s0: float, tolerance: float) -> list:
+        """
+        Angle cosines and sines of every branch pair from ``theta_0`` that nearly closes.
+
+        :param c0: cosine of ``theta_0``.
+        :param s0: sine of ``theta_0``.
+        :param tolerance: largest relative error ``| |X_1 X_2|^2 / G_12^2 - 1 |`` kept, and
+            how far past a tangency (``|C / rho| - 1``) a branch is still clamped.
+        :returns: tuples ``(c0, s0, c1, s1, c2, s2)``, best closure first.
+        """
+        (o0, o1, o2), (u0, u1, u2), (v0, v1, v2) = self.centers, self.mu, self.mv
+        rx = o0[0] + c0 * u0[0] + s0 * v0[0]
+        ry = o0[1] + c0 * u0[1] + s0 * v0[1]
+        rz = o0[2] + c0 * u0[2] + s0 * v0[2]
         options = []
-        for k, g2 in ((1, self._g2[0]), (2, self._g2[2])):
-            # |R - X_k(t)|^2 = G^2  <=>  A cos(t) + B sin(t) = C
-            (ox, oy, oz), (ux, uy, uz), (vx, vy, vz) = ctr[k], mu[k], mv[k]
+        for (ox, oy, oz), (ux, uy, uz), (vx, vy, vz), g2 in ((o1, u1, v1, self.g2[0]),
+                                                             (o2, u2, v2, self.g2[2])):
+            # |X_0 - X_k(t)|^2 = G^2  <=>  A cos t + B sin t = C
             wx, wy, wz = rx - ox, ry - oy, rz - oz
             A = 2.0 * (wx * ux + wy * uy + wz * uz)
             B = 2.0 * (wx * vx + wy * vy + wz * vz)
-            rho = math.hypot(A, B)
+            rho = math.sqrt(A * A + B * B)
             if rho == 0.0:
                 return []
-            kappa = (wx * wx + wy * wy + wz * wz + (ux * ux + uy * uy + uz * uz) - g2) / rho
+            kappa = (wx * wx + wy * wy + wz * wz + ux * ux + uy * uy + uz * uz - g2) / rho
             if abs(kappa) > 1.0 + tolerance:
                 return []
-            half = math.acos(max(-1.0, min(1.0, kappa)))
-            phi = math.atan2(B, A)
-            options.append((phi + half, phi - half))
-        g2 = self._g2[1]
-        points_T = [(tt, math.cos(tt), math.sin(tt)) for tt in options[1]]
-        points_T = [(tt, c, s, _circle_cs(ctr[2], mu[2], mv[2], c, s))
-                    for tt, c, s in points_T]
+            kappa = max(-1.0, min(1.0, kappa))
+            root = math.sqrt(1.0 - kappa * kappa)
+            ca, sa = A / rho, B / rho
+            branch = []
+            for sign in (1.0, -1.0):
+                c, s = ca * kappa - sign * sa * root, sa * kappa + sign * ca * root
+                branch.append((c, s, ox + c * ux + s * vx, oy + c * uy + s * vy,
+                               oz + c * uz + s * vz))
+            options.append(branch)
+        g12 = self.g2[1]
         out = []
-        for ts in options[0]:
-            c1, s1 = math.cos(ts), math.sin(ts)
-            S = _circle_cs(ctr[1], mu[1], mv[1], c1, s1)
-            for tt, c2, s2, T in points_T:
-                dx, dy, dz = S[0] - T[0], S[1] - T[1], S[2] - T[2]
-                if abs((dx * dx + dy * dy + dz * dz) / g2 - 1.0) <= tolerance:
-                    # With the sines, cosines and points, for the first polishing step.
-                    out.append(((theta, ts, tt), (c0, s0, c1, s1, c2, s2), (R, S, T)))
-        return out
+        for c1, s1, x1, y1, z1 in options[0]:
+            for c2, s2, x2, y2, z2 in options[1]:
+                dx, dy, dz = x1 - x2, y1 - y2, z1 - z2
+                err = abs((dx * dx + dy * dy + dz * dz) / g12 - 1.0)
+                if err <= tolerance:
+                    out.append((err, (c0, s0, c1, s1, c2, s2)))
+        out.sort()
+        return [cs for _, cs in out]
 
-    def _polish(self, angles, ctr, mu, mv, steps, first=None):
+    def refine(self, cs, *, max_steps: int = 12, max_step: float = MAX_STEP,
+               final_error: float = 1e-15, uncertified_residual: float = 1e-13):
         """
-        Damped Newton on the three sides; returns the points and the relative error.
+        Damped Newton from ``(c0, s0, c1, s1, c2, s2)`` to a certified mode, or None.
 
-        :param first: optional sines, cosines and points at ``angles`` (from the branch
-            search), which the first evaluation then reuses.
+        :param max_steps: largest number of Newton steps.
+        :param max_step: largest step of one angle (rad).
+        :param final_error: the iteration ends once the next step is certified to land this
+            close (rad) to the root (its error is at most ``h eta / 2``), or stalls.
+        :param uncertified_residual: relative residual at which a point that cannot be
+            certified (a double root within rounding) is still accepted.
+        :returns: a :data:`CircleMode`, or None when no root is certified or reached.
         """
-        g_rs, g_st, g_rt = self._g2
-        (o0x, o0y, o0z), (o1x, o1y, o1z), (o2x, o2y, o2z) = ctr
-        (u0x, u0y, u0z), (u1x, u1y, u1z), (u2x, u2y, u2z) = mu
-        (v0x, v0y, v0z), (v1x, v1y, v1z), (v2x, v2y, v2z) = mv
-        cos, sin = math.cos, math.sin
-        t0, t1, t2 = angles
-        for step in range(steps + 1):
-            if step == 0 and first is not None:
-                (c0, s0, c1, s1, c2, s2), (X0, X1, X2) = first
+        (o0x, o0y, o0z), (o1x, o1y, o1z), (o2x, o2y, o2z) = self.centers
+        (u0x, u0y, u0z), (u1x, u1y, u1z), (u2x, u2y, u2z) = self.mu
+        (v0x, v0y, v0z), (v1x, v1y, v1z), (v2x, v2y, v2z) = self.mv
+        g01, g12, g02 = self.g2
+        i01, i12, i02 = 2.0 / g01, 2.0 / g12, 2.0 / g02
+        c0, s0, c1, s1, c2, s2 = cs
+        previous = math.inf
+        step = 0
+        while True:
+            p0x, p0y, p0z = o0x + c0 * u0x + s0 * v0x, o0y + c0 * u0y + s0 * v0y, \
+                o0z + c0 * u0z + s0 * v0z
+            p1x, p1y, p1z = o1x + c1 * u1x + s1 * v1x, o1y + c1 * u1y + s1 * v1y, \
+                o1z + c1 * u1z + s1 * v1z
+            p2x, p2y, p2z = o2x + c2 * u2x + s2 * v2x, o2y + c2 * u2y + s2 * v2y, \
+                o2z + c2 * u2z + s2 * v2z
+            ax, ay, az = p0x - p1x, p0y - p1y, p0z - p1z
+            bx, by, bz = p1x - p2x, p1y - p2y, p1z - p2z
+            ex, ey, ez = p0x - p2x, p0y - p2y, p0z - p2z
+            f0 = (ax * ax + ay * ay + az * az) / g01 - 1.0
+            f1 = (bx * bx + by * by + bz * bz) / g12 - 1.0
+            f2 = (ex * ex + ey * ey + ez * ez) / g02 - 1.0
+            # Jacobian [[A, B, 0], [0, C, D], [E, 0, G]] with the tangents dX/dtheta.
+            t0x, t0y, t0z = c0 * v0x - s0 * u0x, c0 * v0y - s0 * u0y, c0 * v0z - s0 * u0z
+            t1x, t1y, t1z = c1 * v1x - s1 * u1x, c1 * v1y - s1 * u1y, c1 * v1z - s1 * u1z
+            t2x, t2y, t2z = c2 * v2x - s2 * u2x, c2 * v2y - s2 * u2y, c2 * v2z - s2 * u2z
+            A = i01 * (ax * t0x + ay * t0y + az * t0z)
+            B = -i01 * (ax * t1x + ay * t1y + az * t1z)
+            C = i12 * (bx * t1x + by * t1y + bz * t1z)
+            D = -i12 * (bx * t2x + by * t2y + bz * t2z)
+            E = i02 * (ex * t0x + ey * t0y + ez * t0z)
+            G = -i02 * (ex * t2x + ey * t2y + ez * t2z)
+            # adj(J) = [[CG, -BG, BD], [DE, AG, -AD], [-CE, BE, AC]]
+            CG, BG, BD, DE, AG, AD, CE, BE, AC = (C * G, B * G, B * D, D * E, A * G, A * D,
+                                                  C * E, B * E, A * C)
+            det = A * CG + B * DE
+            if not (det > 0.0 or det < 0.0) or det - det != 0.0:
+                return None
+            x0 = (CG * f0 - BG * f1 + BD * f2) / det
+            x1 = (DE * f0 + AG * f1 - AD * f2) / det
+            x2 = (-CE * f0 + BE * f1 + AC * f2) / det
+            eta = max(abs(x0), abs(x1), abs(x2))
+            if eta <= 1e-6 or eta >= 0.9 * previous or step == max_steps:
+                beta = max(abs(CG) + abs(BG) + abs(BD), abs(DE) + abs(AG) + abs(AD),
+                           abs(CE) + abs(BE) + abs(AC)) / abs(det)
+                lipschitz = self.lipschitz((math.sqrt(ax * ax + ay * ay + az * az),
+                                            math.sqrt(bx * bx + by * by + bz * bz),
+                                            math.sqrt(ex * ex + ey * ey + ez * ez)))
+                h = beta * lipschitz * eta
+                if h * eta <= 2.0 * final_error or eta >= 0.9 * previous or step == max_steps:
+                    break
+            previous = eta
+            step += 1
+            if eta <= 1e-5:       # cos and sin of the step by their series, to rounding
+                c0, s0 = c0 + s0 * x0 - 0.5 * x0 * x0 * c0, s0 - c0 * x0 - 0.5 * x0 * x0 * s0
+                c1, s1 = c1 + s1 * x1 - 0.5 * x1 * x1 * c1, s1 - c1 * x1 - 0.5 * x1 * x1 * s1
+                c2, s2 = c2 + s2 * x2 - 0.5 * x2 * x2 * c2, s2 - c2 * x2 - 0.5 * x2 * x2 * s2
             else:
-                c0, s0, c1, s1, c2, s2 = cos(t0), sin(t0), cos(t1), sin(t1), cos(t2), sin(t2)
-                X0 = (o0x + c0 * u0x + s0 * v0x, o0y + c0 * u0y + s0 * v0y,
-                      o0z + c0 * u0z + s0 * v0z)
-                X1 = (o1x + c1 * u1x + s1 * v1x, o1y + c1 * u1y + s1 * v1y,
-                      o1z + c1 * u1z + s1 * v1z)
-                X2 = (o2x + c2 * u2x + s2 * v2x, o2y + c2 * u2y + s2 * v2y,
-                      o2z + c2 * u2z + s2 * v2z)
-            ax, ay, az = X0[0] - X1[0], X0[1] - X1[1], X0[2] - X1[2]      # RS
-            bx, by, bz = X1[0] - X2[0], X1[1] - X2[1], X1[2] - X2[2]      # ST
-            cx, cy, cz = X0[0] - X2[0], X0[1] - X2[1], X0[2] - X2[2]      # RT
-            f0 = ax * ax + ay * ay + az * az - g_rs
-            f1 = bx * bx + by * by + bz * bz - g_st
-            f2 = cx * cx + cy * cy + cz * cz - g_rt
-            err = max(abs(f0) / g_rs, abs(f1) / g_st, abs(f2) / g_rt)
-            if err <= POLISH_THRESHOLD or step == steps:
-                break
-            # Tangents dX/dt of the three circle points.
-            d0x, d0y, d0z = c0 * v0x - s0 * u0x, c0 * v0y - s0 * u0y, c0 * v0z - s0 * u0z
-            d1x, d1y, d1z = c1 * v1x - s1 * u1x, c1 * v1y - s1 * u1y, c1 * v1z - s1 * u1z
-            d2x, d2y, d2z = c2 * v2x - s2 * u2x, c2 * v2y - s2 * u2y, c2 * v2z - s2 * u2z
-            # J = [[a, b, 0], [0, c, d], [e, 0, g]]: sides RS, ST, RT against the angles
-            a = 2.0 * (ax * d0x + ay * d0y + az * d0z)
-            b = -2.0 * (ax * d1x + ay * d1y + az * d1z)
-            c = 2.0 * (bx * d1x + by * d1y + bz * d1z)
-            d = -2.0 * (bx * d2x + by * d2y + bz * d2z)
-            e = 2.0 * (cx * d0x + cy * d0y + cz * d0z)
-            g = -2.0 * (cx * d2x + cy * d2y + cz * d2z)
-            det = a * c * g + b * d * e
-            if det == 0.0:
-                break
-            x0 = (f0 * c * g - b * f1 * g + b * d * f2) / det
-            x1 = (a * f1 * g - a * d * f2 + f0 * d * e) / det
-            x2 = (a * c * f2 + b * e * f1 - c * e * f0) / det
-            # Damping: at most 0.2 rad per angle and step near a fold (modes merging).
-            scale = min(1.0, 0.2 / max(abs(x0), abs(x1), abs(x2), 1e-300))
-            t0, t1, t2 = t0 - scale * x0, t1 - scale * x1, t2 - scale * x2
-        return (X0, X1, X2), err
+                scale = min(1.0, max_step / eta)
+                c0, s0 = _turn(c0, s0, -scale * x0)
+                c1, s1 = _turn(c1, s1, -scale * x1)
+                c2, s2 = _turn(c2, s2, -scale * x2)
+        residual = max(abs(f0), abs(f1), abs(f2))
+        if h <= 0.5:
+            root = math.sqrt(1.0 - 2.0 * h)
+            existence = 2.0 * eta / (1.0 + root)
+            uniqueness = min((1.0 + root) / (beta * lipschitz), REACH)
+            # The last step lands within h eta / 2 of the root; its ball is inside this one.
+            c0, s0 = _turn(c0, s0, -x0)
+            c1, s1 = _turn(c1, s1, -x1)
+            c2, s2 = _turn(c2, s2, -x2)
+            existence, uniqueness = max(existence - eta, 0.0), uniqueness - eta
+            p0x, p0y, p0z = o0x + c0 * u0x + s0 * v0x, o0y + c0 * u0y + s0 * v0y, \
+                o0z + c0 * u0z + s0 * v0z
+            p1x, p1y, p1z = o1x + c1 * u1x + s1 * v1x, o1y + c1 * u1y + s1 * v1y, \
+                o1z + c1 * u1z + s1 * v1z
+            p2x, p2y, p2z = o2x + c2 * u2x + s2 * v2x, o2y + c2 * u2y + s2 * v2y, \
+                o2z + c2 * u2z + s2 * v2z
+        elif residual <= uncertified_residual:
+            existence = uniqueness = 0.0
+        else:
+            return None
+        return CircleMode((math.atan2(s0, c0), math.atan2(s1, c1), math.atan2(s2, c2)),
+                          (c0, s0, c1, s1, c2, s2),
+                          ((p0x, p0y, p0z), (p1x, p1y, p1z), (p2x, p2y, p2z)),
+                          residual, existence, uniqueness)
 
-    def _pose(self, R, S, T, lengths):
-        """
-        Pose whose platform points are R, S, T, and its largest leg length error.
+    def point(self, k: int, c: float, s: float) -> tuple:
+        """Return the point of circle k at cosine c and sine s, m."""
+        o, u, v = self.centers[k], self.mu[k], self.mv[k]
+        return (o[0] + c * u[0] + s * v[0], o[1] + c * u[1] + s * v[1],
+                o[2] + c * u[2] + s * v[2])
 
-        :returns: ``position (3), quaternion (4), rotation rows (9), residual`` as one tuple.
+    def partner(self, mode: CircleMode, *, resolution: float, reach: float = 0.1):
         """
-        # Frame of the triangle in B (columns e1 = RS, e2, e3 = RS x RT), inlined.
-        x1, y1, z1 = S[0] - R[0], S[1] - R[1], S[2] - R[2]
-        n = math.sqrt(x1 * x1 + y1 * y1 + z1 * z1)
-        x1, y1, z1 = x1 / n, y1 / n, z1 / n
-        tx, ty, tz = T[0] - R[0], T[1] - R[1], T[2] - R[2]
-        x3, y3, z3 = y1 * tz - z1 * ty, z1 * tx - x1 * tz, x1 * ty - y1 * tx
-        n = math.sqrt(x3 * x3 + y3 * y3 + z3 * z3)
-        x3, y3, z3 = x3 / n, y3 / n, z3 / n
-        x2, y2, z2 = y3 * z1 - z3 * y1, z3 * x1 - x3 * z1, x3 * y1 - y3 * x1
-        (p00, p01, p02), (p10, p11, p12), (p20, p21, p22) = self._frame_P
-        # rot = F_B F_P^T
-        m00 = x1 * p00 + x2 * p01 + x3 * p02
-        m01 = x1 * p10 + x2 * p11 + x3 * p12
-        m02 = x1 * p20 + x2 * p21 + x3 * p22
-        m10 = y1 * p00 + y2 * p01 + y3 * p02
-        m11 = y1 * p10 + y2 * p11 + y3 * p12
-        m12 = y1 * p20 + y2 * p21 + y3 * p22
-        m20 = z1 * p00 + z2 * p01 + z3 * p02
-        m21 = z1 * p10 + z2 * p11 + z3 * p12
-        m22 = z1 * p20 + z2 * p21 + z3 * p22
-        ax, ay, az = self._a_R
-        px = R[0] - (m00 * ax + m01 * ay + m02 * az)
-        py = R[1] - (m10 * ax + m11 * ay + m12 * az)
-        pz = R[2] - (m20 * ax + m21 * ay + m22 * az)
-        residual = 0.0
-        for ((ax, ay, az), (bx, by, bz)), target in zip(self._legs, lengths):
-            sx = px + m00 * ax + m01 * ay + m02 * az - bx
-            sy = py + m10 * ax + m11 * ay + m12 * az - by
-            sz = pz + m20 * ax + m21 * ay + m22 * az - bz
-            error = abs(math.sqrt(sx * sx + sy * sy + sz * sz) - target)
-            if error > residual:
-                residual = error
-        rot = ((m00, m01, m02), (m10, m11, m12), (m20, m21, m22))
-        return ((px, py, pz) + matrix_to_quaternion_tuple(rot)
-                + (m00, m01, m02, m10, m11, m12, m20, m21, m22, residual))
+        Look for a second mode near a fold, along the near-null vector of the Jacobian.
+
+        :param mode: a certified mode with a small uniqueness radius.
+        :param resolution: smallest offset (rad) worth trying.
+        :param reach: largest offset (rad) along the null vector.
+        :returns: a :data:`CircleMode` or None.
+        """
+        J, second = self._derivatives(mode.cs)
+        # Columns of adj(J) are along the right null vector, rows along the left one.
+        adj = _adjugate(J)
+        col = max(range(3), key=lambda j: sum(adj[i][j] ** 2 for i in range(3)))
+        row = max(range(3), key=lambda i: sum(x * x for x in adj[i]))
+        v = _normalised([adj[i][col] for i in range(3)])
+        ell = _normalised(adj[row])
+        if v is None or ell is None:
+            return None
+        jv = [sum(J[i][j] * v[j] for j in range(3)) for i in range(3)]
+        curvature = sum(ell[i] * second(i, v) for i in range(3))
+        if curvature == 0.0:
+            return None
+        t = -2.0 * sum(ell[i] * jv[i] for i in range(3)) / curvature
+        if not resolution < abs(t) <= reach:
+            return None
+        c0, s0, c1, s1, c2, s2 = mode.cs
+        start = _turn(c0, s0, t * v[0]) + _turn(c1, s1, t * v[1]) + _turn(c2, s2, t * v[2])
+        return self.refine(start)
+
+    def _derivatives(self, cs):
+        """Jacobian rows at cs and a function giving ``v^T f_i'' v`` for equation i."""
+        pts = [self.point(k, cs[2 * k], cs[2 * k + 1]) for k in range(3)]
+        tangents = [tuple(cs[2 * k] * b - cs[2 * k + 1] * a
+                          for a, b in zip(self.mu[k], self.mv[k])) for k in range(3)]
+        sides = ((0, 1), (1, 2), (0, 2))
+        J = [[0.0, 0.0, 0.0] for _ in range(3)]
+        for i, ((c, d), g2) in enumerate(zip(sides, self.g2)):
+            w = [p - q for p, q in zip(pts[c], pts[d])]
+            J[i][c] = 2.0 * sum(a * b for a, b in zip(w, tangents[c])) / g2
+            J[i][d] = -2.0 * sum(a * b for a, b in zip(w, tangents[d])) / g2
+
+        def second(i, v):
+            (c, d), g2 = sides[i], self.g2[i]
+            w = [p - q for p, q in zip(pts[c], pts[d])]
+            dw = [a * v[c] - b * v[d] for a, b in zip(tangents[c], tangents[d])]
+            # X'' = -(X - O): d2w = -(X_c - O_c) v_c^2 + (X_d - O_d) v_d^2
+            d2w = [-(p - o) * v[c] ** 2 + (q - r) * v[d] ** 2 for p, o, q, r in
+                   zip(pts[c], self.centers[c], pts[d], self.centers[d])]
+            return 2.0 * (sum(a * a for a in dw) + sum(a * b for a, b in zip(w, d2w))) / g2
+        return J, second
+
+
+def _turn(c: float, s: float, angle: float) -> tuple:
+    """Cosine and sine of an angle turned by ``angle`` (rad)."""
+    if abs(angle) < 1e-5:         # the series to rounding: angle^3 / 6 < 2e-16
+        ca, sa = 1.0 - 0.5 * angle * angle, angle
+    else:
+        ca, sa = math.cos(angle), math.sin(angle)
+    return c * ca - s * sa, s * ca + c * sa
+
+
+def _adjugate(J):
+    (a, b, c), (d, e, f), (g, h, i) = J
+    return [[e * i - f * h, c * h - b * i, b * f - c * e],
+            [f * g - d * i, a * i - c * g, c * d - a * f],
+            [d * h - e * g, b * g - a * h, a * e - b * d]]
+
+
+def _normalised(x):
+    n = math.sqrt(sum(a * a for a in x))
+    return None if n == 0.0 else [a / n for a in x]
+
+
+def _distance(a, b) -> float:
+    """Max-norm distance of two angle triples, rad (each difference wrapped)."""
+    return max(abs(math.remainder(x - y, 2.0 * math.pi)) for x, y in zip(a, b))
+
+
+def same_mode(a: CircleMode, b: CircleMode, resolution: float) -> bool:
+    """
+    Tell whether two refined points are one root.
+
+    Both certified: one's root lies in the other's uniqueness ball, or their existence
+    balls overlap (then nothing proves two roots). Otherwise (a double root within
+    rounding): within ``resolution`` (rad).
+    """
+    d = _distance(a.angles, b.angles)
+    if a.uniqueness > 0.0 and b.uniqueness > 0.0:
+        return (d <= a.existence + b.existence or d + a.existence < b.uniqueness
+                or d + b.existence < a.uniqueness)
+    return d <= resolution
+
+
+def solve_modes(problem: ThreeCircles, candidates, *, branch_tolerance: float = 2e-2,
+                resolution: float = 1e-7, partner_radius: float = 2e-3, **refine) -> list:
+    """
+    Every certified mode reached from the candidate angles ``theta_0``.
+
+    :param problem: the circles and sides.
+    :param candidates: angles of circle 0 (rad), best estimates first
+        (:func:`~stewart_ros.core.fk_polynomial.root_candidates`).
+    :param branch_tolerance: see :meth:`ThreeCircles.branches`.
+    :param resolution: distance (rad) within which two uncertified points are one mode.
+    :param partner_radius: modes with a uniqueness radius below this (rad) are searched for
+        a partner across a fold.
+    :param refine: keyword arguments of :meth:`ThreeCircles.refine`.
+    :returns: list of :data:`CircleMode`, in the order found.
+    """
+    modes = []
+    pi2 = 2.0 * math.pi
+    for theta in candidates:
+        c0, s0 = math.cos(theta), math.sin(theta)
+        # Modes whose uniqueness ball may hold a start from this theta_0.
+        near = [m for m in modes if m.uniqueness > 0.0 and (
+            abs(theta - m.angles[0]) < 0.5 * m.uniqueness
+            or abs(theta - m.angles[0]) > pi2 - 0.5 * m.uniqueness)]
+        for cs in problem.branches(c0, s0, branch_tolerance):
+            if near:
+                start = (theta, math.atan2(cs[3], cs[2]), math.atan2(cs[5], cs[4]))
+                if any(_distance(start, m.angles) < 0.5 * m.uniqueness for m in near):
+                    continue
+            mode = problem.refine(cs, **refine)
+            if mode is not None:
+                _add(modes, mode, resolution)
+    for mode in list(modes):
+        if 0.0 < mode.uniqueness < partner_radius:
+            other = problem.partner(mode, resolution=resolution)
+            if other is not None:
+                _add(modes, other, resolution)
+    return modes
+
+
+def _add(modes: list, mode: CircleMode, resolution: float) -> None:
+    """Add a mode unless it is one already found (keeping the better certified point)."""
+    for k, other in enumerate(modes):
+        if same_mode(mode, other, resolution):
+            if 0.0 < mode.existence < other.existence or other.existence == 0.0 < mode.existence:
+                modes[k] = mode
+            return
+    modes.append(mode)

@@ -1,39 +1,52 @@
 # Copyright 2026 stewart_ros contributors
 # SPDX-License-Identifier: Apache-2.0
 """
-Elimination for the 6-3 forward kinematics: circles, biquadratics, the 16th-order polynomial.
+Elimination for three points on three circles: side forms, the degree-16 eliminant, roots.
 
-After Geng, Haynes, Lee and Carroll (1992), section 3. The legs of pair c join the base
-joints ``b_i``, ``b_j`` to one platform point. With the lengths fixed, that point lies on a
-circle about the axis ``e_c = (b_j - b_i) / d_c``::
+Both closed-form solvers reduce to one problem. Three points ``X_c`` (c = 0, 1, 2) move on
+circles ``X_c(theta) = O_c + cos(theta) mu_c + sin(theta) mv_c`` (``mu_c``, ``mv_c``
+orthogonal, of length the radius ``m_c``) and keep the distances ``G_01``, ``G_12``,
+``G_02``. For the 6-3 platform (after Geng, Haynes, Lee and Carroll 1992, section 3) the
+points are R, S, T, each on the circle of its leg pair about the pair's base axis
+(eqs. 3.1-3.2; the frame is built from the axis by vector algebra, :func:`circle_frame`,
+not from the paper's acos-based angles, eqs. 3.3-3.4, which drop signs); for the 3-PRS
+(Li and Xu 2005) they are the spherical joints, each on the circle its leg sweeps about the
+slider in the limb plane.
 
-    X_c(theta) = O_c + m_c (cos(theta) u_c + sin(theta) v_c)
+Each side gives ``|X_c - X_d|^2 - G^2 = w_c^T K w_d`` with ``w = (1, cos, sin)``: a
+bilinear form whose 3x3 matrix ``K`` (:func:`side_form`) is a few dot products. With
+``u = tan(theta / 2)`` and a factor ``(1 + u_c^2)(1 + u_d^2)`` it is the biquadratic of
+eqs. 3.11-3.19 (:func:`side_coefficients`).
 
-with centre ``O_c = b_i + r_c e_c``, ``r_c = (l_i^2 - l_j^2 + d_c^2) / (2 d_c)`` and radius
-``m_c = sqrt(l_i^2 - r_c^2)`` (eqs. 3.1-3.2). The in-plane unit vectors ``u_c``, ``v_c`` are
-built from ``e_c`` by vector algebra (:func:`circle_frame`), not from the paper's
-acos-based angles (eqs. 3.3-3.4), which drop signs for some axis directions.
+**Eliminant.** The resultant in ``u_2`` of sides 12 and 02 is a quartic in ``u_1``, and its
+resultant in ``u_1`` with side 01 (a 6x6 Sylvester determinant) vanishes at ``u_0`` of
+every assembly mode: a polynomial ``P`` of degree 16 (the paper squares square roots
+twice, eqs. 3.20-3.31; resultants are free of its spurious factors). It is not expanded
+symbolically: ``P(u) / (1 + u^2)^8`` is a trigonometric polynomial of degree 8 in
+``theta_0``, so its values at 17 equispaced angles determine it. Those values come from a
+few matrix products over all 17 angles and one batched determinant; one fixed real 17x17
+matrix maps them to the monomial coefficients of ``P`` (:data:`INTERPOLATION`: a discrete
+Fourier transform composed with the expansion of ``(1 + i u)^(8 + n) (1 - i u)^(8 - n)``,
+built once at import from exact integers and correctly rounded sums). The samples are real
+angles, so nothing is complex until the eigenvalues.
 
-Each side of the platform triangle gives ``|X_c - X_d|^2 = G^2``, a bilinear form in
-``(1, cos, sin)`` of the two angles; with ``u = tan(theta / 2)`` and a factor
-``(1 + u_c^2)(1 + u_d^2)`` it becomes a biquadratic ``sum C[a, b] u_c^a u_d^b`` (eqs.
-3.11-3.19). The circles are r, s, t (pairs 0, 1, 2); the equations are E1(u_r, u_s) for side
-RS, E2(u_s, u_t) for ST and E3(u_r, u_t) for RT.
-
-Elimination: the resultant of E2 and E3 with respect to u_t is a quartic R(u_s) whose
-coefficients are quartics in u_r; the resultant of E1 and R with respect to u_s is a
-polynomial of degree 16 in u_r, which vanishes at every assembly mode. Instead of the
-paper's two squarings of square-root terms (eqs. 3.20-3.31), the second resultant is
-written with the power sums of the two roots of E1, which keeps it free of spurious factors.
-Products of polynomials are formed by the convolution theorem: every polynomial in u_r is
-held by its values at the 17 roots of unity, where a product of polynomials is the
-pointwise product of values (exact up to degree 16), and the coefficients are recovered by
-one discrete Fourier transform. This is the paper's convolution (eq. 3.32) done for all
-products at once, which is what makes the solve fast in numpy.
+**Roots.** The real roots are among the eigenvalues of the companion matrix (one LAPACK
+``dgeev`` call, which balances it). Each eigenvalue ``z`` is read as a complex angle
+``theta = 2 atan(z)``: ``tanh |Im theta| = 2 |Im z| / (1 + |z|^2)`` measures how far it is
+from a real mode, uniformly on the whole circle (a root at infinity is ``theta = pi``, with
+no special case, except a leading coefficient that is exactly negligible, where
+``theta = pi`` is added). Roots shared by several modes are common: at a symmetric input of
+the 3-PRS three modes share each root, and two modes of the paper's 6-3 example share one.
+A root of multiplicity ``m`` comes out of any eigenvalue solver as ``m`` eigenvalues on a
+circle of radius about ``(kappa eps)^(1/m)`` (1e-5 for a triple root here), often complex,
+while their mean is as accurate as a simple root. :func:`root_candidates` therefore keeps
+every eigenvalue within ``imag_tolerance`` of the real circle, groups eigenvalues closer
+than ``cluster_radius`` and adds each group's mean; which of these are modes is decided by
+:mod:`stewart_ros.core.fk_modes` (back-substitution on every branch, Newton in all three
+angles, a Newton-Kantorovich certificate for each mode).
 """
 
 from dataclasses import dataclass
-
 import math
 
 import numpy as np
@@ -41,26 +54,73 @@ from scipy.linalg import lapack
 
 from stewart_ros.core.shapes import FloatArray, Vector3
 
-#: Number of sample points: one more than the degree of the eliminant.
+#: Degree of the eliminant in ``u_0``; one more sample angle than that.
 DEGREE = 16
-_K = DEGREE + 1
-_Z = np.exp(2j * np.pi * np.arange(_K) / _K)
-_ZPOW = np.vstack((np.ones(_K), _Z, _Z * _Z))           # (3, K): 1, z, z^2
-_INVERSE_DFT = np.exp(-2j * np.pi * np.outer(np.arange(_K), np.arange(_K)) / _K) / _K
-# Products of two quadratics: coefficient m of the product sums the outer product's
-# anti-diagonal i + j = m.
-_ANTIDIAGONAL = np.zeros((5, 9))
+SAMPLES = DEGREE + 1
+#: A leading coefficient at most this (relative to the largest) is a root at infinity.
+LEADING_TOLERANCE = 1e-14
+
+_ANGLES = [2.0 * math.pi * k / SAMPLES for k in range(SAMPLES)]
+#: (1, cos, sin) of the sample angles, shape (3, 17).
+_W = np.array([[1.0] * SAMPLES, [math.cos(t) for t in _ANGLES],
+               [math.sin(t) for t in _ANGLES]])
+
+
+def _times_one_plus_i(poly: list, f: int) -> list:
+    """Multiply a polynomial with Gaussian-integer coefficients ``(re, im)`` by ``1 + i f u``."""
+    out = poly + [(0, 0)]
+    for k in range(1, len(out)):
+        re, im = poly[k - 1]
+        out[k] = (out[k][0] - f * im, out[k][1] + f * re)
+    return out
+
+
+def _interpolation_matrix() -> FloatArray:
+    """
+    Map the values ``P(u_k) / (1 + u_k^2)^8`` at ``u_k = tan(pi k / 17)`` to coefficients.
+
+    With ``e^(i n theta) = (1 + i u)^(2n) / (1 + u^2)^n``, a trigonometric polynomial
+    ``A_0 + sum (A_n cos n theta + B_n sin n theta)`` times ``(1 + u^2)^8`` is
+    ``sum Re / Im of (1 + i u)^(8 + n) (1 - i u)^(8 - n)`` weighted by ``A_n``, ``B_n``.
+    The Gaussian-integer coefficients are exact; each entry is one correctly rounded sum.
+    """
+    expansions = []
+    for n in range(DEGREE // 2 + 1):
+        poly = [(1, 0)]                               # (real, imaginary) integers
+        for f in [1] * (8 + n) + [-1] * (8 - n):
+            poly = _times_one_plus_i(poly, f)
+        expansions.append(poly)
+    out = np.empty((SAMPLES, SAMPLES))
+    for j in range(SAMPLES):
+        for k, t in enumerate(_ANGLES):
+            terms = [expansions[0][j][0] / SAMPLES]
+            for n in range(1, DEGREE // 2 + 1):
+                terms.append(2.0 * expansions[n][j][0] * math.cos(n * t) / SAMPLES)
+                terms.append(2.0 * expansions[n][j][1] * math.sin(n * t) / SAMPLES)
+            out[j, k] = math.fsum(terms)
+    return out
+
+
+#: Samples to monomial coefficients (constant first) of the eliminant, shape (17, 17).
+INTERPOLATION = _interpolation_matrix()
+
+# Products forming the quartic r(u_1) = x^2 - y w from the rows a0..a2, x0..x2, y0..y2,
+# w0..w2 of the sampled brackets: left and right factors, summed over the anti-diagonals.
+_LEFT = np.array([3 + i for i in range(3) for _ in range(3)]
+                 + [6 + i for i in range(3) for _ in range(3)])
+_RIGHT = np.array([3 + j for _ in range(3) for j in range(3)]
+                  + [9 + j for _ in range(3) for j in range(3)])
+_SUMS = np.zeros((5, 18))
 for _i in range(3):
     for _j in range(3):
-        _ANTIDIAGONAL[_i + _j, 3 * _i + _j] = 1.0
-# Index tables of the weights W_jk (see :func:`eliminant`): rows of a0^min(j, k),
-# a2^(4 - max(j, k)) and of the halved power sum S_|j - k| / 2 (row 5, a2^0 = 1, serves
-# the diagonal).
-_JJ, _KJ = np.meshgrid(np.arange(5), np.arange(5), indexing='ij')
-_MIN = np.minimum(_JJ, _KJ)
-_MAX = 9 - np.maximum(_JJ, _KJ)
-_DIFF = np.abs(_JJ - _KJ)
-_DIFF_ROW = np.where(_DIFF == 0, 5, 9 + _DIFF)
+        _SUMS[_i + _j, 3 * _i + _j] = 1.0
+        _SUMS[_i + _j, 9 + 3 * _i + _j] = -1.0
+# Sylvester matrix of a (degree 2, four shifted rows) and r (degree 4, two shifted rows),
+# highest power first, flattened: destination entries and the row of [a0..a2, r0..r4].
+_SYLVESTER_DST = np.array([6 * i + i + j for i in range(4) for j in range(3)]
+                          + [6 * (4 + i) + i + j for i in range(2) for j in range(5)])
+_SYLVESTER_SRC = np.array([2 - j for _ in range(4) for j in range(3)]
+                          + [7 - j for _ in range(2) for j in range(5)])
 
 
 @dataclass(frozen=True)
@@ -120,185 +180,91 @@ def pair_circle(b_i: Vector3, b_j: Vector3, l_i: float, l_j: float) -> Circle | 
     return Circle(b_i + r * e, float(np.sqrt(m2)), u, v)
 
 
+def side_form(delta, m_c: float, m_d: float, projections, frame_dots, side: float):
+    """
+    Matrix ``K`` with ``|X_c - X_d|^2 - G^2 = w_c^T K w_d``, ``w = (1, cos, sin)``.
+
+    Pure Python: a few dozen products, where a numpy call would cost more.
+
+    :param delta: ``O_c - O_d``, m.
+    :param m_c: radius of the first circle, m.
+    :param m_d: radius of the second circle, m.
+    :param projections: ``delta . (u_c, v_c, u_d, v_d)`` with the unit in-plane vectors, m.
+    :param frame_dots: ``[[u_c . u_d, u_c . v_d], [v_c . u_d, v_c . v_d]]``.
+    :param side: side length G, m.
+    :returns: three row tuples.
+    """
+    dx, dy, dz = delta
+    pu_c, pv_c, pu_d, pv_d = projections
+    (uu, uv), (vu, vv) = frame_dots
+    mc2, md2, mcd = 2.0 * m_c, -2.0 * m_d, -2.0 * m_c * m_d
+    return ((dx * dx + dy * dy + dz * dz + m_c * m_c + m_d * m_d - side * side,
+             md2 * pu_d, md2 * pv_d),
+            (mc2 * pu_c, mcd * uu, mcd * uv),
+            (mc2 * pv_c, mcd * vu, mcd * vv))
+
+
 def side_coefficients(delta, m_c: float, m_d: float, projections, frame_dots,
                       side: float) -> list:
     """
     Biquadratic coefficients ``C[a][b]`` of ``|X_c - X_d|^2 - G^2`` for one side.
 
-    Pure Python: the 3x3 bilinear form in ``(1, cos, sin)`` and its transformation
-    ``C = H^T K H`` to powers of the half-angle tangents are a few dozen products.
+    ``C = H^T K H`` of :func:`side_form` with ``H`` the change from ``(1, cos, sin)`` to
+    powers of the half-angle tangent, ``(1 + u^2) (1, cos, sin) = (1 + u^2, 1 - u^2, 2 u)``.
+    Parameters as :func:`side_form`.
 
-    :param delta: ``O_c - O_d``, m.
-    :param m_c: radius of the first circle, m.
-    :param m_d: radius of the second circle, m.
-    :param projections: ``delta . (u_c, v_c, u_d, v_d)``, m.
-    :param frame_dots: ``[[u_c . u_d, u_c . v_d], [v_c . u_d, v_c . v_d]]``.
-    :param side: side length G, m.
     :returns: 3x3 nested lists; entry ``[a][b]`` multiplies ``u_c^a u_d^b``.
     """
-    dx, dy, dz = delta
-    pu_c, pv_c, pu_d, pv_d = projections
-    (uu, uv), (vu, vv) = frame_dots
-    k00 = dx * dx + dy * dy + dz * dz + m_c * m_c + m_d * m_d - side * side
-    mc2, md2, mcd = 2.0 * m_c, -2.0 * m_d, -2.0 * m_c * m_d
-    K = ((k00, md2 * pu_d, md2 * pv_d),
-         (mc2 * pu_c, mcd * uu, mcd * uv),
-         (mc2 * pv_c, mcd * vu, mcd * vv))
-    # H^T K: rows K0 + K1, 2 K2, K0 - K1; then (.) H: columns c0 + c1, 2 c2, c0 - c1.
+    K = side_form(delta, m_c, m_d, projections, frame_dots, side)
     rows = ([x + y for x, y in zip(K[0], K[1])], [2.0 * x for x in K[2]],
             [x - y for x, y in zip(K[0], K[1])])
     return [[r[0] + r[1], 2.0 * r[2], r[0] - r[1]] for r in rows]
 
 
-# Products for the resultant in u_t: row indices (into the 12 sampled rows a0..a2, x0..x2,
-# y0..y2, w0..w2) of the factors of x_a x_b and y_a w_b, and the signed sums over the
-# anti-diagonals a + b = j that give r_j.
-_XY_LEFT = np.array([3 + i for i in range(3) for _ in range(3)]
-                    + [6 + i for i in range(3) for _ in range(3)])
-_XY_RIGHT = np.array([3 + j for _ in range(3) for j in range(3)]
-                     + [9 + j for _ in range(3) for j in range(3)])
-_R_SUMS = np.hstack((_ANTIDIAGONAL, -_ANTIDIAGONAL))
+def _in_tangent(K, transpose: bool):
+    """Rows (over ``w``) of the coefficients of ``u^0, u^1, u^2`` of ``w_0^T K w``."""
+    if transpose:        # the form as a function of the second angle: K^T w_0 . w
+        (k00, k01, k02), (k10, k11, k12), (k20, k21, k22) = K
+    else:
+        (k00, k10, k20), (k01, k11, k21), (k02, k12, k22) = K
+    return ((k00 + k01, k10 + k11, k20 + k21), (2.0 * k02, 2.0 * k12, 2.0 * k22),
+            (k00 - k01, k10 - k11, k20 - k21))
 
 
-def eliminant(c_rs, c_st, c_rt) -> FloatArray:
+def eliminant(k_01, k_12, k_02) -> FloatArray:
     """
-    Coefficients of the degree-16 eliminant in ``u_r``, constant term first.
+    Coefficients of the degree-16 eliminant in ``u_0 = tan(theta_0 / 2)``, constant first.
 
-    :param c_rs: biquadratic E1 in ``(u_r, u_s)``, 3x3 (nested lists or an array).
-    :param c_st: biquadratic E2 in ``(u_s, u_t)``, 3x3.
-    :param c_rt: biquadratic E3 in ``(u_r, u_t)``, 3x3.
-    :returns: 17 real coefficients; the polynomial is zero at ``u_r = tan(theta_r / 2)`` of
-        every real and complex assembly mode.
+    :param k_01: side form (:func:`side_form`) of side 01, first index circle 0.
+    :param k_12: side form of side 12, first index circle 1.
+    :param k_02: side form of side 02, first index circle 0.
+    :returns: 17 real coefficients; the polynomial vanishes at ``u_0`` of every real and
+        complex solution.
     """
-    # Resultant in u_t of E2 = f2 u_t^2 + f1 u_t + f0 (f_k quadratic in u_s, constant in
-    # u_r) and E3 = q2 u_t^2 + q1 u_t + q0 (q_k quadratic in u_r):
-    # (f2 q0 - f0 q2)^2 - (f2 q1 - f1 q2)(f1 q0 - f0 q1). The three brackets x, y, w are
-    # quadratics in u_s whose coefficients are quadratics in u_r. One product forms the
-    # coefficients a_j of u_s^j in E1 and q_t at the samples, a second the brackets (rows
-    # x_s = f2[s] q0 - f0[s] q2, y_s = f2[s] q1 - f1[s] q2, w_s = f1[s] q0 - f0[s] q1).
-    (f00, f01, f02), (f10, f11, f12), (f20, f21, f22) = c_st     # [s][t]
-    # Row j of c^T holds the u_r coefficients of u_s^j (or u_t^j).
-    samples = np.array((c_rs, c_rt)).transpose(0, 2, 1).reshape(6, 3) @ _ZPOW
-    brackets = np.array(((1.0, 0.0, 0.0, 0.0, 0.0, 0.0), (0.0, 1.0, 0.0, 0.0, 0.0, 0.0),
-                         (0.0, 0.0, 1.0, 0.0, 0.0, 0.0),
-                         (0.0, 0.0, 0.0, f02, 0.0, -f00), (0.0, 0.0, 0.0, f12, 0.0, -f10),
-                         (0.0, 0.0, 0.0, f22, 0.0, -f20),
-                         (0.0, 0.0, 0.0, 0.0, f02, -f01), (0.0, 0.0, 0.0, 0.0, f12, -f11),
-                         (0.0, 0.0, 0.0, 0.0, f22, -f21),
-                         (0.0, 0.0, 0.0, f01, -f00, 0.0), (0.0, 0.0, 0.0, f11, -f10, 0.0),
-                         (0.0, 0.0, 0.0, f21, -f20, 0.0)))
-    values = brackets @ samples                      # (12, K): a0..a2, x0..x2, y0..y2, w0..w2
-    # r[j]: coefficient of u_s^j in R = x^2 - y w.
-    r = _R_SUMS @ (values[_XY_LEFT] * values[_XY_RIGHT])
-    # Resultant in u_s of E1 = a2 u_s^2 + a1 u_s + a0 and R = sum r_j u_s^j, without
-    # division: a2^4 R(s1) R(s2) = sum_(j, k) r_j r_k W_jk with
-    # W_jk = a0^min(j, k) a2^(4 - max(j, k)) S_|j - k| (halved off the diagonal, S_0 = 2),
-    # where S_m = a2^m (s1^m + s2^m) are the scaled power sums of the roots s1, s2 of E1.
-    a0, a1, a2 = values[0], values[1], values[2]
-    # Rows of the table: a0^0..4, a2^0..4 (running products), halved power sums h_1..h_4
-    # by the recurrence h_m = -a1 h_(m-1) - a0 a2 h_(m-2), h_0 = 1, h_1 = -a1 / 2.
-    table = np.empty((14, _K), dtype=complex)
-    powers = table[0:10].reshape(2, 5, _K)
-    powers[:, 0] = 1.0
-    powers[:, 1:] = values[0:3:2, None, :]
-    np.cumprod(powers, axis=1, out=powers)
-    a0a2 = a0 * a2
-    h1 = np.multiply(a1, -0.5, out=table[10])
-    h2 = np.multiply(a1, 0.5 * a1, out=table[11])
-    h2 -= a0a2
-    h3 = np.multiply(a1, h2, out=table[12])
-    h3 += a0a2 * h1
-    np.negative(h3, out=h3)
-    h4 = np.multiply(a1, h3, out=table[13])
-    h4 += a0a2 * h2
-    np.negative(h4, out=h4)
-    weights = table[_MIN] * table[_MAX] * table[_DIFF_ROW]
-    sampled = ((weights * r[:, None, :]).sum(axis=0) * r).sum(axis=0)
-    return (_INVERSE_DFT @ sampled).real
-
-
-def _newton_on_polynomial(u: list, poly: list, steps: int = 2) -> list:
-    """
-    Refine real roots ``u`` (|u| <= 1e3) of the eliminant by small Newton steps.
-
-    Eigenvalues of the companion matrix lose accuracy for roots in a cluster (two modes
-    close to merging, near a singular pose), while the polynomial itself is accurate; a
-    step is taken only when it is a small correction, so that each estimate stays with its
-    own root. The polynomial and its derivative are evaluated by Horner's rule.
-
-    :param u: root estimates.
-    :param poly: coefficients, constant first.
-    """
-    high_first = poly[::-1]
-    out = []
-    for x in u:
-        if abs(x) <= 1e3:
-            for _ in range(steps):
-                p, dp = 0.0, 0.0
-                for c in high_first:
-                    dp = dp * x + p
-                    p = p * x + c
-                if dp != 0.0 and abs(p / dp) <= 1e-3 * (1.0 + abs(x)):
-                    x -= p / dp
-        out.append(x)
-    return out
-
-
-def root_angles(poly: FloatArray, *, imag_tolerance: float = 1e-2) -> FloatArray:
-    """
-    Angles ``theta_r = 2 atan(u_r)`` (rad) of the real and nearly real roots of the eliminant.
-
-    Roots are companion-matrix eigenvalues (LAPACK dgeev, which balances the matrix); a
-    root is kept when ``|Im u| <= imag_tolerance (1 + |u|)``, since nearly double real roots
-    split into complex pairs (the caller verifies every candidate). A vanishing leading
-    coefficient is a root at infinity: ``theta_r = pi``.
-
-    The bookkeeping around the one LAPACK call is done on Python floats: there are 16
-    eigenvalues, where each numpy call would cost more than its arithmetic.
-
-    :param poly: 17 coefficients, constant first.
-    :param imag_tolerance: relative size of the imaginary part still taken as real.
-    """
-    coeffs = poly.tolist()[::-1]                     # highest power first
-    big = max(map(abs, coeffs))
-    if big == 0.0:
-        return np.empty(0)
-    lead = 0
-    while abs(coeffs[lead]) <= 1e-13 * big:          # roots at infinity: theta = pi
-        lead += 1
-    thetas = [math.pi] if lead else []
-    n = len(coeffs) - 1 - lead
-    if n > 0:
-        companion = _companion(n)
-        c0 = coeffs[lead]
-        companion[0] = [-c / c0 for c in coeffs[lead + 1:]]
-        # LAPACK dgeev directly: numpy.roots adds about 40 % overhead around it. The
-        # transpose has the same eigenvalues and is already in Fortran order (no copy).
-        wr, wi = lapack.dgeev(companion.T, compute_vl=0, compute_vr=0, overwrite_a=1)[:2]
-        wr, wi = wr.tolist(), wi.tolist()
-        # One root of each conjugate pair: both have the same real part.
-        kept = [(x, y) for x, y in zip(wr, wi)
-                if 0.0 <= y <= imag_tolerance * (1.0 + math.hypot(x, y))]
-        u = [x for x, _ in kept]
-        # Refine only roots in a cluster (another eigenvalue within 1e-2 relative): there
-        # the eigenvalues are inaccurate, elsewhere the angle-space polishing suffices.
-        clustered = [k for k, (x, y) in enumerate(kept)
-                     if _has_neighbour(x, y, wr, wi, 1e-2 * (1.0 + abs(x)))]
-        if clustered:
-            refined = _newton_on_polynomial([u[k] for k in clustered], poly.tolist())
-            for k, value in zip(clustered, refined):
-                u[k] = value
-        thetas.extend((2.0 * np.arctan(u)).tolist())
-    return np.array(thetas)
-
-
-def _has_neighbour(x: float, y: float, wr: list, wi: list, radius: float) -> bool:
-    """Tell whether another eigenvalue lies within ``radius`` of ``x + i y`` (none equal)."""
-    for xj, yj in zip(wr, wi):
-        dx = x - xj
-        if -radius <= dx <= radius and 0.0 < math.hypot(dx, y - yj) <= radius:
-            return True
-    return False
+    # At each sample angle theta_0, side 01 is a quadratic a(u_1) and side 02 a quadratic
+    # q(u_2); their coefficients are rows over w_0 = (1, cos, sin).
+    A = _in_tangent(k_01, True)
+    q0, q1, q2 = _in_tangent(k_02, True)
+    # Side 12 as a biquadratic C[s][t] in (u_1, u_2): C = P K P^T.
+    (k00, k01, k02), (k10, k11, k12), (k20, k21, k22) = k_12
+    pk = ((k00 + k10, k01 + k11, k02 + k12), (2.0 * k20, 2.0 * k21, 2.0 * k22),
+          (k00 - k10, k01 - k11, k02 - k12))
+    C = [(r0 + r1, 2.0 * r2, r0 - r1) for r0, r1, r2 in pk]
+    # Resultant in u_2 of side 12 (coefficients f_k(u_1) = sum_s C[s][k] u_1^s) and side
+    # 02: (f2 q0 - f0 q2)^2 - (f2 q1 - f1 q2)(f1 q0 - f0 q1) = x^2 - y w, with brackets
+    # x_s = C[s][2] q0 - C[s][0] q2, y_s = C[s][2] q1 - C[s][1] q2,
+    # w_s = C[s][1] q0 - C[s][0] q1 linear in the sampled q.
+    rows = list(A)
+    for ka, kb, qa, qb in ((2, 0, q0, q2), (2, 1, q1, q2), (1, 0, q0, q1)):
+        for c in C:
+            ca, cb = c[ka], c[kb]
+            rows.append((ca * qa[0] - cb * qb[0], ca * qa[1] - cb * qb[1],
+                         ca * qa[2] - cb * qb[2]))
+    values = np.array(rows) @ _W                         # (12, 17)
+    r = _SUMS @ (values[_LEFT] * values[_RIGHT])         # quartic r(u_1), (5, 17)
+    sylvester = np.zeros((SAMPLES, 36))
+    sylvester[:, _SYLVESTER_DST] = np.concatenate((values[0:3], r)).T[:, _SYLVESTER_SRC]
+    return INTERPOLATION @ np.linalg.det(sylvester.reshape(SAMPLES, 6, 6))
 
 
 _COMPANIONS = {}
@@ -312,3 +278,87 @@ def _companion(n: int) -> FloatArray:
         template.reshape(-1)[n::n + 1] = 1.0
         _COMPANIONS[n] = template
     return template.copy()
+
+
+def eigen_angles(poly: FloatArray) -> tuple:
+    """
+    Complex angles ``theta = 2 atan(z)`` of the roots ``z`` of the eliminant.
+
+    :param poly: 17 coefficients, constant first.
+    :returns: ``(real parts, imaginary parts, at_infinity)``: lists over the eigenvalues
+        of the companion matrix (rad; one entry per eigenvalue, conjugates included), and
+        whether a negligible leading coefficient put a root at ``theta = pi``.
+    """
+    coeffs = poly.tolist()
+    big = max(map(abs, coeffs))
+    if not big > 0.0 or not math.isfinite(big):
+        return [], [], False
+    n = DEGREE
+    while n > 0 and abs(coeffs[n]) <= LEADING_TOLERANCE * big:
+        n -= 1
+    if n == 0:
+        return [], [], n < DEGREE
+    companion = _companion(n)
+    lead = coeffs[n]
+    companion[0] = [-c / lead for c in coeffs[n - 1::-1]]
+    # LAPACK dgeev directly (numpy.roots adds overhead around it). The transpose has the
+    # same eigenvalues and is in Fortran order already.
+    wr, wi = lapack.dgeev(companion.T, compute_vl=0, compute_vr=0, overwrite_a=1)[:2]
+    re, im = [], []
+    atan2, atanh = math.atan2, math.atanh
+    for x, y in zip(wr.tolist(), wi.tolist()):
+        r2 = x * x + y * y
+        re.append(atan2(2.0 * x, 1.0 - r2))
+        # tanh(Im theta) = 2 Im z / (1 + |z|^2), at most 1 in magnitude (|z| = 1, Re z = 0).
+        im.append(atanh(max(-1.0 + 1e-16, min(1.0 - 1e-16, 2.0 * y / (1.0 + r2)))))
+    return re, im, n < DEGREE
+
+
+def root_candidates(poly: FloatArray, *, imag_tolerance: float = 0.02,
+                    cluster_radius: float = 0.02) -> list:
+    """
+    Angles ``theta_0`` (rad) from which to look for assembly modes.
+
+    Every eigenvalue within ``imag_tolerance`` of the real circle (one of each conjugate
+    pair), the mean of every group of eigenvalues closer than ``cluster_radius`` to each
+    other (accurate where the members are not: a multiple root), and ``pi`` when the
+    leading coefficient vanishes. Isolated roots come first, then the groups' means, then
+    their members, so that the best estimates of a shared mode are tried first.
+
+    :param poly: 17 coefficients, constant first.
+    :param imag_tolerance: largest ``|Im theta|`` (rad) of a root taken as real.
+    :param cluster_radius: distance (rad, complex angle) of eigenvalues of one group.
+    """
+    re, im, at_infinity = eigen_angles(poly)
+    near = imag_tolerance + cluster_radius
+    order = sorted((t, s) for t, s in zip(re, im) if abs(s) <= near)
+    isolated, means, members = [], [], []
+    k = 0
+    two_pi = 2.0 * math.pi
+    # Groups are runs of neighbours in angle order; the last may continue the first.
+    for _ in range(len(order) - 1):
+        if not _close(order[-1], order[0], cluster_radius):
+            break
+        t, s = order.pop()
+        order.insert(0, (t - two_pi, s))
+    while k < len(order):
+        end = k + 1
+        while end < len(order) and _close(order[end - 1], order[end], cluster_radius):
+            end += 1
+        group = order[k:end]
+        if len(group) == 1:
+            if abs(group[0][1]) <= imag_tolerance:
+                isolated.append(group[0][0])
+        else:
+            mean_s = sum(s for _, s in group) / len(group)
+            if abs(mean_s) <= imag_tolerance:
+                means.append(sum(t for t, _ in group) / len(group))
+            members.extend(t for t, s in group if 0.0 <= s <= imag_tolerance)
+        k = end
+    out = ([math.pi] if at_infinity else []) + isolated + means + members
+    return list(dict.fromkeys(out))
+
+
+def _close(a, b, radius: float) -> bool:
+    """Tell whether two complex angles ``(re, im)`` are within ``radius`` (rad)."""
+    return math.hypot(math.remainder(a[0] - b[0], 2.0 * math.pi), a[1] - b[1]) <= radius
