@@ -20,6 +20,7 @@ from stewart_ros.core.pose import matrix_to_quaternion_tuple
 
 GENG = geometry_from_file(CONFIG_DIR / 'geng1992_example.yaml')
 HEXAPOD = geometry_from_file(CONFIG_DIR / 'hexapod.yaml')
+pytestmark = pytest.mark.numerics
 PAPER_LENGTHS = np.array([31.3048, 36.2831, 33.9809, 45.5407, 47.4476, 31.5523]) / 100.0
 
 

@@ -20,6 +20,7 @@ from stewart_ros.core.geometry import make_stewart_geometry
 from stewart_ros.core.pose import (quaternion_to_matrix, rotate_by_vector,
                                    rotation_vector_between)
 
+pytestmark = pytest.mark.numerics
 HEXAPOD = geometry_from_file(CONFIG_DIR / 'hexapod.yaml')
 
 

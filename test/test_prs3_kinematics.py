@@ -229,6 +229,7 @@ def test_full_motion_converts_back_to_coordinates_and_rates():
     assert_allclose(coordinates_from_pose(m.position[0], q), x, atol=1e-14)
 
 
+@pytest.mark.numerics
 @pytest.mark.parametrize('name', GEOMETRIES)
 def test_ik_then_newton_fk_round_trip(name):
     g = GEOMETRIES[name]
@@ -254,6 +255,7 @@ def sliders_from_mode(g, mode, sliders):
     return ld + root * np.sqrt(ld * ld - np.einsum('ij,ij->i', L, L) + g.leg_length ** 2)
 
 
+@pytest.mark.numerics
 @pytest.mark.parametrize('name', GEOMETRIES)
 def test_every_fk_mode_reproduces_the_sliders_and_one_is_the_pose(name):
     g = GEOMETRIES[name]
@@ -270,6 +272,7 @@ def test_every_fk_mode_reproduces_the_sliders_and_one_is_the_pose(name):
         assert min(errors) < 1e-10
 
 
+@pytest.mark.numerics
 def test_table1_design_has_eight_real_assembly_modes_at_home():
     g = GEOMETRIES['table1_alpha30']
     r = forward_kinematics_all(g, solve_ik(g, *g.home).sliders)
@@ -277,6 +280,7 @@ def test_table1_design_has_eight_real_assembly_modes_at_home():
     assert sum(m.position[2] > 0.0 for m in r.modes) == 4     # four above the base
 
 
+@pytest.mark.numerics
 def test_paper_newton_example_converges_in_a_few_iterations():
     # Section 2.6: Newton from X0 = (468 mm, 0.35, 0.25) with tolerance 1e-6 took four
     # iterations. The printed target pose is lost in the scan; take a nearby one.
@@ -287,6 +291,7 @@ def test_paper_newton_example_converges_in_a_few_iterations():
     assert_allclose(r.mode.x, [0.46, 0.3, 0.2], atol=1e-5)
 
 
+@pytest.mark.numerics
 def test_tracker_follows_a_path_and_rejects_jumps():
     g = GEOMETRIES['table1_alpha30']
     tracker = Prs3FKTracker(g, delta=0.02)
@@ -301,6 +306,7 @@ def test_tracker_follows_a_path_and_rejects_jumps():
     assert_allclose(tracker.x, (0.46 - 0.029, 0.29, -0.232), atol=1e-10)
 
 
+@pytest.mark.numerics
 def test_select_mode_flags_ambiguity():
     g = GEOMETRIES['table1_alpha30']
     r = forward_kinematics_all(g, solve_ik(g, *g.home).sliders)
@@ -343,6 +349,7 @@ def test_pure_python_path_matches_the_vectorised_motion(roots):
         assert_allclose(rates, J @ [0.1, -0.2, 0.3], atol=1e-14)
 
 
+@pytest.mark.numerics
 def test_newton_reports_failures_with_a_status():
     g = GEOMETRIES['table1_alpha30']
     d = solve_ik(g, *g.home).sliders
@@ -354,6 +361,7 @@ def test_newton_reports_failures_with_a_status():
     assert r.status == 'unreachable'
 
 
+@pytest.mark.numerics
 def test_pair_equations_are_the_joint_distances_and_the_printed_e7_is_not():
     from stewart_ros.core.prs3.fk_all import pair_coefficients
     from stewart_ros.core.prs3.fk_result import joints_from_leg_angles

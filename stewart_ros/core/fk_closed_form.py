@@ -29,7 +29,7 @@ import math
 import numpy as np
 
 from stewart_ros.core.fk_modes import solve_modes, ThreeCircles, triangle_frame
-from stewart_ros.core.fk_polynomial import (circle_frame, eliminant, root_candidates,
+from stewart_ros.core.fk_polynomial import (circle_frame, eliminant, root_groups,
                                             side_form)
 from stewart_ros.core.geometry import StewartGeometry
 from stewart_ros.core.pose import matrix_to_quaternion_tuple
@@ -260,12 +260,12 @@ class ClosedFormFK:
                            for fx, fy, fz in frames]
             forms.append(side_form(delta, radii[c], radii[d], projections, dots, side))
         poly = eliminant(*forms)
-        candidates = root_candidates(poly, imag_tolerance=imag_tolerance,
-                                     cluster_radius=cluster_radius)
-        if not candidates:
+        groups = root_groups(poly, imag_tolerance=imag_tolerance,
+                             cluster_radius=cluster_radius)
+        if not groups:
             return _empty(FKStatus.NO_REAL_SOLUTION, 'the eliminant has no real root: no '
                           'real assembly mode for these lengths', poly)
-        found = solve_modes(problem, candidates, branch_tolerance=branch_tolerance,
+        found = solve_modes(problem, groups, branch_tolerance=branch_tolerance,
                             resolution=duplicate_tolerance, max_steps=polish_steps,
                             uncertified_residual=side_tolerance)
         modes = []

@@ -28,11 +28,14 @@ and no other within ``r_unique = (1 + sqrt(1 - 2 h)) / (beta K)``. That is what 
 * a refined point is the same mode as another when its root lies in the other's uniqueness
   ball, and a distinct mode when the two existence balls are disjoint; so two distinct
   modes are never merged, however close, as long as both are certified;
-* a mode whose uniqueness radius is small (near a fold, where two real modes meet and
-  become complex) is searched for a partner: along the near-null vector ``v`` of ``J``
-  (left null vector ``l``) the partner sits at ``t = -2 (l . J v) / (l . f''(v, v))``,
-  from where Newton converges to it. Two modes that one eigenvalue of the eliminant stands
-  for (a near-double root split into a complex pair) are both found this way.
+* a group of ``m`` close eigenvalues (:func:`~stewart_ros.core.fk_polynomial.root_groups`)
+  holds at most ``m`` modes: the search in it stops when they are found;
+* when fewer are found, a mode of the group with a small uniqueness radius (near a fold,
+  where two real modes meet and become complex) is searched for a partner: along the
+  near-null vector ``v`` of ``J`` (left null vector ``l``) the partner sits at
+  ``t = -2 (l . J v) / (l . f''(v, v))``, from where Newton converges to it. Two modes that
+  one eigenvalue pair of the eliminant stands for (a near-double root split into a complex
+  pair) are both found this way.
 
 **Resolution.** Near a fold at distance ``s`` apart, ``J`` has a singular value of order
 ``K s``; rounding ``eps`` of ``f`` moves each root by ``eps / (K s)`` and ``h`` is of order
@@ -50,6 +53,11 @@ MAX_STEP = 0.2
 #: Radius (rad, max-norm) of the ball on which certificates bound the Jacobian's variation;
 #: uniqueness radii are at most this.
 REACH = 0.5
+#: Rounding error (rad) of an angle held as its cosine and sine, added to existence radii.
+ROUNDING = 1e-15
+#: Margin (rad) about the span of a group of eigenvalues within which a mode counts as one of
+#: the group's (the default cluster radius).
+CLUSTER_MARGIN = 0.02
 
 CircleMode = namedtuple('CircleMode', 'angles cs points residual existence uniqueness')
 CircleMode.__doc__ = """
@@ -94,13 +102,17 @@ class ThreeCircles:
     :param sides: ``(G_01, G_12, G_02)``, m.
     """
 
-    __slots__ = ('centers', 'mu', 'mv', 'g2', 'radii', '_reach')
+    __slots__ = ('centers', 'mu', 'mv', 'g2', 'radii', '_reach', '_flat', '_bounds')
 
     def __init__(self, centers, mu, mv, sides):
         self.centers, self.mu, self.mv = tuple(centers), tuple(mu), tuple(mv)
         self.g2 = tuple(g * g for g in sides)
         self.radii = m = tuple(math.sqrt(x * x + y * y + z * z) for x, y, z in self.mu)
         self._reach = (m[0] + m[1], m[1] + m[2], m[0] + m[2])
+        # Flat copies for the refinement, and the terms of :meth:`lipschitz` per side.
+        self._flat = sum(self.centers + self.mu + self.mv, ())
+        self._bounds = sum(((2.0 * r * r * (1.0 + REACH) / g2, 2.0 * r / g2)
+                            for r, g2 in zip(self._reach, self.g2)), ())
 
     def lipschitz(self, side_lengths) -> float:
         """
@@ -130,49 +142,76 @@ class ThreeCircles:
         :param s0: sine of ``theta_0``.
         :param tolerance: largest relative error ``| |X_1 X_2|^2 / G_12^2 - 1 |`` kept, and
             how far past a tangency (``|C / rho| - 1``) a branch is still clamped.
-        :returns: tuples ``(c0, s0, c1, s1, c2, s2)``, best closure first.
+        :returns: tuples ``(c0, s0, c1, s1, c2, s2)`` followed by the nine coordinates of
+            ``X_0, X_1, X_2`` (m), best closure first.
         """
-        (o0, o1, o2), (u0, u1, u2), (v0, v1, v2) = self.centers, self.mu, self.mv
-        rx = o0[0] + c0 * u0[0] + s0 * v0[0]
-        ry = o0[1] + c0 * u0[1] + s0 * v0[1]
-        rz = o0[2] + c0 * u0[2] + s0 * v0[2]
-        options = []
-        for (ox, oy, oz), (ux, uy, uz), (vx, vy, vz), g2 in ((o1, u1, v1, self.g2[0]),
-                                                             (o2, u2, v2, self.g2[2])):
-            # |X_0 - X_k(t)|^2 = G^2  <=>  A cos t + B sin t = C
-            wx, wy, wz = rx - ox, ry - oy, rz - oz
-            A = 2.0 * (wx * ux + wy * uy + wz * uz)
-            B = 2.0 * (wx * vx + wy * vy + wz * vz)
-            rho = math.sqrt(A * A + B * B)
-            if rho == 0.0:
-                return []
-            kappa = (wx * wx + wy * wy + wz * wz + ux * ux + uy * uy + uz * uz - g2) / rho
-            if abs(kappa) > 1.0 + tolerance:
-                return []
-            kappa = max(-1.0, min(1.0, kappa))
-            root = math.sqrt(1.0 - kappa * kappa)
-            ca, sa = A / rho, B / rho
-            branch = []
-            for sign in (1.0, -1.0):
-                c, s = ca * kappa - sign * sa * root, sa * kappa + sign * ca * root
-                branch.append((c, s, ox + c * ux + s * vx, oy + c * uy + s * vy,
-                               oz + c * uz + s * vz))
-            options.append(branch)
+        o, u, v = self.centers[0], self.mu[0], self.mv[0]
+        rx = o[0] + c0 * u[0] + s0 * v[0]
+        ry = o[1] + c0 * u[1] + s0 * v[1]
+        rz = o[2] + c0 * u[2] + s0 * v[2]
+        first = self._intersect(1, 0, rx, ry, rz, tolerance)
+        if first is None:
+            return []
+        second = self._intersect(2, 2, rx, ry, rz, tolerance)
+        if second is None:
+            return []
         g12 = self.g2[1]
         out = []
-        for c1, s1, x1, y1, z1 in options[0]:
-            for c2, s2, x2, y2, z2 in options[1]:
+        for c1, s1, x1, y1, z1 in first:
+            for c2, s2, x2, y2, z2 in second:
                 dx, dy, dz = x1 - x2, y1 - y2, z1 - z2
                 err = abs((dx * dx + dy * dy + dz * dz) / g12 - 1.0)
                 if err <= tolerance:
-                    out.append((err, (c0, s0, c1, s1, c2, s2)))
-        out.sort()
+                    out.append((err, (c0, s0, c1, s1, c2, s2, rx, ry, rz, x1, y1, z1, x2, y2,
+                                      z2)))
+        if len(out) > 1:
+            out.sort()
         return [cs for _, cs in out]
 
+    def _intersect(self, k: int, side: int, rx: float, ry: float, rz: float,
+                   tolerance: float):
+        """
+        Intersect circle k with the sphere of radius ``G_side`` about X_0 (None: empty).
+
+        ``|X_0 - X_k(t)|^2 = G^2`` is ``A cos t + B sin t = C``: the unit vector
+        ``(A, B) / rho`` turned by ``+-acos(C / rho)``, trigonometry-free.
+
+        :returns: two tuples ``(cos, sin, x, y, z)``.
+        """
+        (ox, oy, oz), (ux, uy, uz), (vx, vy, vz) = self.centers[k], self.mu[k], self.mv[k]
+        wx, wy, wz = rx - ox, ry - oy, rz - oz
+        A = 2.0 * (wx * ux + wy * uy + wz * uz)
+        B = 2.0 * (wx * vx + wy * vy + wz * vz)
+        rho = math.sqrt(A * A + B * B)
+        if rho == 0.0:
+            return None
+        m = self.radii[k]
+        kappa = (wx * wx + wy * wy + wz * wz + m * m - self.g2[side]) / rho
+        if kappa > 1.0:
+            if kappa > 1.0 + tolerance:
+                return None
+            kappa = 1.0
+        elif kappa < -1.0:
+            if kappa < -1.0 - tolerance:
+                return None
+            kappa = -1.0
+        root = math.sqrt(1.0 - kappa * kappa) / rho
+        kappa /= rho
+        ca, sa = A * kappa, B * kappa
+        ra, rb = A * root, B * root
+        c, s = ca - rb, sa + ra
+        d, e = ca + rb, sa - ra
+        return ((c, s, ox + c * ux + s * vx, oy + c * uy + s * vy, oz + c * uz + s * vz),
+                (d, e, ox + d * ux + e * vx, oy + d * uy + e * vy, oz + d * uz + e * vz))
+
     def refine(self, cs, *, max_steps: int = 12, max_step: float = MAX_STEP,
-               final_error: float = 1e-15, uncertified_residual: float = 1e-13):
+               final_error: float = 1e-15, uncertified_residual: float = 1e-13,
+               finish: bool = True):
         """
         Damped Newton from ``(c0, s0, c1, s1, c2, s2)`` to a certified mode, or None.
+
+        ``cs`` may go on with the nine coordinates of the three points at those angles (as
+        :meth:`branches` returns them), which the first iteration then uses.
 
         :param max_steps: largest number of Newton steps.
         :param max_step: largest step of one angle (rad).
@@ -180,23 +219,30 @@ class ThreeCircles:
             close (rad) to the root (its error is at most ``h eta / 2``), or stalls.
         :param uncertified_residual: relative residual at which a point that cannot be
             certified (a double root within rounding) is still accepted.
+        :param finish: take the last, certified step (else the mode is the point of the
+            last evaluation, with its certificate: ``refine(cs, max_steps=0,
+            finish=False)`` certifies ``cs`` itself).
         :returns: a :data:`CircleMode`, or None when no root is certified or reached.
         """
-        (o0x, o0y, o0z), (o1x, o1y, o1z), (o2x, o2y, o2z) = self.centers
-        (u0x, u0y, u0z), (u1x, u1y, u1z), (u2x, u2y, u2z) = self.mu
-        (v0x, v0y, v0z), (v1x, v1y, v1z), (v2x, v2y, v2z) = self.mv
+        (o0x, o0y, o0z, o1x, o1y, o1z, o2x, o2y, o2z, u0x, u0y, u0z, u1x, u1y, u1z, u2x, u2y,
+         u2z, v0x, v0y, v0z, v1x, v1y, v1z, v2x, v2y, v2z) = self._flat
         g01, g12, g02 = self.g2
         i01, i12, i02 = 2.0 / g01, 2.0 / g12, 2.0 / g02
-        c0, s0, c1, s1, c2, s2 = cs
+        c0, s0, c1, s1, c2, s2 = cs[0:6]
+        given = len(cs) == 15
         previous = math.inf
         step = 0
         while True:
-            p0x, p0y, p0z = o0x + c0 * u0x + s0 * v0x, o0y + c0 * u0y + s0 * v0y, \
-                o0z + c0 * u0z + s0 * v0z
-            p1x, p1y, p1z = o1x + c1 * u1x + s1 * v1x, o1y + c1 * u1y + s1 * v1y, \
-                o1z + c1 * u1z + s1 * v1z
-            p2x, p2y, p2z = o2x + c2 * u2x + s2 * v2x, o2y + c2 * u2y + s2 * v2y, \
-                o2z + c2 * u2z + s2 * v2z
+            if given:
+                p0x, p0y, p0z, p1x, p1y, p1z, p2x, p2y, p2z = cs[6:15]
+                given = False
+            else:
+                p0x, p0y, p0z = o0x + c0 * u0x + s0 * v0x, o0y + c0 * u0y + s0 * v0y, \
+                    o0z + c0 * u0z + s0 * v0z
+                p1x, p1y, p1z = o1x + c1 * u1x + s1 * v1x, o1y + c1 * u1y + s1 * v1y, \
+                    o1z + c1 * u1z + s1 * v1z
+                p2x, p2y, p2z = o2x + c2 * u2x + s2 * v2x, o2y + c2 * u2y + s2 * v2y, \
+                    o2z + c2 * u2z + s2 * v2z
             ax, ay, az = p0x - p1x, p0y - p1y, p0z - p1z
             bx, by, bz = p1x - p2x, p1y - p2y, p1z - p2z
             ex, ey, ez = p0x - p2x, p0y - p2y, p0z - p2z
@@ -226,14 +272,17 @@ class ThreeCircles:
             if eta <= 1e-6 or eta >= 0.9 * previous or step == max_steps:
                 beta = max(abs(CG) + abs(BG) + abs(BD), abs(DE) + abs(AG) + abs(AD),
                            abs(CE) + abs(BE) + abs(AC)) / abs(det)
-                lipschitz = self.lipschitz((math.sqrt(ax * ax + ay * ay + az * az),
-                                            math.sqrt(bx * bx + by * by + bz * bz),
-                                            math.sqrt(ex * ex + ey * ey + ez * ez)))
+                k0, k1, k2, k3, k4, k5 = self._bounds
+                lipschitz = max(k0 + k1 * math.sqrt(g01 * (1.0 + f0)),
+                                k2 + k3 * math.sqrt(g12 * (1.0 + f1)),
+                                k4 + k5 * math.sqrt(g02 * (1.0 + f2)))
                 h = beta * lipschitz * eta
                 if h * eta <= 2.0 * final_error or eta >= 0.9 * previous or step == max_steps:
                     break
             previous = eta
             step += 1
+            if step > 8 and eta > 1e-4:       # not converging: not near a root
+                return None
             if eta <= 1e-5:       # cos and sin of the step by their series, to rounding
                 c0, s0 = c0 + s0 * x0 - 0.5 * x0 * x0 * c0, s0 - c0 * x0 - 0.5 * x0 * x0 * s0
                 c1, s1 = c1 + s1 * x1 - 0.5 * x1 * x1 * c1, s1 - c1 * x1 - 0.5 * x1 * x1 * s1
@@ -249,16 +298,26 @@ class ThreeCircles:
             existence = 2.0 * eta / (1.0 + root)
             uniqueness = min((1.0 + root) / (beta * lipschitz), REACH)
             # The last step lands within h eta / 2 of the root; its ball is inside this one.
-            c0, s0 = _turn(c0, s0, -x0)
-            c1, s1 = _turn(c1, s1, -x1)
-            c2, s2 = _turn(c2, s2, -x2)
-            existence, uniqueness = max(existence - eta, 0.0), uniqueness - eta
-            p0x, p0y, p0z = o0x + c0 * u0x + s0 * v0x, o0y + c0 * u0y + s0 * v0y, \
-                o0z + c0 * u0z + s0 * v0z
-            p1x, p1y, p1z = o1x + c1 * u1x + s1 * v1x, o1y + c1 * u1y + s1 * v1y, \
-                o1z + c1 * u1z + s1 * v1z
-            p2x, p2y, p2z = o2x + c2 * u2x + s2 * v2x, o2y + c2 * u2y + s2 * v2y, \
-                o2z + c2 * u2z + s2 * v2z
+            if finish:
+                if eta <= 1e-5:   # cos and sin of the step by their series, to rounding
+                    c0, s0 = (c0 + s0 * x0 - 0.5 * x0 * x0 * c0,
+                              s0 - c0 * x0 - 0.5 * x0 * x0 * s0)
+                    c1, s1 = (c1 + s1 * x1 - 0.5 * x1 * x1 * c1,
+                              s1 - c1 * x1 - 0.5 * x1 * x1 * s1)
+                    c2, s2 = (c2 + s2 * x2 - 0.5 * x2 * x2 * c2,
+                              s2 - c2 * x2 - 0.5 * x2 * x2 * s2)
+                else:
+                    c0, s0 = _turn(c0, s0, -x0)
+                    c1, s1 = _turn(c1, s1, -x1)
+                    c2, s2 = _turn(c2, s2, -x2)
+                existence = max(existence - eta, 0.0) + ROUNDING
+                uniqueness -= eta
+                p0x, p0y, p0z = o0x + c0 * u0x + s0 * v0x, o0y + c0 * u0y + s0 * v0y, \
+                    o0z + c0 * u0z + s0 * v0z
+                p1x, p1y, p1z = o1x + c1 * u1x + s1 * v1x, o1y + c1 * u1y + s1 * v1y, \
+                    o1z + c1 * u1z + s1 * v1z
+                p2x, p2y, p2z = o2x + c2 * u2x + s2 * v2x, o2y + c2 * u2y + s2 * v2y, \
+                    o2z + c2 * u2z + s2 * v2z
         elif residual <= uncertified_residual:
             existence = uniqueness = 0.0
         else:
@@ -349,7 +408,15 @@ def _normalised(x):
 
 def _distance(a, b) -> float:
     """Max-norm distance of two angle triples, rad (each difference wrapped)."""
-    return max(abs(math.remainder(x - y, 2.0 * math.pi)) for x, y in zip(a, b))
+    pi, two_pi = math.pi, 2.0 * math.pi
+    out = 0.0
+    for x, y in zip(a, b):
+        d = abs(x - y)
+        if d > pi:
+            d = two_pi - d
+        if d > out:
+            out = d
+    return out
 
 
 def same_mode(a: CircleMode, b: CircleMode, resolution: float) -> bool:
@@ -367,50 +434,79 @@ def same_mode(a: CircleMode, b: CircleMode, resolution: float) -> bool:
     return d <= resolution
 
 
-def solve_modes(problem: ThreeCircles, candidates, *, branch_tolerance: float = 2e-2,
+def solve_modes(problem: ThreeCircles, groups, *, branch_tolerance: float = 2e-2,
                 resolution: float = 1e-7, partner_radius: float = 2e-3, **refine) -> list:
     """
-    Every certified mode reached from the candidate angles ``theta_0``.
+    Every certified mode reached from the root groups of the eliminant.
 
     :param problem: the circles and sides.
-    :param candidates: angles of circle 0 (rad), best estimates first
-        (:func:`~stewart_ros.core.fk_polynomial.root_candidates`).
+    :param groups: :class:`~stewart_ros.core.fk_polynomial.RootGroup` list (angles of
+        circle 0), best estimates first (:func:`~stewart_ros.core.fk_polynomial.root_groups`).
     :param branch_tolerance: see :meth:`ThreeCircles.branches`.
     :param resolution: distance (rad) within which two uncertified points are one mode.
-    :param partner_radius: modes with a uniqueness radius below this (rad) are searched for
-        a partner across a fold.
+    :param partner_radius: modes with a uniqueness radius below this (rad), in a group with
+        fewer modes than eigenvalues, are searched for a partner across a fold.
     :param refine: keyword arguments of :meth:`ThreeCircles.refine`.
     :returns: list of :data:`CircleMode`, in the order found.
     """
     modes = []
-    pi2 = 2.0 * math.pi
-    for theta in candidates:
-        c0, s0 = math.cos(theta), math.sin(theta)
-        # Modes whose uniqueness ball may hold a start from this theta_0.
-        near = [m for m in modes if m.uniqueness > 0.0 and (
-            abs(theta - m.angles[0]) < 0.5 * m.uniqueness
-            or abs(theta - m.angles[0]) > pi2 - 0.5 * m.uniqueness)]
-        for cs in problem.branches(c0, s0, branch_tolerance):
-            if near:
-                start = (theta, math.atan2(cs[3], cs[2]), math.atan2(cs[5], cs[4]))
-                if any(_distance(start, m.angles) < 0.5 * m.uniqueness for m in near):
-                    continue
-            mode = problem.refine(cs, **refine)
-            if mode is not None:
-                _add(modes, mode, resolution)
-    for mode in list(modes):
-        if 0.0 < mode.uniqueness < partner_radius:
-            other = problem.partner(mode, resolution=resolution)
-            if other is not None:
-                _add(modes, other, resolution)
+    two_pi = 2.0 * math.pi
+    branches, refine_mode = problem.branches, problem.refine
+    for group in groups:
+        if group.size == 1:
+            # A simple root: one mode, from the pair of branches that closes best.
+            theta = group.starts[0]
+            for cs in branches(math.cos(theta), math.sin(theta), branch_tolerance):
+                mode = refine_mode(cs, **refine)
+                if mode is not None:
+                    _add(modes, mode, resolution)
+                    break
+            continue
+        # A mode belongs to the group when its theta_0 is within half a radius of the span.
+        low = group.low - 0.5 * CLUSTER_MARGIN
+        span = group.high - group.low + CLUSTER_MARGIN
+        inside = [m for m in modes if (m.angles[0] - low) % two_pi <= span]
+        for theta in group.starts:
+            if len(inside) >= group.size:
+                break
+            for cs in branches(math.cos(theta), math.sin(theta), branch_tolerance):
+                # A start in half the uniqueness ball of a mode can only lead there.
+                if inside:
+                    start = (theta, math.atan2(cs[3], cs[2]), math.atan2(cs[5], cs[4]))
+                    if any(_distance(start, m.angles) < 0.5 * m.uniqueness for m in inside):
+                        continue
+                mode = refine_mode(cs, **refine)
+                if mode is not None and _add(modes, mode, resolution):
+                    inside = [m for m in modes if (m.angles[0] - low) % two_pi <= span]
+        # Fewer modes than roots in a group: two of them may sit across a fold, one
+        # eigenvalue (a complex pair) standing for both.
+        if group.size > len(inside):
+            for mode in inside:
+                if 0.0 < mode.uniqueness < partner_radius:
+                    other = problem.partner(mode, resolution=resolution)
+                    if other is not None:
+                        _add(modes, other, resolution)
     return modes
 
 
-def _add(modes: list, mode: CircleMode, resolution: float) -> None:
-    """Add a mode unless it is one already found (keeping the better certified point)."""
+def _add(modes: list, mode: CircleMode, resolution: float) -> bool:
+    """
+    Add a mode unless it is one already found (then keep the better certified point).
+
+    :returns: whether it was new.
+    """
+    theta = mode.angles[0]
+    pi, two_pi = math.pi, 2.0 * math.pi
     for k, other in enumerate(modes):
-        if same_mode(mode, other, resolution):
-            if 0.0 < mode.existence < other.existence or other.existence == 0.0 < mode.existence:
-                modes[k] = mode
-            return
+        d = abs(theta - other.angles[0])
+        if d > pi:
+            d = two_pi - d
+        # No merging radius exceeds twice the reach of a certificate.
+        if d > 2.0 * REACH + resolution or not same_mode(mode, other, resolution):
+            continue
+        if other.uniqueness == 0.0 < mode.uniqueness or (
+                mode.uniqueness > 0.0 and mode.existence < other.existence):
+            modes[k] = mode
+        return False
     modes.append(mode)
+    return True

@@ -39,13 +39,16 @@ no special case, except a leading coefficient that is exactly negligible, where
 the 3-PRS three modes share each root, and two modes of the paper's 6-3 example share one.
 A root of multiplicity ``m`` comes out of any eigenvalue solver as ``m`` eigenvalues on a
 circle of radius about ``(kappa eps)^(1/m)`` (1e-5 for a triple root here), often complex,
-while their mean is as accurate as a simple root. :func:`root_candidates` therefore keeps
+while their mean is as accurate as a simple root. :func:`root_groups` therefore keeps
 every eigenvalue within ``imag_tolerance`` of the real circle, groups eigenvalues closer
-than ``cluster_radius`` and adds each group's mean; which of these are modes is decided by
+than ``cluster_radius`` and adds each group's mean. A group of ``m`` eigenvalues holds at
+most ``m`` real modes (each mode is a root, shared roots are multiple), so the search in
+it ends once ``m`` are found. Which starts lead to modes is decided by
 :mod:`stewart_ros.core.fk_modes` (back-substitution on every branch, Newton in all three
 angles, a Newton-Kantorovich certificate for each mode).
 """
 
+from collections import namedtuple
 from dataclasses import dataclass
 import math
 
@@ -104,23 +107,27 @@ def _interpolation_matrix() -> FloatArray:
 #: Samples to monomial coefficients (constant first) of the eliminant, shape (17, 17).
 INTERPOLATION = _interpolation_matrix()
 
-# Products forming the quartic r(u_1) = x^2 - y w from the rows a0..a2, x0..x2, y0..y2,
-# w0..w2 of the sampled brackets: left and right factors, summed over the anti-diagonals.
-_LEFT = np.array([3 + i for i in range(3) for _ in range(3)]
-                 + [6 + i for i in range(3) for _ in range(3)])
-_RIGHT = np.array([3 + j for _ in range(3) for j in range(3)]
-                  + [9 + j for _ in range(3) for j in range(3)])
-_SUMS = np.zeros((5, 18))
+# The sampled rows are a0..a2, x0..x2, y0..y2, w0..w2 (see :func:`eliminant`) and a row of
+# ones. Products of pairs of them give the quartic r(u_1) = x^2 - y w, summed over the
+# anti-diagonals, and a0..a2 times one; one matrix product then yields the rows
+# a0..a2, r0..r4 and a zero row from which the Sylvester matrices are gathered.
+_PAIRS = np.array([[3 + i for i in range(3) for _ in range(3)]
+                   + [6 + i for i in range(3) for _ in range(3)] + [0, 1, 2],
+                   [3 + j for _ in range(3) for j in range(3)]
+                   + [9 + j for _ in range(3) for j in range(3)] + [12, 12, 12]])
+_SUMS = np.zeros((9, 21))
+_SUMS[0:3, 18:21] = np.eye(3)
 for _i in range(3):
     for _j in range(3):
-        _SUMS[_i + _j, 3 * _i + _j] = 1.0
-        _SUMS[_i + _j, 9 + 3 * _i + _j] = -1.0
+        _SUMS[3 + _i + _j, 3 * _i + _j] = 1.0
+        _SUMS[3 + _i + _j, 9 + 3 * _i + _j] = -1.0
 # Sylvester matrix of a (degree 2, four shifted rows) and r (degree 4, two shifted rows),
-# highest power first, flattened: destination entries and the row of [a0..a2, r0..r4].
-_SYLVESTER_DST = np.array([6 * i + i + j for i in range(4) for j in range(3)]
-                          + [6 * (4 + i) + i + j for i in range(2) for j in range(5)])
-_SYLVESTER_SRC = np.array([2 - j for _ in range(4) for j in range(3)]
-                          + [7 - j for _ in range(2) for j in range(5)])
+# highest power first: the source row of each entry (8: zero).
+_SYLVESTER = np.full((6, 6), 8)
+for _i in range(4):
+    _SYLVESTER[_i, _i:_i + 3] = [2, 1, 0]
+for _i in range(2):
+    _SYLVESTER[4 + _i, _i:_i + 5] = [7, 6, 5, 4, 3]
 
 
 @dataclass(frozen=True)
@@ -254,17 +261,17 @@ def eliminant(k_01, k_12, k_02) -> FloatArray:
     # 02: (f2 q0 - f0 q2)^2 - (f2 q1 - f1 q2)(f1 q0 - f0 q1) = x^2 - y w, with brackets
     # x_s = C[s][2] q0 - C[s][0] q2, y_s = C[s][2] q1 - C[s][1] q2,
     # w_s = C[s][1] q0 - C[s][0] q1 linear in the sampled q.
-    rows = list(A)
+    rows = [*A[0], *A[1], *A[2]]
     for ka, kb, qa, qb in ((2, 0, q0, q2), (2, 1, q1, q2), (1, 0, q0, q1)):
         for c in C:
             ca, cb = c[ka], c[kb]
-            rows.append((ca * qa[0] - cb * qb[0], ca * qa[1] - cb * qb[1],
-                         ca * qa[2] - cb * qb[2]))
-    values = np.array(rows) @ _W                         # (12, 17)
-    r = _SUMS @ (values[_LEFT] * values[_RIGHT])         # quartic r(u_1), (5, 17)
-    sylvester = np.zeros((SAMPLES, 36))
-    sylvester[:, _SYLVESTER_DST] = np.concatenate((values[0:3], r)).T[:, _SYLVESTER_SRC]
-    return INTERPOLATION @ np.linalg.det(sylvester.reshape(SAMPLES, 6, 6))
+            rows += (ca * qa[0] - cb * qb[0], ca * qa[1] - cb * qb[1], ca * qa[2] - cb * qb[2])
+    rows += (1.0, 0.0, 0.0)
+    values = np.fromiter(rows, float, 39).reshape(13, 3) @ _W      # (13, 17)
+    factors = values[_PAIRS]
+    rows_ar = _SUMS @ (factors[0] * factors[1])                  # a0..a2, r0..r4, 0
+    sylvester = rows_ar[_SYLVESTER].transpose(2, 0, 1)           # (17, 6, 6)
+    return INTERPOLATION @ np.linalg.det(sylvester)
 
 
 _COMPANIONS = {}
@@ -280,60 +287,86 @@ def _companion(n: int) -> FloatArray:
     return template.copy()
 
 
-def eigen_angles(poly: FloatArray) -> tuple:
+def eigen_angles(poly: FloatArray, near: float = math.inf) -> tuple:
     """
     Complex angles ``theta = 2 atan(z)`` of the roots ``z`` of the eliminant.
 
     :param poly: 17 coefficients, constant first.
-    :returns: ``(real parts, imaginary parts, at_infinity)``: lists over the eigenvalues
-        of the companion matrix (rad; one entry per eigenvalue, conjugates included), and
-        whether a negligible leading coefficient put a root at ``theta = pi``.
+    :param near: only eigenvalues with ``|Im theta| <= near`` (rad) are returned.
+    :returns: ``(angles, infinite)``: a list of ``(Re theta, Im theta)`` over the
+        eigenvalues of the companion matrix (conjugates included), and the number of roots
+        put at ``theta = pi`` by negligible leading coefficients.
     """
     coeffs = poly.tolist()
     big = max(map(abs, coeffs))
     if not big > 0.0 or not math.isfinite(big):
-        return [], [], False
+        return [], 0
     n = DEGREE
     while n > 0 and abs(coeffs[n]) <= LEADING_TOLERANCE * big:
         n -= 1
     if n == 0:
-        return [], [], n < DEGREE
+        return [], DEGREE
     companion = _companion(n)
-    lead = coeffs[n]
-    companion[0] = [-c / lead for c in coeffs[n - 1::-1]]
+    companion[0] = poly[n - 1::-1] / -coeffs[n]
     # LAPACK dgeev directly (numpy.roots adds overhead around it). The transpose has the
     # same eigenvalues and is in Fortran order already.
     wr, wi = lapack.dgeev(companion.T, compute_vl=0, compute_vr=0, overwrite_a=1)[:2]
-    re, im = [], []
+    out = []
+    bound = math.tanh(near) if near < 20.0 else 1.0
     atan2, atanh = math.atan2, math.atanh
     for x, y in zip(wr.tolist(), wi.tolist()):
         r2 = x * x + y * y
-        re.append(atan2(2.0 * x, 1.0 - r2))
-        # tanh(Im theta) = 2 Im z / (1 + |z|^2), at most 1 in magnitude (|z| = 1, Re z = 0).
-        im.append(atanh(max(-1.0 + 1e-16, min(1.0 - 1e-16, 2.0 * y / (1.0 + r2)))))
-    return re, im, n < DEGREE
+        # tanh(Im theta) = 2 Im z / (1 + |z|^2), of magnitude 1 only at z = +-i.
+        t = 2.0 * y / (1.0 + r2)
+        if -bound <= t <= bound:
+            out.append((atan2(2.0 * x, 1.0 - r2),
+                        atanh(t) if -1.0 < t < 1.0 else math.copysign(40.0, t)))
+    return out, DEGREE - n
 
 
-def root_candidates(poly: FloatArray, *, imag_tolerance: float = 0.02,
-                    cluster_radius: float = 0.02) -> list:
+RootGroup = namedtuple('RootGroup', 'starts size low high')
+RootGroup.__doc__ = """
+Eigenvalues of the eliminant closer than the cluster radius to each other.
+
+:ivar starts: angles ``theta_0`` to try (rad): the group's mean first, then each member
+    near the real circle (one of each conjugate pair).
+:ivar size: number of eigenvalues in the group (conjugates included): no more real modes
+    than this have ``theta_0`` in it.
+:ivar low: smallest real part of a member, rad.
+:ivar high: largest real part of a member, rad (``low <= high``, possibly past pi).
+"""
+
+
+def root_groups(poly: FloatArray, *, imag_tolerance: float = 0.02,
+                cluster_radius: float = 0.02) -> list:
     """
-    Angles ``theta_0`` (rad) from which to look for assembly modes.
+    Group the eigenvalues of the eliminant near the real circle: where to look for modes.
 
-    Every eigenvalue within ``imag_tolerance`` of the real circle (one of each conjugate
-    pair), the mean of every group of eigenvalues closer than ``cluster_radius`` to each
-    other (accurate where the members are not: a multiple root), and ``pi`` when the
-    leading coefficient vanishes. Isolated roots come first, then the groups' means, then
-    their members, so that the best estimates of a shared mode are tried first.
+    Every eigenvalue within ``imag_tolerance`` of the real circle is a start, and the mean
+    of every group of eigenvalues closer than ``cluster_radius`` to each other is one too
+    (accurate where the members of a multiple root are not); a vanishing leading
+    coefficient adds ``pi``. Single roots come first, then the groups, so that the best
+    estimates of a shared mode are tried first.
 
     :param poly: 17 coefficients, constant first.
     :param imag_tolerance: largest ``|Im theta|`` (rad) of a root taken as real.
     :param cluster_radius: distance (rad, complex angle) of eigenvalues of one group.
+    :returns: list of :class:`RootGroup`.
     """
-    re, im, at_infinity = eigen_angles(poly)
-    near = imag_tolerance + cluster_radius
-    order = sorted((t, s) for t, s in zip(re, im) if abs(s) <= near)
-    isolated, means, members = [], [], []
-    k = 0
+    angles, infinite = eigen_angles(poly, imag_tolerance + cluster_radius)
+    groups = group_angles(angles, imag_tolerance, cluster_radius)
+    if infinite:
+        groups.insert(0, RootGroup((math.pi,), infinite, math.pi, math.pi))
+    return groups
+
+
+def group_angles(angles: list, imag_tolerance: float, cluster_radius: float) -> list:
+    """
+    Group complex angles ``(re, im)`` (rad) as :func:`root_groups` does.
+
+    :returns: :class:`RootGroup` list, single roots first.
+    """
+    order = sorted(angles)
     two_pi = 2.0 * math.pi
     # Groups are runs of neighbours in angle order; the last may continue the first.
     for _ in range(len(order) - 1):
@@ -341,24 +374,39 @@ def root_candidates(poly: FloatArray, *, imag_tolerance: float = 0.02,
             break
         t, s = order.pop()
         order.insert(0, (t - two_pi, s))
-    while k < len(order):
+    single, multiple = [], []
+    count = len(order)
+    k = 0
+    while k < count:
         end = k + 1
-        while end < len(order) and _close(order[end - 1], order[end], cluster_radius):
+        while end < count and _close(order[end - 1], order[end], cluster_radius):
             end += 1
-        group = order[k:end]
-        if len(group) == 1:
-            if abs(group[0][1]) <= imag_tolerance:
-                isolated.append(group[0][0])
+        if end == k + 1:
+            t, s = order[k]
+            if -imag_tolerance <= s <= imag_tolerance:
+                single.append(RootGroup((t,), 1, t, t))
         else:
+            group = order[k:end]
+            starts = [t for t, s in group if 0.0 <= s <= imag_tolerance]
             mean_s = sum(s for _, s in group) / len(group)
-            if abs(mean_s) <= imag_tolerance:
-                means.append(sum(t for t, _ in group) / len(group))
-            members.extend(t for t, s in group if 0.0 <= s <= imag_tolerance)
+            if -imag_tolerance <= mean_s <= imag_tolerance:
+                starts.insert(0, sum(t for t, _ in group) / len(group))
+            if starts:
+                multiple.append(RootGroup(tuple(dict.fromkeys(starts)), len(group),
+                                          group[0][0], group[-1][0]))
         k = end
-    out = ([math.pi] if at_infinity else []) + isolated + means + members
-    return list(dict.fromkeys(out))
+    return single + multiple
+
+
+def root_candidates(poly: FloatArray, **tolerances) -> list:
+    """Every start of :func:`root_groups` (rad), in its order; same keyword arguments."""
+    return [t for group in root_groups(poly, **tolerances) for t in group.starts]
 
 
 def _close(a, b, radius: float) -> bool:
     """Tell whether two complex angles ``(re, im)`` are within ``radius`` (rad)."""
-    return math.hypot(math.remainder(a[0] - b[0], 2.0 * math.pi), a[1] - b[1]) <= radius
+    d = abs(a[0] - b[0])
+    if d > math.pi:
+        d = 2.0 * math.pi - d
+    e = a[1] - b[1]
+    return d * d + e * e <= radius * radius

@@ -37,7 +37,7 @@ import math
 import numpy as np
 
 from stewart_ros.core.fk_modes import solve_modes, ThreeCircles
-from stewart_ros.core.fk_polynomial import eliminant, root_candidates, side_form
+from stewart_ros.core.fk_polynomial import eliminant, root_groups, side_form
 from stewart_ros.core.prs3.fk_result import (CONVERGED, mode_from_leg_angles, NO_SOLUTION,
                                              Prs3FKResult)
 
@@ -109,9 +109,9 @@ def forward_kinematics_all(geometry, sliders, *, imag_tolerance: float = 0.02,
         dots = ((float(e_c @ e_k), 0.0), (0.0, 1.0))
         forms.append(side_form(delta, geometry.leg_length, geometry.leg_length, projections,
                                dots, math.sqrt(3.0) * geometry.platform_radius))
-    candidates = root_candidates(eliminant(*forms), imag_tolerance=imag_tolerance,
-                                 cluster_radius=cluster_radius)
-    found = solve_modes(problem, candidates, resolution=merge_tolerance,
+    groups = root_groups(eliminant(*forms), imag_tolerance=imag_tolerance,
+                         cluster_radius=cluster_radius)
+    found = solve_modes(problem, groups, resolution=merge_tolerance,
                         max_steps=polish_iterations)
     modes = [mode_from_leg_angles(geometry, d, np.array(m.angles)) for m in found]
     modes = tuple(sorted((m for m in modes
