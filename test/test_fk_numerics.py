@@ -254,6 +254,12 @@ def test_root_groups_resolve_multiple_and_clustered_roots():
     assert triple.size == 3 and abs(triple.starts[0] - 2 * math.atan(0.3)) < 1e-9
     # Degree 8 in a degree-16 frame: the vanishing leading coefficients put roots at pi.
     assert any(g.starts == (math.pi,) and g.size == 8 for g in groups)
+    # Two roots on either side of pi (u = +-1e3) are one group, its mean at pi.
+    poly = np.polynomial.polynomial.polyfromroots([1e3, -1e3, 0.1, 0.5 + 1j, 0.5 - 1j]).real
+    across = [g for g in root_groups(np.r_[poly, np.zeros(11)]) if g.size == 2]
+    assert len(across) == 1 and abs(math.remainder(across[0].starts[0] - math.pi,
+                                                   2 * math.pi)) < 1e-9
+    assert 0.0 < across[0].high - across[0].low < 0.01
 
 
 def test_certificate_contains_the_root_and_excludes_the_others():

@@ -1,19 +1,23 @@
 # Copyright 2026 stewart_ros contributors
 # SPDX-License-Identifier: Apache-2.0
 """
-Forward-kinematics benchmarks, each next to a scipy.optimize.fsolve baseline.
+Forward-kinematics benchmarks, each next to a baseline measured in the same run.
 
-* All-modes closed form (6-3, the paper's example) against fsolve started from several
-  seeds spread over the workspace (the obvious way to look for several modes).
+* All-modes closed form (6-3, the paper's example, eight modes) against two baselines: the
+  floor below (target: at most 4 times it) and scipy.optimize.fsolve from as many random
+  starts as it takes to reach every one of the eight modes (target: 60 times slower at
+  least); the number of starts is in the row's name.
 * Tracked Newton update: one cycle of the tracker on the demo motion sampled at 1 kHz
   (6-6 hexapod; Newton from the pose predicted by the last two), against fsolve from the
   previous pose; and the bare Newton solve from the previous pose (no prediction).
 * One tracker cycle with the closed form on the same motion, and a reference figure of the
   machine (six leg lengths in pure Python), so figures from different machines compare.
 * The floor of the closed form: the eigenvalues of the 16x16 companion matrix alone (one
-  LAPACK call, which every all-modes solve makes).
+  LAPACK call, which every all-modes solve makes). The closed-form tracker cycle's target is
+  1.5 times it.
 """
 
+import math
 import time
 
 import numpy as np
@@ -46,11 +50,34 @@ def fsolve_fk(geometry, lengths, position, rotvec):
     return fsolve(residual, np.r_[position, rotvec], xtol=1e-12, full_output=True)
 
 
-def _seeds(geometry, count, rng):
-    """Seeds spread over heights, tilts and yaws (positions m, rotation vectors rad)."""
-    p = geometry.home_position + rng.uniform(-0.15, 0.15, (count, 3)) * [1.0, 1.0, 2.0]
-    w = rng.uniform(-1.0, 1.0, (count, 3)) * [0.8, 0.8, 1.5]
-    return p, w
+def fsolve_starts_for_all_modes(geometry, lengths, solved, rng, *, limit: int = 2000,
+                                tolerance: float = 1e-6) -> list:
+    """
+    Random fsolve starts, drawn until fsolve has reached every mode of ``solved``.
+
+    Positions uniform in the box of the base joints widened by the longest leg, orientations
+    uniform on SO(3): every assembly mode, above or below the base, has a basin there.
+
+    :param solved: the closed-form result whose modes must all be reached.
+    :param limit: the most starts drawn (then some modes were not reached).
+    :param tolerance: largest platform-joint distance (m) of a reached mode.
+    :returns: the starts ``(position, rotation vector)`` up to the one reaching the last mode.
+    """
+    b = geometry.base_joints
+    reach = float(np.max(lengths))
+    low, high = b.min(axis=0) - reach, b.max(axis=0) + reach
+    targets = [p + geometry.platform_joints @ R.T
+               for p, R in zip(solved.positions, solved.rotations)]
+    missing, starts = set(range(len(targets))), []
+    while missing and len(starts) < limit:
+        start = (rng.uniform(low, high), Rotation.random(random_state=rng).as_rotvec())
+        starts.append(start)
+        x, info, ier, _ = fsolve_fk(geometry, lengths, *start)
+        if ier != 1:
+            continue
+        points = x[:3] + geometry.platform_joints @ Rotation.from_rotvec(x[3:]).as_matrix().T
+        missing -= {k for k in missing if np.abs(points - targets[k]).max() < tolerance}
+    return starts
 
 
 def run(quick: bool = False) -> list:
@@ -63,20 +90,30 @@ def run(quick: bool = False) -> list:
     geng = _config('geng1992_example.yaml')
     cf = ClosedFormFK(geng)
     L63 = ik.leg_lengths(geng, geng.home_position, np.eye(3))
-    t_cf = time_per_call(lambda: cf.solve(L63), repeat=repeat, min_time=min_time)
-    seeds = _seeds(geng, 16, rng)
-    t_fs = time_per_call(lambda: [fsolve_fk(geng, L63, p, w) for p, w in zip(*seeds)],
-                         repeat=repeat, min_time=min_time)
-    found = cf.solve(L63).num_modes
-    rows.append(Row(f'FK closed form, all {found} modes (6-3)', t_cf * 1e6, 'us', 150.0,
-                    'fsolve x16 seeds', t_fs * 1e6))
-    poly = cf.solve(L63).polynomial
+    L63_list = L63.tolist()
+    solved = cf.solve(L63)
+    poly = solved.polynomial
     companion = np.zeros((16, 16))
     companion[0] = -poly[15::-1] / poly[16]
     companion.reshape(-1)[16::17] = 1.0
-    rows.append(Row('FK closed form floor: dgeev of the 16x16 companion', time_per_call(
-        lambda: lapack.dgeev(companion, compute_vl=0, compute_vr=0), repeat=repeat,
-        min_time=min_time) * 1e6, 'us'))
+    # The floor and the solve alternate, so that both see the same load.
+    t_floor, t_cf = math.inf, math.inf
+    for _ in range(repeat):
+        t_floor = min(t_floor, time_per_call(
+            lambda: lapack.dgeev(companion, compute_vl=0, compute_vr=0), repeat=1,
+            min_time=min_time))
+        t_cf = min(t_cf, time_per_call(lambda: cf.solve_checked(L63_list), repeat=1,
+                                       min_time=min_time))
+    starts = fsolve_starts_for_all_modes(geng, L63, solved, rng)
+    t_fs = time_per_call(lambda: [fsolve_fk(geng, L63, p, w) for p, w in starts],
+                         repeat=repeat, min_time=min_time)
+    found = solved.num_modes
+    rows.append(Row(f'FK closed form, all {found} modes (6-3), target 4x the floor',
+                    t_cf * 1e6, 'us', 4.0 * t_floor * 1e6, 'dgeev floor', t_floor * 1e6))
+    rows.append(Row(f'FK closed form, all {found} modes (6-3), target 1/60 of fsolve',
+                    t_cf * 1e6, 'us', t_fs / 60.0 * 1e6,
+                    f'fsolve x{len(starts)} starts (all {found} modes)', t_fs * 1e6))
+    rows.append(Row('FK closed form floor: dgeev of the 16x16 companion', t_floor * 1e6, 'us'))
 
     hexapod = _config('hexapod.yaml')
     newton = NewtonFK(hexapod)
@@ -102,8 +139,9 @@ def run(quick: bool = False) -> list:
                     t_nt * 1e6, 'us'))
     rows.append(Row('FK tracker cycle (Newton, 6-6 at 1 kHz)',
                     _tracker_per_update(hexapod, repeat) * 1e6, 'us'))
-    rows.append(Row('FK tracker cycle (closed form, 6-3 at 1 kHz)',
-                    _tracker_per_update(geng, repeat) * 1e6, 'us'))
+    rows.append(Row('FK tracker cycle (closed form, 6-3 at 1 kHz), target 1.5x the floor',
+                    _tracker_per_update(geng, repeat) * 1e6, 'us', 1.5 * t_floor * 1e6,
+                    'dgeev floor', t_floor * 1e6))
 
     fast = ik.FastIK(hexapod)
     x, y, z = p.tolist()
@@ -111,7 +149,7 @@ def run(quick: bool = False) -> list:
     rows.append(Row('machine reference: six leg lengths, pure Python', time_per_call(
         lambda: fast.lengths(x, y, z, qx, qy, qz, qw), repeat=repeat,
         min_time=min_time) * 1e6, 'us'))
-    rows.append(_random_geometry_row(rng, repeat, min_time))
+    rows.append(_random_geometry_row(rng, repeat, min_time, t_floor))
     return rows
 
 
@@ -178,7 +216,7 @@ def _newton_replay(geometry, repeat: int, count: int = 400):
             sum(r.factorizations for r in steady) / len(steady))
 
 
-def _random_geometry_row(rng, repeat, min_time) -> Row:
+def _random_geometry_row(rng, repeat, min_time, floor) -> Row:
     """Time the closed form on a random non-symmetric, non-coplanar 6-3 design."""
     angles = np.sort(rng.uniform(0.0, 2 * np.pi, 6))
     b = np.c_[0.5 * np.cos(angles), 0.5 * np.sin(angles), rng.uniform(-0.05, 0.05, 6)]
@@ -191,5 +229,6 @@ def _random_geometry_row(rng, repeat, min_time) -> Row:
                                      leg_max_length=lengths + 0.3, home_pose=home)
     cf = ClosedFormFK(geometry)
     n = cf.solve(lengths).num_modes
-    return Row(f'FK closed form, random 6-3 design ({n} modes)', time_per_call(
-        lambda: cf.solve(lengths), repeat=repeat, min_time=min_time) * 1e6, 'us', 150.0)
+    return Row(f'FK closed form, random 6-3 design ({n} modes), target 4x the floor',
+               time_per_call(lambda: cf.solve(lengths), repeat=repeat, min_time=min_time)
+               * 1e6, 'us', 4.0 * floor * 1e6, 'dgeev floor', floor * 1e6)

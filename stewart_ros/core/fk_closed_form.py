@@ -180,9 +180,9 @@ class ClosedFormFK:
             (int(c[k]), int(d2[k]), tuple(tuple(f) for f in side_frames[k].tolist()),
              frame_dots[k].tolist(), self._sides[k]) for k in range(3))
         self._a_R = tuple(pts[0].tolist())
-        self._frame_P = triangle_frame(*(tuple(p) for p in pts.tolist()))
-        self._legs = tuple((tuple(a), tuple(bb)) for a, bb in
-                           zip(geometry.platform_joints.tolist(), b.tolist()))
+        self._frame_P_flat = sum(triangle_frame(*(tuple(p) for p in pts.tolist())), ())
+        self._legs_flat = tuple(tuple(a) + tuple(bb) for a, bb in
+                                zip(geometry.platform_joints.tolist(), b.tolist()))
 
     def solve(self, lengths, **tolerances) -> ClosedFormResult:
         """
@@ -287,15 +287,16 @@ class ClosedFormFK:
         :returns: ``position (3), quaternion (4), rotation rows (9), residual`` as one tuple.
         """
         # Frame of the triangle in B (columns e1 = RS, e2, e3 = RS x RT), inlined.
-        x1, y1, z1 = S[0] - R[0], S[1] - R[1], S[2] - R[2]
-        n = math.sqrt(x1 * x1 + y1 * y1 + z1 * z1)
-        x1, y1, z1 = x1 / n, y1 / n, z1 / n
-        tx, ty, tz = T[0] - R[0], T[1] - R[1], T[2] - R[2]
+        rx, ry, rz = R
+        x1, y1, z1 = S[0] - rx, S[1] - ry, S[2] - rz
+        n = 1.0 / math.sqrt(x1 * x1 + y1 * y1 + z1 * z1)
+        x1, y1, z1 = x1 * n, y1 * n, z1 * n
+        tx, ty, tz = T[0] - rx, T[1] - ry, T[2] - rz
         x3, y3, z3 = y1 * tz - z1 * ty, z1 * tx - x1 * tz, x1 * ty - y1 * tx
-        n = math.sqrt(x3 * x3 + y3 * y3 + z3 * z3)
-        x3, y3, z3 = x3 / n, y3 / n, z3 / n
+        n = 1.0 / math.sqrt(x3 * x3 + y3 * y3 + z3 * z3)
+        x3, y3, z3 = x3 * n, y3 * n, z3 * n
         x2, y2, z2 = y3 * z1 - z3 * y1, z3 * x1 - x3 * z1, x3 * y1 - y3 * x1
-        (p00, p01, p02), (p10, p11, p12), (p20, p21, p22) = self._frame_P
+        p00, p01, p02, p10, p11, p12, p20, p21, p22 = self._frame_P_flat
         # rot = F_B F_P^T
         m00 = x1 * p00 + x2 * p01 + x3 * p02
         m01 = x1 * p10 + x2 * p11 + x3 * p12
@@ -307,19 +308,26 @@ class ClosedFormFK:
         m21 = z1 * p10 + z2 * p11 + z3 * p12
         m22 = z1 * p20 + z2 * p21 + z3 * p22
         ax, ay, az = self._a_R
-        px = R[0] - (m00 * ax + m01 * ay + m02 * az)
-        py = R[1] - (m10 * ax + m11 * ay + m12 * az)
-        pz = R[2] - (m20 * ax + m21 * ay + m22 * az)
+        px = rx - (m00 * ax + m01 * ay + m02 * az)
+        py = ry - (m10 * ax + m11 * ay + m12 * az)
+        pz = rz - (m20 * ax + m21 * ay + m22 * az)
         residual = 0.0
-        for ((ax, ay, az), (bx, by, bz)), target in zip(self._legs, lengths):
+        for (ax, ay, az, bx, by, bz), target in zip(self._legs_flat, lengths):
             sx = px + m00 * ax + m01 * ay + m02 * az - bx
             sy = py + m10 * ax + m11 * ay + m12 * az - by
             sz = pz + m20 * ax + m21 * ay + m22 * az - bz
             error = abs(math.sqrt(sx * sx + sy * sy + sz * sz) - target)
             if error > residual:
                 residual = error
-        rot = ((m00, m01, m02), (m10, m11, m12), (m20, m21, m22))
-        return ((px, py, pz) + matrix_to_quaternion_tuple(rot)
+        t = 1.0 + m00 + m11 + m22
+        if t >= 0.25:                        # w is the largest component: directly
+            w = 0.5 * math.sqrt(t)
+            k = 0.25 / w
+            q = ((m21 - m12) * k, (m02 - m20) * k, (m10 - m01) * k, w)
+        else:
+            q = matrix_to_quaternion_tuple(((m00, m01, m02), (m10, m11, m12),
+                                            (m20, m21, m22)))
+        return ((px, py, pz) + q
                 + (m00, m01, m02, m10, m11, m12, m20, m21, m22, residual))
 
 

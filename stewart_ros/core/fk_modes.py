@@ -134,7 +134,7 @@ class ThreeCircles:
         return math.atan2(w[0] * v[0] + w[1] * v[1] + w[2] * v[2],
                           w[0] * u[0] + w[1] * u[1] + w[2] * u[2])
 
-    def branches(self, c0: float, s0: float, tolerance: float) -> list:
+    def branches(self, c0: float, s0: float, tolerance: float, errors: bool = False) -> list:
         """
         Angle cosines and sines of every branch pair from ``theta_0`` that nearly closes.
 
@@ -142,22 +142,56 @@ class ThreeCircles:
         :param s0: sine of ``theta_0``.
         :param tolerance: largest relative error ``| |X_1 X_2|^2 / G_12^2 - 1 |`` kept, and
             how far past a tangency (``|C / rho| - 1``) a branch is still clamped.
+        :param errors: return ``(closure error, tuple)`` pairs.
         :returns: tuples ``(c0, s0, c1, s1, c2, s2)`` followed by the nine coordinates of
             ``X_0, X_1, X_2`` (m), best closure first.
         """
-        o, u, v = self.centers[0], self.mu[0], self.mv[0]
-        rx = o[0] + c0 * u[0] + s0 * v[0]
-        ry = o[1] + c0 * u[1] + s0 * v[1]
-        rz = o[2] + c0 * u[2] + s0 * v[2]
-        first = self._intersect(1, 0, rx, ry, rz, tolerance)
-        if first is None:
+        (o0x, o0y, o0z, o1x, o1y, o1z, o2x, o2y, o2z, u0x, u0y, u0z, u1x, u1y, u1z, u2x, u2y,
+         u2z, v0x, v0y, v0z, v1x, v1y, v1z, v2x, v2y, v2z) = self._flat
+        m0, m1, m2 = self.radii
+        g01, g12, g02 = self.g2
+        rx = o0x + c0 * u0x + s0 * v0x
+        ry = o0y + c0 * u0y + s0 * v0y
+        rz = o0z + c0 * u0z + s0 * v0z
+        # |X_0 - X_k(t)|^2 = G^2 is A cos t + B sin t = C on circle k: the unit vector
+        # (A, B) / rho turned by +-acos(C / rho), trigonometry-free.
+        wx, wy, wz = rx - o1x, ry - o1y, rz - o1z
+        A = 2.0 * (wx * u1x + wy * u1y + wz * u1z)
+        B = 2.0 * (wx * v1x + wy * v1y + wz * v1z)
+        rho = math.sqrt(A * A + B * B)
+        if rho == 0.0:
             return []
-        second = self._intersect(2, 2, rx, ry, rz, tolerance)
-        if second is None:
+        kappa = (wx * wx + wy * wy + wz * wz + m1 * m1 - g01) / rho
+        if not -1.0 <= kappa <= 1.0:
+            if not -1.0 - tolerance <= kappa <= 1.0 + tolerance:
+                return []
+            kappa = 1.0 if kappa > 0.0 else -1.0
+        root = math.sqrt(1.0 - kappa * kappa) / rho
+        kappa /= rho
+        ca, sa, ra, rb = A * kappa, B * kappa, A * root, B * root
+        first = ((ca - rb, sa + ra), (ca + rb, sa - ra))
+        wx, wy, wz = rx - o2x, ry - o2y, rz - o2z
+        A = 2.0 * (wx * u2x + wy * u2y + wz * u2z)
+        B = 2.0 * (wx * v2x + wy * v2y + wz * v2z)
+        rho = math.sqrt(A * A + B * B)
+        if rho == 0.0:
             return []
-        g12 = self.g2[1]
+        kappa = (wx * wx + wy * wy + wz * wz + m2 * m2 - g02) / rho
+        if not -1.0 <= kappa <= 1.0:
+            if not -1.0 - tolerance <= kappa <= 1.0 + tolerance:
+                return []
+            kappa = 1.0 if kappa > 0.0 else -1.0
+        root = math.sqrt(1.0 - kappa * kappa) / rho
+        kappa /= rho
+        ca, sa, ra, rb = A * kappa, B * kappa, A * root, B * root
+        second = []
+        for c2, s2 in ((ca - rb, sa + ra), (ca + rb, sa - ra)):
+            second.append((c2, s2, o2x + c2 * u2x + s2 * v2x, o2y + c2 * u2y + s2 * v2y,
+                           o2z + c2 * u2z + s2 * v2z))
         out = []
-        for c1, s1, x1, y1, z1 in first:
+        for c1, s1 in first:
+            x1, y1, z1 = o1x + c1 * u1x + s1 * v1x, o1y + c1 * u1y + s1 * v1y, \
+                o1z + c1 * u1z + s1 * v1z
             for c2, s2, x2, y2, z2 in second:
                 dx, dy, dz = x1 - x2, y1 - y2, z1 - z2
                 err = abs((dx * dx + dy * dy + dz * dz) / g12 - 1.0)
@@ -166,43 +200,7 @@ class ThreeCircles:
                                       z2)))
         if len(out) > 1:
             out.sort()
-        return [cs for _, cs in out]
-
-    def _intersect(self, k: int, side: int, rx: float, ry: float, rz: float,
-                   tolerance: float):
-        """
-        Intersect circle k with the sphere of radius ``G_side`` about X_0 (None: empty).
-
-        ``|X_0 - X_k(t)|^2 = G^2`` is ``A cos t + B sin t = C``: the unit vector
-        ``(A, B) / rho`` turned by ``+-acos(C / rho)``, trigonometry-free.
-
-        :returns: two tuples ``(cos, sin, x, y, z)``.
-        """
-        (ox, oy, oz), (ux, uy, uz), (vx, vy, vz) = self.centers[k], self.mu[k], self.mv[k]
-        wx, wy, wz = rx - ox, ry - oy, rz - oz
-        A = 2.0 * (wx * ux + wy * uy + wz * uz)
-        B = 2.0 * (wx * vx + wy * vy + wz * vz)
-        rho = math.sqrt(A * A + B * B)
-        if rho == 0.0:
-            return None
-        m = self.radii[k]
-        kappa = (wx * wx + wy * wy + wz * wz + m * m - self.g2[side]) / rho
-        if kappa > 1.0:
-            if kappa > 1.0 + tolerance:
-                return None
-            kappa = 1.0
-        elif kappa < -1.0:
-            if kappa < -1.0 - tolerance:
-                return None
-            kappa = -1.0
-        root = math.sqrt(1.0 - kappa * kappa) / rho
-        kappa /= rho
-        ca, sa = A * kappa, B * kappa
-        ra, rb = A * root, B * root
-        c, s = ca - rb, sa + ra
-        d, e = ca + rb, sa - ra
-        return ((c, s, ox + c * ux + s * vx, oy + c * uy + s * vy, oz + c * uz + s * vz),
-                (d, e, ox + d * ux + e * vx, oy + d * uy + e * vy, oz + d * uz + e * vz))
+        return out if errors else [cs for _, cs in out]
 
     def refine(self, cs, *, max_steps: int = 12, max_step: float = MAX_STEP,
                final_error: float = 1e-15, uncertified_residual: float = 1e-13,
@@ -435,7 +433,8 @@ def same_mode(a: CircleMode, b: CircleMode, resolution: float) -> bool:
 
 
 def solve_modes(problem: ThreeCircles, groups, *, branch_tolerance: float = 2e-2,
-                resolution: float = 1e-7, partner_radius: float = 2e-3, **refine) -> list:
+                resolution: float = 1e-7, partner_radius: float = 2e-3,
+                closed: float = 1e-13, **refine) -> list:
     """
     Every certified mode reached from the root groups of the eliminant.
 
@@ -446,6 +445,8 @@ def solve_modes(problem: ThreeCircles, groups, *, branch_tolerance: float = 2e-2
     :param resolution: distance (rad) within which two uncertified points are one mode.
     :param partner_radius: modes with a uniqueness radius below this (rad), in a group with
         fewer modes than eigenvalues, are searched for a partner across a fold.
+    :param closed: a simple root's back-substitution whose sides close to this (relative)
+        is taken without refinement (verified, not certified: its radii are 0).
     :param refine: keyword arguments of :meth:`ThreeCircles.refine`.
     :returns: list of :data:`CircleMode`, in the order found.
     """
@@ -454,10 +455,17 @@ def solve_modes(problem: ThreeCircles, groups, *, branch_tolerance: float = 2e-2
     branches, refine_mode = problem.branches, problem.refine
     for group in groups:
         if group.size == 1:
-            # A simple root: one mode, from the pair of branches that closes best.
+            # A simple root: one mode, from the pair of branches that closes best; when
+            # that closes to rounding already, it is the mode as it stands.
             theta = group.starts[0]
-            for cs in branches(math.cos(theta), math.sin(theta), branch_tolerance):
-                mode = refine_mode(cs, **refine)
+            for err, cs in branches(math.cos(theta), math.sin(theta), branch_tolerance,
+                                    errors=True):
+                if err <= closed:
+                    mode = CircleMode((theta, math.atan2(cs[3], cs[2]),
+                                       math.atan2(cs[5], cs[4])), cs[0:6],
+                                      (cs[6:9], cs[9:12], cs[12:15]), err, 0.0, 0.0)
+                else:
+                    mode = refine_mode(cs, **refine)
                 if mode is not None:
                     _add(modes, mode, resolution)
                     break
@@ -495,14 +503,15 @@ def _add(modes: list, mode: CircleMode, resolution: float) -> bool:
 
     :returns: whether it was new.
     """
-    theta = mode.angles[0]
+    theta, reach = mode.angles[0], mode.uniqueness + mode.existence + resolution
     pi, two_pi = math.pi, 2.0 * math.pi
     for k, other in enumerate(modes):
         d = abs(theta - other.angles[0])
         if d > pi:
             d = two_pi - d
-        # No merging radius exceeds twice the reach of a certificate.
-        if d > 2.0 * REACH + resolution or not same_mode(mode, other, resolution):
+        # Quick rejection: the first angles alone are farther apart than any merging radius.
+        if d > reach + other.uniqueness + other.existence or not same_mode(mode, other,
+                                                                           resolution):
             continue
         if other.uniqueness == 0.0 < mode.uniqueness or (
                 mode.uniqueness > 0.0 and mode.existence < other.existence):

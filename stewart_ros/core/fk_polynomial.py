@@ -315,6 +315,9 @@ def eigen_angles(poly: FloatArray, near: float = math.inf) -> tuple:
     bound = math.tanh(near) if near < 20.0 else 1.0
     atan2, atanh = math.atan2, math.atanh
     for x, y in zip(wr.tolist(), wi.tolist()):
+        if y == 0.0:
+            out.append((atan2(2.0 * x, 1.0 - x * x), 0.0))
+            continue
         r2 = x * x + y * y
         # tanh(Im theta) = 2 Im z / (1 + |z|^2), of magnitude 1 only at z = +-i.
         t = 2.0 * y / (1.0 + r2)
@@ -366,47 +369,41 @@ def group_angles(angles: list, imag_tolerance: float, cluster_radius: float) -> 
 
     :returns: :class:`RootGroup` list, single roots first.
     """
+    if not angles:
+        return []
     order = sorted(angles)
-    two_pi = 2.0 * math.pi
-    # Groups are runs of neighbours in angle order; the last may continue the first.
-    for _ in range(len(order) - 1):
-        if not _close(order[-1], order[0], cluster_radius):
-            break
-        t, s = order.pop()
-        order.insert(0, (t - two_pi, s))
+    two_pi, r2 = 2.0 * math.pi, cluster_radius * cluster_radius
+    # Runs of neighbours in angle order closer than the radius.
+    runs = [[order[0]]]
+    for a, b in zip(order, order[1:]):
+        d, e = b[0] - a[0], b[1] - a[1]
+        if d * d + e * e <= r2:
+            runs[-1].append(b)
+        else:
+            runs.append([b])
+    # The last run continues the first across pi.
+    if len(runs) > 1:
+        (t0, s0), (t1, s1) = runs[0][0], runs[-1][-1]
+        d, e = t0 + two_pi - t1, s0 - s1
+        if d * d + e * e <= r2:
+            runs[0] = runs.pop() + [(t + two_pi, s) for t, s in runs[0]]
     single, multiple = [], []
-    count = len(order)
-    k = 0
-    while k < count:
-        end = k + 1
-        while end < count and _close(order[end - 1], order[end], cluster_radius):
-            end += 1
-        if end == k + 1:
-            t, s = order[k]
+    for run in runs:
+        if len(run) == 1:
+            t, s = run[0]
             if -imag_tolerance <= s <= imag_tolerance:
                 single.append(RootGroup((t,), 1, t, t))
-        else:
-            group = order[k:end]
-            starts = [t for t, s in group if 0.0 <= s <= imag_tolerance]
-            mean_s = sum(s for _, s in group) / len(group)
-            if -imag_tolerance <= mean_s <= imag_tolerance:
-                starts.insert(0, sum(t for t, _ in group) / len(group))
-            if starts:
-                multiple.append(RootGroup(tuple(dict.fromkeys(starts)), len(group),
-                                          group[0][0], group[-1][0]))
-        k = end
+            continue
+        n = len(run)
+        starts = [t for t, s in run if 0.0 <= s <= imag_tolerance]
+        if -imag_tolerance <= sum(s for _, s in run) / n <= imag_tolerance:
+            starts.insert(0, sum(t for t, _ in run) / n)
+        if starts:
+            multiple.append(RootGroup(tuple(dict.fromkeys(starts)), n, run[0][0],
+                                      run[-1][0]))
     return single + multiple
 
 
 def root_candidates(poly: FloatArray, **tolerances) -> list:
     """Every start of :func:`root_groups` (rad), in its order; same keyword arguments."""
     return [t for group in root_groups(poly, **tolerances) for t in group.starts]
-
-
-def _close(a, b, radius: float) -> bool:
-    """Tell whether two complex angles ``(re, im)`` are within ``radius`` (rad)."""
-    d = abs(a[0] - b[0])
-    if d > math.pi:
-        d = 2.0 * math.pi - d
-    e = a[1] - b[1]
-    return d * d + e * e <= radius * radius

@@ -14,9 +14,8 @@ import math
 
 import numpy as np
 
-from stewart_ros.core.pose import matrix_to_quaternion
+from stewart_ros.core.pose import matrix_to_quaternion_tuple
 from stewart_ros.core.prs3.motion import ROOT_LOWER, ROOT_UPPER
-from stewart_ros.core.prs3.orientation import matrix_to_euler
 from stewart_ros.core.prs3.poses import pose_distance
 from stewart_ros.core.shapes import FloatArray, Quaternion, Vector3
 
@@ -102,32 +101,50 @@ def mode_from_leg_angles(geometry, sliders, leg_angles, *,
     """
     Build the full pose of the platform whose spherical joints the leg angles place.
 
-    The rotation is the orthogonal polar factor of ``[u, v, w]`` with ``u`` along
-    ``B_1 - p``, ``v`` along ``B_2 - B_3`` (eqs. 35-38), so that small residuals of the joint
-    distances do not make it non-orthogonal.
+    The rotation has columns ``u`` along ``B_1 - p``, ``v`` along ``B_2 - B_3`` made
+    orthogonal to ``u`` (Gram-Schmidt), and ``u x v`` (eqs. 35-38), so that small residuals
+    of the joint distances do not make it non-orthogonal. Pure Python: a handful of modes,
+    where numpy calls would cost more than the arithmetic.
     """
     b = geometry.platform_radius
-    B = joints_from_leg_angles(geometry, sliders, leg_angles)
-    p = B.mean(axis=0)
-    u = (B[0] - p) / b
-    v = (B[1] - B[2]) / (math.sqrt(3.0) * b)
-    M = np.column_stack((u, v, np.cross(u, v)))
-    U, _, Vt = np.linalg.svd(M)
-    R = U @ np.diag([1.0, 1.0, np.linalg.det(U @ Vt)]) @ Vt
-    q = matrix_to_quaternion(R)
-    dist = [np.linalg.norm(B[i] - B[(i + 1) % 3]) for i in range(3)]
-    residual = float(max(abs(x - math.sqrt(3.0) * b) for x in dist))
-    u_legs = (B - geometry.rail_points
-              - np.asarray(sliders, float)[:, None] * geometry.rail_directions)
-    along = np.einsum('ij,ij->i', u_legs, geometry.rail_directions)
-    roots = tuple(ROOT_LOWER if s >= 0.0 else ROOT_UPPER for s in along)
-    physical = bool(abs(q[2]) <= branch_tolerance)
+    phi = [float(x) for x in leg_angles]
+    d = [float(x) for x in sliders]
+    leg = geometry.leg_length
+    joints, along = [], []
+    for (ax, ay, az), (rx, ry, rz), (ex, ey, _), di, angle in zip(
+            geometry.rail_points.tolist(), geometry.rail_directions.tolist(),
+            geometry.radial.tolist(), d, phi):
+        c, s = math.cos(angle), math.sin(angle)
+        # Leg direction -cos(phi) e_i + sin(phi) e_z; its component along the rail tells
+        # which root of eq. 30 the leg is on.
+        ux, uy, uz = -c * ex, -c * ey, s
+        joints.append((ax + di * rx + leg * ux, ay + di * ry + leg * uy,
+                       az + di * rz + leg * uz))
+        along.append(ux * rx + uy * ry + uz * rz)
+    (b0x, b0y, b0z), (b1x, b1y, b1z), (b2x, b2y, b2z) = joints
+    px, py, pz = (b0x + b1x + b2x) / 3.0, (b0y + b1y + b2y) / 3.0, (b0z + b1z + b2z) / 3.0
+    ux, uy, uz = b0x - px, b0y - py, b0z - pz
+    n = math.sqrt(ux * ux + uy * uy + uz * uz)
+    ux, uy, uz = ux / n, uy / n, uz / n
+    vx, vy, vz = b1x - b2x, b1y - b2y, b1z - b2z
+    k = vx * ux + vy * uy + vz * uz
+    vx, vy, vz = vx - k * ux, vy - k * uy, vz - k * uz
+    n = math.sqrt(vx * vx + vy * vy + vz * vz)
+    vx, vy, vz = vx / n, vy / n, vz / n
+    wx, wy, wz = uy * vz - uz * vy, uz * vx - ux * vz, ux * vy - uy * vx
+    rows = ((ux, vx, wx), (uy, vy, wy), (uz, vz, wz))
+    q = matrix_to_quaternion_tuple(rows)
+    side = math.sqrt(3.0) * b
+    residual = max(abs(math.dist(joints[i], joints[(i + 1) % 3]) - side) for i in range(3))
+    roots = tuple(ROOT_LOWER if a >= 0.0 else ROOT_UPPER for a in along)
+    physical = abs(q[2]) <= branch_tolerance
     x = None
     if physical:
-        _, psi, theta = matrix_to_euler(R)
-        x = np.array([p[2], float(psi), float(theta)])
-    return Prs3FKMode(position=p, quaternion=q, leg_angles=np.asarray(leg_angles, float),
-                      roots=roots, residual=residual, physical_branch=physical, x=x)
+        # R = Ry(theta) Rx(psi) Rz(phi): psi = asin(-R_yz), theta = atan2(R_xz, R_zz).
+        x = np.array([pz, math.asin(max(-1.0, min(1.0, -wy))), math.atan2(wx, wz)])
+    return Prs3FKMode(position=np.array((px, py, pz)), quaternion=np.array(q),
+                      leg_angles=np.array(phi), roots=roots, residual=residual,
+                      physical_branch=physical, x=x)
 
 
 def select_mode(result: Prs3FKResult, position, quaternion, *, delta: float,
