@@ -27,8 +27,8 @@ from scipy.spatial.transform import Rotation
 from stewart_ros.core import ik
 from stewart_ros.core.config import geometry_from_file
 from stewart_ros.core.fk_closed_form import ClosedFormFK
-from stewart_ros.core.fk_modes import ThreeCircles
-from stewart_ros.core.fk_polynomial import root_groups
+from stewart_ros.core.fk_modes import solve_modes, ThreeCircles
+from stewart_ros.core.fk_polynomial import group_angles, root_groups, RootGroup
 from stewart_ros.core.geometry import make_stewart_geometry
 from stewart_ros.core.prs3 import (forward_kinematics_all, prs3_geometry_from_file,
                                    solve_ik)
@@ -239,6 +239,33 @@ def test_six_three_fold_keeps_two_close_modes_apart(offset):
     stalled = six_three_system(GENG, after).solve(points[[i, j]], iterations=40,
                                                   tolerance=1e-30)
     assert len(stalled) == 0
+
+
+def test_fold_pair_behind_one_complex_eigenvalue_pair_is_found():
+    """
+    Where rounding turns two real roots into a complex pair, both modes are still found.
+
+    The fold case above, its two close modes' eigenvalues replaced by a conjugate pair at
+    their midpoint (the Jacobian is singular there, Newton from it fails): the starts
+    ``Re -+ Im`` of the pair reach both. And from one start off the midpoint, Newton
+    reaches one mode and the partner search across the fold the other.
+    """
+    before, _ = _fold_lengths(5e-11)
+    fk = ClosedFormFK(GENG)
+    problem = fk.circles(before.tolist())
+    result = fk.solve(before)
+    _, i, j = _closest_pair(result)
+    pts = six_three_points(GENG, result)
+    a, b = ([problem.angle_of(c, pts[k][3 * c:3 * c + 3]) for c in range(3)] for k in (i, j))
+    mid, half = 0.5 * (a[0] + b[0]), 0.5 * abs(a[0] - b[0])
+    assert solve_modes(problem, [RootGroup((mid,), 2, mid, mid)]) == []
+    for groups in (group_angles([(mid, 1.3 * half), (mid, -1.3 * half)], 0.02, 0.02),
+                   [RootGroup((mid + 0.4 * (b[0] - a[0]),), 2, mid, mid)]):
+        found = solve_modes(problem, groups)
+        assert len(found) == 2
+        for mode, target in zip(sorted(found, key=lambda m: abs(m.angles[0] - a[0])), (a, b)):
+            assert np.abs(np.array(mode.angles) - target).max() < 1e-10
+            assert mode.uniqueness > 0.0
 
 
 def test_root_groups_resolve_multiple_and_clustered_roots():

@@ -12,13 +12,15 @@ angles and certified (:mod:`stewart_ros.core.fk_modes`, where the robustness at 
 roots, folds and half-angles of pi is explained); the platform pose follows from R, S, T
 (the frames of the triangle in B and in P), and all six leg lengths are checked on it.
 
-**What is resolved.** Each mode is a certified root of the side equations; two modes are
-reported as two when their existence balls are disjoint, which holds down to a distance of
-a few times ``sqrt(eps)`` (about 1e-8 rad of the circle angles, 1e-9 m of the platform
-joints for the paper's example) because the roots of a near-double pair move by
-``eps / s`` under rounding. Two modes 3e-5 rad apart, at lengths 5e-11 relative from the
-fold where they meet (8 -> 6 modes), are reported as two; closer than 1e-7 rad without a
-certificate (a double root within rounding), as one.
+**What is resolved.** Each mode is a certified root of the side equations (or a simple
+root closing to rounding); two modes are reported as two when their existence balls are
+disjoint, which holds down to a few times ``sqrt(eps)`` (about 1e-8 rad of the circle
+angles), because the roots of a near-double pair at distance ``s`` move by ``eps / s`` under
+rounding. On the paper's example shortened along leg 1 towards the fold where 8 modes become
+6, the two meeting modes are 2.9e-5 rad apart (rotation) at 5e-11 of the lengths from it,
+and still two at 1.3e-7 rad (platform joints 5e-8 m apart), one rounding step of the lengths
+before it. Closer than 1e-7 rad without a certificate (a double root within rounding), two
+points are one mode.
 """
 
 from dataclasses import dataclass

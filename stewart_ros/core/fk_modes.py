@@ -37,12 +37,19 @@ and no other within ``r_unique = (1 + sqrt(1 - 2 h)) / (beta K)``. That is what 
   one eigenvalue pair of the eliminant stands for (a near-double root split into a complex
   pair) are both found this way.
 
+A simple root (a group of one eigenvalue: one real mode at most, and no other root near)
+whose best branch pair already closes the sides to 1e-13 is taken without refinement; it is
+verified by that residual (and by the caller on its pose), not certified: its radii are 0,
+and it merges with another point only within ``resolution``.
+
 **Resolution.** Near a fold at distance ``s`` apart, ``J`` has a singular value of order
 ``K s``; rounding ``eps`` of ``f`` moves each root by ``eps / (K s)`` and ``h`` is of order
 ``eps / s^2``. Pairs are certified, hence kept apart, down to ``s`` of a few times
 ``sqrt(eps) ~ 1e-8`` rad; closer than that (no certificate: ``h > 1/2``) two points whose
 residuals are at rounding level are one double mode when within ``resolution`` (1e-7 rad).
-Two modes 3e-5 rad apart (lengths 5e-11 relative from the fold) are far inside it.
+Two modes 3e-5 rad apart (lengths 5e-11 relative from the fold) are far inside it; the
+paper's 6-3 example keeps a pair 1.3e-7 rad apart one rounding step of its lengths before
+a fold (:mod:`stewart_ros.core.fk_closed_form`).
 """
 
 from collections import namedtuple

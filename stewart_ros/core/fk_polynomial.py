@@ -332,7 +332,7 @@ RootGroup.__doc__ = """
 Eigenvalues of the eliminant closer than the cluster radius to each other.
 
 :ivar starts: angles ``theta_0`` to try (rad): the group's mean first, then each member
-    near the real circle (one of each conjugate pair).
+    near the real circle (one of each conjugate pair), then ``Re -+ Im`` of the complex ones.
 :ivar size: number of eigenvalues in the group (conjugates included): no more real modes
     than this have ``theta_0`` in it.
 :ivar low: smallest real part of a member, rad.
@@ -398,6 +398,10 @@ def group_angles(angles: list, imag_tolerance: float, cluster_radius: float) -> 
         starts = [t for t, s in run if 0.0 <= s <= imag_tolerance]
         if -imag_tolerance <= sum(s for _, s in run) / n <= imag_tolerance:
             starts.insert(0, sum(t for t, _ in run) / n)
+        # A complex pair re +- i im may stand for two real roots closer than rounding
+        # lets the eigenvalues show: at the midpoint the Jacobian is singular, from
+        # re +- im Newton reaches each.
+        starts.extend(x for t, s in run if 0.0 < s <= imag_tolerance for x in (t - s, t + s))
         if starts:
             multiple.append(RootGroup(tuple(dict.fromkeys(starts)), n, run[0][0],
                                       run[-1][0]))
