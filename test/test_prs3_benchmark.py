@@ -20,8 +20,13 @@ def test_baselines_agree_with_the_core():
     assert_allclose(prs3.naive_fk(g, d, (0.451, 0.11, -0.14)),
                     forward_kinematics_newton(g, d, (0.451, 0.11, -0.14)).mode.x, atol=1e-10)
     modes = [m.leg_angles for m in forward_kinematics_all(g, d).modes]
+    reached = set()
     for phi in prs3.naive_all_modes(g, d, starts=3):
-        assert min(np.max(np.abs(np.angle(np.exp(1j * (phi - m))))) for m in modes) < 1e-5
+        gaps = [np.max(np.abs(np.angle(np.exp(1j * (phi - m))))) for m in modes]
+        assert min(gaps) < 1e-5
+        reached.add(int(np.argmin(gaps)))
+    # The baseline is honest: its starts reach every mode (the benchmark uses 4^3 of them).
+    assert reached == set(range(len(modes)))
 
 
 def test_quick_run_gives_finite_figures_next_to_baselines():
