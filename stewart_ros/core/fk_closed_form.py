@@ -183,8 +183,10 @@ class ClosedFormFK:
              frame_dots[k].tolist(), self._sides[k]) for k in range(3))
         self._a_R = tuple(pts[0].tolist())
         self._frame_P_flat = sum(triangle_frame(*(tuple(p) for p in pts.tolist())), ())
-        self._legs_flat = tuple(tuple(a) + tuple(bb) for a, bb in
-                                zip(geometry.platform_joints.tolist(), b.tolist()))
+        joints = {}
+        for k, (a, bb) in enumerate(zip(geometry.platform_joints.tolist(), b.tolist())):
+            joints.setdefault(tuple(a), []).append((k, *bb))
+        self._joint_legs = tuple((a, tuple(legs)) for a, legs in joints.items())
 
     def solve(self, lengths, **tolerances) -> ClosedFormResult:
         """
@@ -211,6 +213,10 @@ class ClosedFormFK:
             li, lj = lengths_list[i], lengths_list[j]
             r = (li * li - lj * lj + d * d) / (2.0 * d)
             m2 = li * li - r * r
+            if not m2 < math.inf:                   # inf or NaN: lengths near 1e154 m
+                return _empty(FKStatus.NO_REAL_SOLUTION,
+                              f'legs {i + 1} and {j + 1}: lengths {li:.6g} m and {lj:.6g} m '
+                              'are too large to compute with')
             if m2 < 0.0:
                 return _empty(FKStatus.NO_REAL_SOLUTION,
                               f'legs {i + 1} and {j + 1} cannot meet: lengths {li:.6g} m and '
@@ -314,13 +320,16 @@ class ClosedFormFK:
         py = ry - (m10 * ax + m11 * ay + m12 * az)
         pz = rz - (m20 * ax + m21 * ay + m22 * az)
         residual = 0.0
-        for (ax, ay, az, bx, by, bz), target in zip(self._legs_flat, lengths):
-            sx = px + m00 * ax + m01 * ay + m02 * az - bx
-            sy = py + m10 * ax + m11 * ay + m12 * az - by
-            sz = pz + m20 * ax + m21 * ay + m22 * az - bz
-            error = abs(math.sqrt(sx * sx + sy * sy + sz * sz) - target)
-            if error > residual:
-                residual = error
+        # Legs sharing a platform joint (the 6-3 pairs) share its point in B.
+        for (ax, ay, az), legs in self._joint_legs:
+            jx = px + m00 * ax + m01 * ay + m02 * az
+            jy = py + m10 * ax + m11 * ay + m12 * az
+            jz = pz + m20 * ax + m21 * ay + m22 * az
+            for k, bx, by, bz in legs:
+                sx, sy, sz = jx - bx, jy - by, jz - bz
+                error = abs(math.sqrt(sx * sx + sy * sy + sz * sz) - lengths[k])
+                if error > residual:
+                    residual = error
         t = 1.0 + m00 + m11 + m22
         if t >= 0.25:                        # w is the largest component: directly
             w = 0.5 * math.sqrt(t)

@@ -228,14 +228,16 @@ def side_coefficients(delta, m_c: float, m_d: float, projections, frame_dots,
     return [[r[0] + r[1], 2.0 * r[2], r[0] - r[1]] for r in rows]
 
 
-def _in_tangent(K, transpose: bool):
-    """Rows (over ``w``) of the coefficients of ``u^0, u^1, u^2`` of ``w_0^T K w``."""
+def _in_tangent(K, transpose: bool, scale: float = 1.0):
+    """Rows (over ``w``) of the coefficients of ``u^0, u^1, u^2`` of ``w_0^T K w``, scaled."""
     if transpose:        # the form as a function of the second angle: K^T w_0 . w
         (k00, k01, k02), (k10, k11, k12), (k20, k21, k22) = K
     else:
         (k00, k10, k20), (k01, k11, k21), (k02, k12, k22) = K
-    return ((k00 + k01, k10 + k11, k20 + k21), (2.0 * k02, 2.0 * k12, 2.0 * k22),
-            (k00 - k01, k10 - k11, k20 - k21))
+    two = 2.0 * scale
+    return ((scale * (k00 + k01), scale * (k10 + k11), scale * (k20 + k21)),
+            (two * k02, two * k12, two * k22),
+            (scale * (k00 - k01), scale * (k10 - k11), scale * (k20 - k21)))
 
 
 def eliminant(k_01, k_12, k_02) -> FloatArray:
@@ -246,16 +248,26 @@ def eliminant(k_01, k_12, k_02) -> FloatArray:
     :param k_12: side form of side 12, first index circle 1.
     :param k_02: side form of side 02, first index circle 0.
     :returns: 17 real coefficients; the polynomial vanishes at ``u_0`` of every real and
-        complex solution.
+        complex solution. Each form is scaled to a largest entry of 1 first (the resultant
+        is homogeneous in each: the roots do not change, nothing overflows); all zero when
+        a form is not finite.
     """
+    scales = []
+    for K in (k_01, k_12, k_02):
+        big = max(map(abs, (*K[0], *K[1], *K[2])))
+        if not 0.0 < big < math.inf:
+            return np.zeros(SAMPLES)
+        scales.append(1.0 / big)
     # At each sample angle theta_0, side 01 is a quadratic a(u_1) and side 02 a quadratic
     # q(u_2); their coefficients are rows over w_0 = (1, cos, sin).
-    A = _in_tangent(k_01, True)
-    q0, q1, q2 = _in_tangent(k_02, True)
+    A = _in_tangent(k_01, True, scales[0])
+    q0, q1, q2 = _in_tangent(k_02, True, scales[2])
     # Side 12 as a biquadratic C[s][t] in (u_1, u_2): C = P K P^T.
     (k00, k01, k02), (k10, k11, k12), (k20, k21, k22) = k_12
-    pk = ((k00 + k10, k01 + k11, k02 + k12), (2.0 * k20, 2.0 * k21, 2.0 * k22),
-          (k00 - k10, k01 - k11, k02 - k12))
+    f = scales[1]
+    pk = ((f * (k00 + k10), f * (k01 + k11), f * (k02 + k12)),
+          (2.0 * f * k20, 2.0 * f * k21, 2.0 * f * k22),
+          (f * (k00 - k10), f * (k01 - k11), f * (k02 - k12)))
     C = [(r0 + r1, 2.0 * r2, r0 - r1) for r0, r1, r2 in pk]
     # Resultant in u_2 of side 12 (coefficients f_k(u_1) = sum_s C[s][k] u_1^s) and side
     # 02: (f2 q0 - f0 q2)^2 - (f2 q1 - f1 q2)(f1 q0 - f0 q1) = x^2 - y w, with brackets
@@ -298,8 +310,10 @@ def eigen_angles(poly: FloatArray, near: float = math.inf) -> tuple:
         put at ``theta = pi`` by negligible leading coefficients.
     """
     coeffs = poly.tolist()
+    if not all(map(math.isfinite, coeffs)):
+        return [], 0
     big = max(map(abs, coeffs))
-    if not big > 0.0 or not math.isfinite(big):
+    if big == 0.0:
         return [], 0
     n = DEGREE
     while n > 0 and abs(coeffs[n]) <= LEADING_TOLERANCE * big:

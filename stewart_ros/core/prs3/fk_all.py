@@ -99,6 +99,9 @@ def forward_kinematics_all(geometry, sliders, *, imag_tolerance: float = 0.02,
         :func:`~stewart_ros.core.prs3.fk_result.select_mode`), or :data:`NO_SOLUTION`.
     """
     d = np.asarray(sliders, dtype=float).reshape(3)
+    if not np.all(np.isfinite(d)):
+        return Prs3FKResult(NO_SOLUTION, (), None, 0, math.nan,
+                            f'slider positions {d.tolist()} are not finite')
     problem = leg_circles(geometry, d)
     forms = []
     for c, k in _SIDES:
