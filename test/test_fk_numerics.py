@@ -27,8 +27,9 @@ from scipy.spatial.transform import Rotation
 from stewart_ros.core import ik
 from stewart_ros.core.config import geometry_from_file
 from stewart_ros.core.fk_closed_form import ClosedFormFK
-from stewart_ros.core.fk_modes import solve_modes, ThreeCircles
-from stewart_ros.core.fk_polynomial import group_angles, root_groups, RootGroup
+from stewart_ros.core.fk_modes import ThreeCircles
+from stewart_ros.core.fk_roots import group_angles, root_groups, RootGroup
+from stewart_ros.core.fk_search import solve_modes
 from stewart_ros.core.geometry import make_stewart_geometry
 from stewart_ros.core.prs3 import (forward_kinematics_all, prs3_geometry_from_file,
                                    solve_ik)

@@ -7,9 +7,10 @@ Geng, Haynes, Lee and Carroll (1992), section 3. The three platform points R, S,
 0, 1, 2 of ``geometry.pairs``) lie on circles about their base-joint axes; the three side
 lengths of the platform triangle give three bilinear forms in the circle angles, whose
 eliminant is a polynomial of degree 16 in ``u_r`` (:mod:`stewart_ros.core.fk_polynomial`).
-Every root candidate is back-substituted on every branch, refined by Newton in the three
-angles and certified (:mod:`stewart_ros.core.fk_modes`, where the robustness at multiple
-roots, folds and half-angles of pi is explained); the platform pose follows from R, S, T
+Its roots are grouped (:mod:`stewart_ros.core.fk_roots`), back-substituted on every branch,
+refined by Newton in the three angles and certified (:mod:`stewart_ros.core.fk_modes`,
+:mod:`stewart_ros.core.fk_search`, where the robustness at multiple roots, folds and
+half-angles of pi is explained); the platform pose follows from R, S, T
 (the frames of the triangle in B and in P), and all six leg lengths are checked on it.
 
 **What is resolved.** Each mode is a certified root of the side equations (or a simple
@@ -30,9 +31,10 @@ import math
 
 import numpy as np
 
-from stewart_ros.core.fk_modes import solve_modes, ThreeCircles, triangle_frame
-from stewart_ros.core.fk_polynomial import (circle_frame, eliminant, root_groups,
-                                            side_form)
+from stewart_ros.core.fk_modes import ThreeCircles, triangle_frame
+from stewart_ros.core.fk_polynomial import circle_frame, eliminant, side_form
+from stewart_ros.core.fk_roots import root_groups
+from stewart_ros.core.fk_search import solve_modes
 from stewart_ros.core.geometry import StewartGeometry
 from stewart_ros.core.pose import matrix_to_quaternion_tuple
 from stewart_ros.core.shapes import FloatArray, LegLengths

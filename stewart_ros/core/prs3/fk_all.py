@@ -18,7 +18,8 @@ Geometrically, ``B_i`` moves on the circle of radius ``l`` about the slider ``C_
 limb plane, ``B_i = C_i + cos(phi_i) (-l e_i) + sin(phi_i) (l e_z)``, and the three joints
 keep the distance ``sqrt(3) b``: the problem of three points on three circles that the 6-3
 closed form solves too. The same code solves it (:mod:`stewart_ros.core.fk_polynomial`,
-:mod:`stewart_ros.core.fk_modes`): the degree-16 eliminant in ``t_1 = tan(phi_1 / 2)`` from
+:mod:`stewart_ros.core.fk_roots`, :mod:`stewart_ros.core.fk_modes`,
+:mod:`stewart_ros.core.fk_search`): the degree-16 eliminant in ``t_1 = tan(phi_1 / 2)`` from
 17 sampled angles, its eigenvalues read as complex angles, every eigenvalue near the real
 circle and the mean of every group of close ones back-substituted on every branch, Newton
 in the three leg angles with a Newton-Kantorovich certificate per mode, modes merged only
@@ -36,8 +37,10 @@ import math
 
 import numpy as np
 
-from stewart_ros.core.fk_modes import solve_modes, ThreeCircles
-from stewart_ros.core.fk_polynomial import eliminant, root_groups, side_form
+from stewart_ros.core.fk_modes import ThreeCircles
+from stewart_ros.core.fk_polynomial import eliminant, side_form
+from stewart_ros.core.fk_roots import root_groups
+from stewart_ros.core.fk_search import solve_modes
 from stewart_ros.core.prs3.fk_result import (CONVERGED, mode_from_leg_angles, NO_SOLUTION,
                                              Prs3FKResult)
 
