@@ -141,41 +141,16 @@ class ThreeCircles:
         rx = o0x + c0 * u0x + s0 * v0x
         ry = o0y + c0 * u0y + s0 * v0y
         rz = o0z + c0 * u0z + s0 * v0z
-        # |X_0 - X_k(t)|^2 = G^2 is A cos t + B sin t = C on circle k: the unit vector
-        # (A, B) / rho turned by +-acos(C / rho), trigonometry-free.
-        wx, wy, wz = rx - o1x, ry - o1y, rz - o1z
-        A = 2.0 * (wx * u1x + wy * u1y + wz * u1z)
-        B = 2.0 * (wx * v1x + wy * v1y + wz * v1z)
-        rho = math.sqrt(A * A + B * B)
-        if rho == 0.0:
+        first = _sphere_circle(rx - o1x, ry - o1y, rz - o1z, u1x, u1y, u1z, v1x, v1y, v1z,
+                               m1 * m1 - g01, tolerance)
+        if first is None:
             return []
-        kappa = (wx * wx + wy * wy + wz * wz + m1 * m1 - g01) / rho
-        if not -1.0 <= kappa <= 1.0:
-            if not -1.0 - tolerance <= kappa <= 1.0 + tolerance:
-                return []
-            kappa = 1.0 if kappa > 0.0 else -1.0
-        root = math.sqrt(1.0 - kappa * kappa) / rho
-        kappa /= rho
-        ca, sa, ra, rb = A * kappa, B * kappa, A * root, B * root
-        first = ((ca - rb, sa + ra), (ca + rb, sa - ra))
-        wx, wy, wz = rx - o2x, ry - o2y, rz - o2z
-        A = 2.0 * (wx * u2x + wy * u2y + wz * u2z)
-        B = 2.0 * (wx * v2x + wy * v2y + wz * v2z)
-        rho = math.sqrt(A * A + B * B)
-        if rho == 0.0:
+        second = _sphere_circle(rx - o2x, ry - o2y, rz - o2z, u2x, u2y, u2z, v2x, v2y, v2z,
+                                m2 * m2 - g02, tolerance)
+        if second is None:
             return []
-        kappa = (wx * wx + wy * wy + wz * wz + m2 * m2 - g02) / rho
-        if not -1.0 <= kappa <= 1.0:
-            if not -1.0 - tolerance <= kappa <= 1.0 + tolerance:
-                return []
-            kappa = 1.0 if kappa > 0.0 else -1.0
-        root = math.sqrt(1.0 - kappa * kappa) / rho
-        kappa /= rho
-        ca, sa, ra, rb = A * kappa, B * kappa, A * root, B * root
-        second = []
-        for c2, s2 in ((ca - rb, sa + ra), (ca + rb, sa - ra)):
-            second.append((c2, s2, o2x + c2 * u2x + s2 * v2x, o2y + c2 * u2y + s2 * v2y,
-                           o2z + c2 * u2z + s2 * v2z))
+        second = [(c2, s2, o2x + c2 * u2x + s2 * v2x, o2y + c2 * u2y + s2 * v2y,
+                   o2z + c2 * u2z + s2 * v2z) for c2, s2 in second]
         out = []
         for c1, s1 in first:
             x1, y1, z1 = o1x + c1 * u1x + s1 * v1x, o1y + c1 * u1y + s1 * v1y, \
@@ -218,6 +193,7 @@ class ThreeCircles:
         given = len(cs) == 15
         previous = math.inf
         step = 0
+        last = False            # the certified last step is taken: only the points remain
         while True:
             if given:
                 p0x, p0y, p0z, p1x, p1y, p1z, p2x, p2y, p2z = cs[6:15]
@@ -229,6 +205,8 @@ class ThreeCircles:
                     o1z + c1 * u1z + s1 * v1z
                 p2x, p2y, p2z = o2x + c2 * u2x + s2 * v2x, o2y + c2 * u2y + s2 * v2y, \
                     o2z + c2 * u2z + s2 * v2z
+            if last:
+                break
             ax, ay, az = p0x - p1x, p0y - p1y, p0z - p1z
             bx, by, bz = p1x - p2x, p1y - p2y, p1z - p2z
             ex, ey, ez = p0x - p2x, p0y - p2y, p0z - p2z
@@ -264,50 +242,32 @@ class ThreeCircles:
                                 k4 + k5 * math.sqrt(g02 * (1.0 + f2)))
                 h = beta * lipschitz * eta
                 if h * eta <= 2.0 * final_error or eta >= 0.9 * previous or step == max_steps:
-                    break
-            previous = eta
-            step += 1
-            if step > 8 and eta > 1e-4:       # not converging: not near a root
-                return None
-            if eta <= 1e-5:       # cos and sin of the step by their series, to rounding
-                c0, s0 = c0 + s0 * x0 - 0.5 * x0 * x0 * c0, s0 - c0 * x0 - 0.5 * x0 * x0 * s0
-                c1, s1 = c1 + s1 * x1 - 0.5 * x1 * x1 * c1, s1 - c1 * x1 - 0.5 * x1 * x1 * s1
-                c2, s2 = c2 + s2 * x2 - 0.5 * x2 * x2 * c2, s2 - c2 * x2 - 0.5 * x2 * x2 * s2
-            else:
-                scale = min(1.0, max_step / eta)
-                c0, s0 = turn(c0, s0, -scale * x0)
-                c1, s1 = turn(c1, s1, -scale * x1)
-                c2, s2 = turn(c2, s2, -scale * x2)
-        residual = max(abs(f0), abs(f1), abs(f2))
-        if h <= 0.5:
-            root = math.sqrt(1.0 - 2.0 * h)
-            existence = 2.0 * eta / (1.0 + root)
-            uniqueness = min((1.0 + root) / (beta * lipschitz), REACH)
-            # The last step lands within h eta / 2 of the root; its ball is inside this one.
-            if finish:
-                if eta <= 1e-5:   # cos and sin of the step by their series, to rounding
-                    c0, s0 = (c0 + s0 * x0 - 0.5 * x0 * x0 * c0,
-                              s0 - c0 * x0 - 0.5 * x0 * x0 * s0)
-                    c1, s1 = (c1 + s1 * x1 - 0.5 * x1 * x1 * c1,
-                              s1 - c1 * x1 - 0.5 * x1 * x1 * s1)
-                    c2, s2 = (c2 + s2 * x2 - 0.5 * x2 * x2 * c2,
-                              s2 - c2 * x2 - 0.5 * x2 * x2 * s2)
-                else:
-                    c0, s0 = turn(c0, s0, -x0)
-                    c1, s1 = turn(c1, s1, -x1)
-                    c2, s2 = turn(c2, s2, -x2)
-                existence = max(existence - eta, 0.0) + ROUNDING
-                uniqueness -= eta
-                p0x, p0y, p0z = o0x + c0 * u0x + s0 * v0x, o0y + c0 * u0y + s0 * v0y, \
-                    o0z + c0 * u0z + s0 * v0z
-                p1x, p1y, p1z = o1x + c1 * u1x + s1 * v1x, o1y + c1 * u1y + s1 * v1y, \
-                    o1z + c1 * u1z + s1 * v1z
-                p2x, p2y, p2z = o2x + c2 * u2x + s2 * v2x, o2y + c2 * u2y + s2 * v2y, \
-                    o2z + c2 * u2z + s2 * v2z
-        elif residual <= uncertified_residual:
-            existence = uniqueness = 0.0
-        else:
-            return None
+                    residual = max(abs(f0), abs(f1), abs(f2))
+                    if h > 0.5:
+                        if residual > uncertified_residual:
+                            return None
+                        existence = uniqueness = 0.0
+                        break
+                    root = math.sqrt(1.0 - 2.0 * h)
+                    existence = 2.0 * eta / (1.0 + root)
+                    uniqueness = min((1.0 + root) / (beta * lipschitz), REACH)
+                    if not finish:
+                        break
+                    # The last step lands within h eta / 2 of the root; its ball lies in
+                    # this one.
+                    existence = max(existence - eta, 0.0) + ROUNDING
+                    uniqueness -= eta
+                    last = True
+            if not last:
+                previous = eta
+                step += 1
+                if step > 8 and eta > 1e-4:       # not converging: not near a root
+                    return None
+                if eta > max_step:
+                    x0, x1, x2 = (x * max_step / eta for x in (x0, x1, x2))
+            c0, s0 = turn(c0, s0, -x0)
+            c1, s1 = turn(c1, s1, -x1)
+            c2, s2 = turn(c2, s2, -x2)
         return CircleMode((math.atan2(s0, c0), math.atan2(s1, c1), math.atan2(s2, c2)),
                           (c0, s0, c1, s1, c2, s2),
                           ((p0x, p0y, p0z), (p1x, p1y, p1z), (p2x, p2y, p2z)),
@@ -318,6 +278,33 @@ class ThreeCircles:
         o, u, v = self.centers[k], self.mu[k], self.mv[k]
         return (o[0] + c * u[0] + s * v[0], o[1] + c * u[1] + s * v[1],
                 o[2] + c * u[2] + s * v[2])
+
+
+def _sphere_circle(wx, wy, wz, ux, uy, uz, vx, vy, vz, offset, tolerance):
+    """
+    Cosines and sines of the two points of a circle at a given distance from a point.
+
+    With ``w`` the point minus the centre, ``mu``, ``mv`` the circle's scaled axes and
+    ``offset = m^2 - G^2``, ``|w - X(t)|^2 = G^2`` is ``A cos t + B sin t = C``: the unit
+    vector ``(A, B) / rho`` turned by ``+-acos(C / rho)``, trigonometry-free; ``C / rho``
+    is clamped within ``tolerance`` past a tangency.
+
+    :returns: two ``(cos, sin)`` pairs, or None when the sphere misses the circle.
+    """
+    A = 2.0 * (wx * ux + wy * uy + wz * uz)
+    B = 2.0 * (wx * vx + wy * vy + wz * vz)
+    rho = math.sqrt(A * A + B * B)
+    if rho == 0.0:
+        return None
+    kappa = (wx * wx + wy * wy + wz * wz + offset) / rho
+    if not -1.0 <= kappa <= 1.0:
+        if not -1.0 - tolerance <= kappa <= 1.0 + tolerance:
+            return None
+        kappa = 1.0 if kappa > 0.0 else -1.0
+    root = math.sqrt(1.0 - kappa * kappa) / rho
+    kappa /= rho
+    ca, sa, ra, rb = A * kappa, B * kappa, A * root, B * root
+    return (ca - rb, sa + ra), (ca + rb, sa - ra)
 
 
 def turn(c: float, s: float, angle: float) -> tuple:
