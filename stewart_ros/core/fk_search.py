@@ -51,15 +51,15 @@ def _normalised(x):
 
 def _distance(a, b) -> float:
     """Max-norm distance of two angle triples, rad (each difference wrapped)."""
+    d0, d1, d2 = abs(a[0] - b[0]), abs(a[1] - b[1]), abs(a[2] - b[2])
     pi, two_pi = math.pi, 2.0 * math.pi
-    out = 0.0
-    for x, y in zip(a, b):
-        d = abs(x - y)
-        if d > pi:
-            d = two_pi - d
-        if d > out:
-            out = d
-    return out
+    if d0 > pi:
+        d0 = two_pi - d0
+    if d1 > pi:
+        d1 = two_pi - d1
+    if d2 > pi:
+        d2 = two_pi - d2
+    return max(d0, d1, d2)
 
 
 def same_mode(a: CircleMode, b: CircleMode, resolution: float) -> bool:
