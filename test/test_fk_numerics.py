@@ -28,6 +28,7 @@ from stewart_ros.core import ik
 from stewart_ros.core.config import geometry_from_file
 from stewart_ros.core.fk_closed_form import ClosedFormFK
 from stewart_ros.core.fk_modes import ThreeCircles
+from stewart_ros.core.fk_polynomial import INTERPOLATION
 from stewart_ros.core.fk_roots import group_angles, root_groups, RootGroup
 from stewart_ros.core.fk_search import solve_modes
 from stewart_ros.core.geometry import make_stewart_geometry
@@ -312,6 +313,16 @@ def test_certificate_contains_the_root_and_excludes_the_others():
             assert gaps.min() <= mode.existence + 1e-13
             assert np.sort(gaps)[1] >= mode.uniqueness
     assert certified >= 3 * len(roots)
+
+
+def test_interpolation_matrix_recovers_any_degree_16_polynomial():
+    """Values P(u_k) / (1 + u_k^2)^8 at u_k = tan(pi k / 17) map back to P's coefficients."""
+    rng = np.random.default_rng(11)
+    u = np.tan(np.pi * np.arange(17) / 17)
+    for _ in range(5):
+        c = rng.normal(0.0, 1.0, 17) * 10.0 ** rng.uniform(-3, 3, 17)
+        values = np.polynomial.polynomial.polyval(u, c) / (1.0 + u * u) ** 8
+        assert_allclose(INTERPOLATION @ values, c, rtol=0, atol=1e-11 * np.abs(c).max())
 
 
 def test_leg_circles_carry_the_leg_angles():
