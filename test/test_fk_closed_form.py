@@ -338,3 +338,23 @@ def test_eliminant_vanishes_at_every_mode(seed):
         value = np.polynomial.polynomial.polyval(u_r, poly)
         slope = np.polynomial.polynomial.polyval(u_r, dpoly)
         assert abs(value) <= 1e-10 * scale or abs(value / slope) <= 1e-8 * (1 + abs(u_r))
+
+
+def test_platform_joints_coinciding_only_to_the_tolerance_keep_every_mode():
+    """A pair's joints 4e-10 m apart (inside the 6-3 detection): all 8 modes, honest residuals."""
+    a = GENG.platform_joints.copy()
+    a[1] += [4e-10, 0.0, 0.0]
+    geometry = make_stewart_geometry(
+        base_joints=GENG.base_joints.ravel(), platform_joints=a.ravel(),
+        leg_min_length=GENG.leg_min_length, leg_max_length=GENG.leg_max_length,
+        home_pose=np.r_[GENG.home_position, GENG.home_quaternion])
+    assert geometry.pairs == GENG.pairs
+    lengths = ik.leg_lengths(geometry, geometry.home_position, np.eye(3))
+    result = ClosedFormFK(geometry).solve(lengths)
+    assert result.num_modes == 8
+    assert joint_error(geometry, result, geometry.home_position, np.eye(3)) < 1e-9
+    # The residual is the legs' true error on the reported pose, the offset's size.
+    for p, R, residual in zip(result.positions, result.rotations, result.residuals):
+        assert np.abs(ik.leg_lengths(geometry, p, R) - lengths).max() == pytest.approx(
+            residual, abs=1e-15)
+        assert residual < 1e-9

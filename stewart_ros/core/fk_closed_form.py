@@ -235,7 +235,7 @@ class ClosedFormFK:
 
     def solve_checked(self, lengths_list: list, *, imag_tolerance: float = 0.02,
                       cluster_radius: float = 0.02, polish_steps: int = 12,
-                      side_tolerance: float = 1e-13, length_tolerance: float = 1e-9,
+                      side_tolerance: float = 1e-13, length_tolerance: float = 1e-7,
                       duplicate_tolerance: float = 1e-7,
                       branch_tolerance: float = 2e-2) -> ClosedFormResult:
         """
@@ -250,7 +250,8 @@ class ClosedFormFK:
         :param side_tolerance: largest relative side error ``| |XY|^2 / G^2 - 1 |`` of a point
             that cannot be certified (a double root within rounding) and is still accepted.
         :param length_tolerance: largest leg length error of a reported mode, m (a last
-            check of the pose, far above the error of a certified mode).
+            check of the pose, far above the error of a certified mode and of platform
+            joints that coincide only to within the 6-3 detection tolerance).
         :param duplicate_tolerance: two uncertified points closer than this (rad, circle
             angles) are one mode; certified modes are told apart by their certificates.
         :param branch_tolerance: largest relative error ``| |ST|^2 / G^2 - 1 |`` of a branch
