@@ -14,12 +14,13 @@ from stewart_ros.core import ik
 from stewart_ros.core.config import geometry_from_file
 from stewart_ros.core.fk_closed_form import (ClosedFormFK, FKInputError, FKStatus,
                                              solve_closed_form)
-from stewart_ros.core.fk_polynomial import _newton_on_polynomial, pair_circle, side_coefficients
+from stewart_ros.core.fk_polynomial import pair_circle, side_coefficients
 from stewart_ros.core.geometry import make_stewart_geometry
 from stewart_ros.core.pose import matrix_to_quaternion_tuple
 
 GENG = geometry_from_file(CONFIG_DIR / 'geng1992_example.yaml')
 HEXAPOD = geometry_from_file(CONFIG_DIR / 'hexapod.yaml')
+pytestmark = pytest.mark.numerics
 PAPER_LENGTHS = np.array([31.3048, 36.2831, 33.9809, 45.5407, 47.4476, 31.5523]) / 100.0
 
 
@@ -339,13 +340,21 @@ def test_eliminant_vanishes_at_every_mode(seed):
         assert abs(value) <= 1e-10 * scale or abs(value / slope) <= 1e-8 * (1 + abs(u_r))
 
 
-def test_clustered_root_refinement_keeps_each_root():
-    """Two roots 1e-6 apart and one far off: small Newton steps refine, never jump."""
-    roots = [0.5, 0.5 + 1e-6, -2.0]
-    poly = np.polynomial.polynomial.polyfromroots(roots + [3.0 + 1j, 3.0 - 1j]).real
-    estimates = [0.5 - 2e-7, 0.5 + 1.2e-6, -2.0 + 1e-5, 2e3]
-    refined = _newton_on_polynomial(estimates, poly.tolist())
-    assert refined[0] == pytest.approx(0.5, abs=1e-7)
-    assert refined[1] == pytest.approx(0.5 + 1e-6, abs=1e-7)
-    assert refined[2] == pytest.approx(-2.0, abs=1e-12)
-    assert refined[3] == 2e3                      # beyond 1e3: left to the angle polishing
+def test_platform_joints_coinciding_only_to_the_tolerance_keep_every_mode():
+    """A pair's joints 4e-10 m apart (inside the 6-3 detection): all 8 modes, honest residuals."""
+    a = GENG.platform_joints.copy()
+    a[1] += [4e-10, 0.0, 0.0]
+    geometry = make_stewart_geometry(
+        base_joints=GENG.base_joints.ravel(), platform_joints=a.ravel(),
+        leg_min_length=GENG.leg_min_length, leg_max_length=GENG.leg_max_length,
+        home_pose=np.r_[GENG.home_position, GENG.home_quaternion])
+    assert geometry.pairs == GENG.pairs
+    lengths = ik.leg_lengths(geometry, geometry.home_position, np.eye(3))
+    result = ClosedFormFK(geometry).solve(lengths)
+    assert result.num_modes == 8
+    assert joint_error(geometry, result, geometry.home_position, np.eye(3)) < 1e-9
+    # The residual is the legs' true error on the reported pose, the offset's size.
+    for p, R, residual in zip(result.positions, result.rotations, result.residuals):
+        assert np.abs(ik.leg_lengths(geometry, p, R) - lengths).max() == pytest.approx(
+            residual, abs=1e-15)
+        assert residual < 1e-9
