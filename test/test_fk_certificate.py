@@ -25,6 +25,8 @@ from stewart_ros.core.pose import quaternion_to_matrix
 HEXAPOD = geometry_from_file(CONFIG_DIR / 'hexapod.yaml')
 GENG = geometry_from_file(CONFIG_DIR / 'geng1992_example.yaml')
 
+pytestmark = pytest.mark.numerics
+
 
 def lengths_at(geometry, p, q):
     return ik.leg_lengths(geometry, np.asarray(p), quaternion_to_matrix(q))

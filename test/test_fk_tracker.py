@@ -24,6 +24,8 @@ from stewart_ros.core.pose import quaternion_to_matrix
 GENG = geometry_from_file(CONFIG_DIR / 'geng1992_example.yaml')
 HEXAPOD = geometry_from_file(CONFIG_DIR / 'hexapod.yaml')
 
+pytestmark = pytest.mark.numerics
+
 
 def lengths_of(geometry, p, q):
     return ik.leg_lengths(geometry, np.asarray(p), quaternion_to_matrix(q))
