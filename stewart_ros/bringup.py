@@ -8,6 +8,8 @@ For users without ``ros2 launch``: ``stewart_bringup --params-file config/hexapo
 executor: the events executor when rclpy has it (the fastest; every node of the suite
 publishes from its own callbacks only, as it requires), else a single-threaded one.
 Arguments after ``--ros-args`` go to rclpy (remaps, ``-p name:=value``, log levels).
+The spin is resilient (:mod:`stewart_ros.nodes.spin`): an exception in one callback is
+logged and the nodes go on; SIGINT and SIGTERM stop it between callbacks (exit code 0).
 """
 
 import argparse
@@ -15,9 +17,11 @@ import importlib
 import sys
 
 import rclpy
-from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.executors import ExternalShutdownException
+from rclpy.signals import SignalHandlerOptions
 
 from stewart_ros.nodes.common import StartupError
+from stewart_ros.nodes.spin import make_executor, spin_until_stopped  # noqa: F401
 
 #: Node name -> "module:class" of every node the suite provides.
 NODES = {
@@ -33,18 +37,6 @@ def node_class(name: str):
     """Import and return the Node subclass of a suite node name."""
     module, cls = NODES[name].split(':')
     return getattr(importlib.import_module(module), cls)
-
-
-def make_executor(kind: str, context=None):
-    """Return an executor: ``events`` (falls back to ``single`` when absent) or ``single``."""
-    if kind == 'events':
-        try:
-            from rclpy.experimental import EventsExecutor
-        except ImportError:
-            kind = 'single'
-        else:
-            return EventsExecutor(context=context)
-    return SingleThreadedExecutor(context=context)
 
 
 def create_nodes(names, context=None, **node_kwargs) -> list:
@@ -75,25 +67,23 @@ def main(argv=None) -> int:
     parser.add_argument('--executor', choices=('events', 'single'), default='events')
     args = parser.parse_args(argv)
     ros_args = ros_args or ['--ros-args']
-    rclpy.init(args=['stewart_bringup'] + ros_args + ['--params-file', args.params_file])
-    nodes = []
-    try:
+    rclpy.init(args=['stewart_bringup'] + ros_args + ['--params-file', args.params_file],
+               signal_handler_options=SignalHandlerOptions.NO)
+    logger = rclpy.logging.get_logger('stewart_bringup')
+
+    def make_nodes():
         nodes = create_nodes(args.nodes)
-        executor = make_executor(args.executor)
-        for node in nodes:
-            executor.add_node(node)
-        # spin_once in a loop rather than spin(): the events executor's spin() does not
-        # return on shutdown (SIGINT) in this rclpy release and keeps a core busy.
-        while rclpy.ok():
-            executor.spin_once(timeout_sec=0.1)
+        logger.info(f'running {", ".join(args.nodes)} ({args.executor} executor); '
+                    'Ctrl-C or SIGTERM stops')
+        return nodes
+    try:
+        spin_until_stopped(make_nodes, executor=args.executor)
     except StartupError as err:
-        rclpy.logging.get_logger('stewart_bringup').fatal(str(err))
+        logger.fatal(str(err))
         return 1
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:
-        for node in nodes:
-            node.destroy_node()
         rclpy.try_shutdown()
     return 0
 

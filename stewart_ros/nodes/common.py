@@ -27,10 +27,12 @@ from rclpy.executors import ExternalShutdownException
 from rclpy.parameter import Parameter
 from rclpy.qos import qos_profile_sensor_data, QoSProfile, ReliabilityPolicy
 from rclpy.qos_overriding_options import QoSOverridingOptions
+from rclpy.signals import SignalHandlerOptions
 
 from stewart_ros.core.config import (BOOL, ConfigError, DOUBLE, DOUBLE_ARRAY, INTEGER,
                                      MECHANISM_PARAMETER, STRING, STRING_ARRAY)
 from stewart_ros.core.mechanism import mechanism_from_parameters, parameter_specs
+from stewart_ros.nodes.spin import spin_until_stopped
 
 _TYPES = {DOUBLE: Parameter.Type.DOUBLE, DOUBLE_ARRAY: Parameter.Type.DOUBLE_ARRAY,
           STRING: Parameter.Type.STRING, STRING_ARRAY: Parameter.Type.STRING_ARRAY,
@@ -165,20 +167,22 @@ def _text(value) -> str:
 
 
 def run(node_class, args=None) -> int:
-    """Jazzy-correct main(): init, spin, clean shutdown; exit code 1 on a bad start-up."""
-    rclpy.init(args=args)
-    node = None
+    """
+    Jazzy-correct main(): init, resilient spin, clean shutdown; exit code 1 on a bad start-up.
+
+    rclpy's signal handlers are replaced by :func:`stewart_ros.nodes.spin.stop_on_signals`
+    (SIGINT and SIGTERM stop the spin between callbacks, exit code 0), and no exception in
+    a callback ends the node (:class:`stewart_ros.nodes.spin.ResilientSpin`).
+    """
+    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
     try:
-        node = node_class()
-        rclpy.spin(node)
+        spin_until_stopped(lambda: [node_class()])
     except StartupError as err:
         rclpy.logging.get_logger(node_class.__name__).fatal(str(err))
         return 1
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:
-        if node is not None:
-            node.destroy_node()
         rclpy.try_shutdown()
     return 0
 
