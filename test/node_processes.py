@@ -73,9 +73,14 @@ class NodeProcess:
         return bool(re.search(pattern, self.output()))
 
     def stop(self, signum=signal.SIGINT, timeout: float = 10.0):
-        """Send ``signum`` and wait; kill after ``timeout`` s. Return the exit code."""
+        """
+        Send ``signum`` (None: none, already sent) and wait; kill after ``timeout`` s.
+
+        :returns: the exit code, or None when the process had to be killed.
+        """
         if self.alive():
-            self.process.send_signal(signum)
+            if signum is not None:
+                self.process.send_signal(signum)
             try:
                 self.process.wait(timeout=timeout)
             except subprocess.TimeoutExpired:

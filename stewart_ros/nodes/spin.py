@@ -150,6 +150,7 @@ class ResilientSpin:
         self.nodes = []
         self._stop = threading.Event()
         self._stopped = threading.Event()       # set by a guard: context shut down
+        self.spinning = False
         self._next_check = 0.0
         for node in nodes:
             self.add_node(node)
@@ -212,10 +213,14 @@ class ResilientSpin:
         :param timeout_sec: longest wait for one callback, s (how soon a stop is seen).
         """
         deadline = None if duration is None else time.monotonic() + duration
-        while not self.stopping and not (until is not None and until()):
-            if deadline is not None and time.monotonic() >= deadline:
-                return
-            self.spin_once(timeout_sec)
+        self.spinning = True
+        try:
+            while not self.stopping and not (until is not None and until()):
+                if deadline is not None and time.monotonic() >= deadline:
+                    return
+                self.spin_once(timeout_sec)
+        finally:
+            self.spinning = False
 
     def shutdown(self) -> None:
         """Stop the executor and remove the nodes from it (they are not destroyed)."""
@@ -229,18 +234,21 @@ def stop_on_signals(spin: ResilientSpin, signals=(signal.SIGINT, signal.SIGTERM)
     """
     Make SIGINT and SIGTERM ask ``spin`` to stop, inside the ``with`` block.
 
-    The handler only sets a flag; the spin loop sees it between two callbacks. A second
-    signal while stopping raises KeyboardInterrupt as usual (a callback that hangs). The
-    previous handlers come back on exit. Outside the main thread nothing is installed.
+    The handler only sets a flag; the spin loop sees it between two callbacks. Another
+    signal while the loop has still not returned (a callback that hangs) raises
+    KeyboardInterrupt; once the loop has returned, further signals are ignored while the
+    caller tears down. The previous handlers come back on exit. Outside the main thread
+    nothing is installed.
     """
     if threading.current_thread() is not threading.main_thread():
         yield
         return
 
     def handler(signum, frame):
-        if spin.stopping:
+        if not spin.stopping:
+            spin.request_stop()
+        elif spin.spinning:
             raise KeyboardInterrupt
-        spin.request_stop()
 
     previous = {s: signal.signal(s, handler) for s in signals}
     try:
