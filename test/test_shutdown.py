@@ -81,7 +81,7 @@ def _wait_for_graph(names, timeout=60.0):
     try:
         deadline = time.monotonic() + timeout
         while time.monotonic() < deadline:
-            if set(names) <= set((ns, n) for n, ns in node.get_node_names_and_namespaces()):
+            if set(names) <= {(ns, n) for n, ns in node.get_node_names_and_namespaces()}:
                 return True
             time.sleep(0.05)
         return False
