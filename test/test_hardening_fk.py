@@ -16,8 +16,12 @@ from sensor_msgs.msg import JointState
 from stewart_ros.nodes import fk_params
 from stewart_ros.nodes.fk_node import FKNode
 from stewart_ros.nodes.ik_node import IKNode
-from test_hardening_support import (assert_fk_outputs_safe, capture, joint_state, messages,
-                                    pose_msg, statuses, twist_msg, values, warned_fields)
+from test_hardening_support import (actuator_residuals, assert_fk_outputs_safe,
+                                    assert_refusal_diagnosed, capture, extreme_variants,
+                                    finite, header_variants, HOSTILE_STAMPS, HOSTILE_TEXTS,
+                                    joint_state,
+                                    Matrix, messages, pose_msg, statuses, twist_msg, values,
+                                    warned_fields)
 
 CONFIGS = {'geng': CONFIG_DIR / 'geng1992_example.yaml', 'hexapod': CONFIG_DIR / 'hexapod.yaml',
            'prs3': CONFIG_DIR / 'prs3_li_xu2005.yaml'}
@@ -217,3 +221,233 @@ def test_tracking_into_a_singular_pose_publishes_no_wrong_twist(kind):
         last = statuses(fk_out)[-1]
         assert last.level == DiagnosticStatus.WARN
         assert float(values(last)['jacobian_condition_number']) > fk_params.CONDITION_WARNING
+
+
+# -- the hostile matrix: every field at every extreme, hostile headers and names, bursts --
+# Callbacks are called directly. Each measurement either gives a pose that reproduces its
+# lengths (checked against the geometry alone) and continues the tracked mode, or is
+# refused, counted and diagnosed with the field; nothing unsafe is published.
+
+#: Known defect, owned with the FK core: one leg at 1e308 ends in math.sin(inf).
+SIN_OF_INF = 'fk_node (hexapod, Newton): one leg at 1e308 raises ValueError from math.sin(inf)'
+
+
+def _measurement(pl, lengths=None, rates=None, names=None, stamp=None):
+    msg = pl.state(names, list(pl.home if lengths is None else lengths),
+                   list(rates) if rates is not None else [0.0] * len(pl.home), stamp)
+    msg.effort = [1.5] * len(msg.name)
+    return msg
+
+
+def _restart(pl):
+    """Forget the tracked pose and the last stamp; acquire home again."""
+    node = pl.node
+    node.tracker.reset()
+    node._last_stamp_ns = node._last_receive_ns = None
+    node._twist = None
+    pl.out.clear()
+    node._on_joint_states(_measurement(pl))
+    assert messages(pl.out, 'estimated_pose'), 'home not acquired'
+
+
+def judge_measurement(pl, msg, previous=None, *, tol=1e-9):
+    """Check the node's answer to one measurement: a correct pose, or refused and diagnosed."""
+    node, out, m = pl.node, pl.out, pl.mechanism
+    out.clear()
+    received, rejected = node._received, node._rejected
+    node._on_joint_states(msg)
+    assert node._received == received + 1
+    assert_fk_outputs_safe(node, out)
+    poses = messages(out, 'estimated_pose')
+    index = {name: k for k, name in enumerate(msg.name)}
+    if poses:
+        assert node._rejected == rejected, 'a pose published and the measurement refused'
+        assert len(poses) == 1 and sorted(set(msg.name) & set(pl.names)) == sorted(pl.names)
+        assert len(msg.position) == len(msg.name)
+        lengths = [msg.position[index[n]] for n in pl.names]
+        assert finite(lengths)
+        pose = poses[0]
+        assert (pose.header.stamp.sec, pose.header.stamp.nanosec) == (
+            msg.header.stamp.sec, msg.header.stamp.nanosec)
+        p, o = pose.pose.position, pose.pose.orientation
+        residual = actuator_residuals(m, lengths, [p.x, p.y, p.z], [o.x, o.y, o.z, o.w])
+        assert np.abs(residual).max() < tol, residual
+        if previous is not None:        # the tracked mode continues: no branch jump
+            jump = np.linalg.norm(np.array([p.x, p.y, p.z]) - previous)
+            assert jump < 0.02, f'the pose jumped by {jump:.3g} m'
+        for twist in messages(out, 'estimated_twist'):
+            rates = [msg.velocity[index[n]] for n in pl.names]
+            assert finite(rates)
+        return np.array([p.x, p.y, p.z])
+    assert not messages(out, 'estimated_twist')
+    assert node._rejected == rejected + 1, 'no pose and no refusal counted'
+    field, reason = node._last_rejection
+    assert reason and len(reason) < 2000, len(reason)
+    assert_refusal_diagnosed(node, out, field, 'measurements_rejected')
+    return None
+
+
+def _variants(pl):
+    """Every float field at every extreme, hostile headers, and bad names."""
+    good = _measurement(pl, stamp=(50, 0))
+    yield from ((case, msg) for case, _, msg in extreme_variants(good, skip=('header',)))
+    yield from header_variants(good)
+    n = len(pl.names)
+    for label, text in HOSTILE_TEXTS.items():
+        yield f'name={label}', _measurement(pl, names=[text] + pl.names[1:], stamp=(50, 0))
+        yield f'extra_name={label}', _measurement(pl, names=pl.names + [text],
+                                                  lengths=pl.home + [0.1],
+                                                  rates=[0.0] * (n + 1), stamp=(50, 0))
+    yield 'names_duplicate_extra_joint', _measurement(
+        pl, names=pl.names + ['gripper', 'gripper'], lengths=pl.home + [0.1, 0.2],
+        rates=[0.0] * (n + 2), stamp=(50, 0))
+    yield 'names_mismatched', _measurement(pl, names=[f'leg_{k}' for k in range(7, 7 + n)],
+                                           stamp=(50, 0))
+    yield 'names_one_leg_twice', _measurement(pl, names=pl.names[:-1] + pl.names[:1],
+                                              stamp=(50, 0))
+    yield 'names_empty_strings', _measurement(pl, names=[''] * n, stamp=(50, 0))
+    yield 'names_more_than_positions', _measurement(pl, names=pl.names + ['gripper'],
+                                                    stamp=(50, 0))
+
+
+def _matrix_params():
+    out = []
+    for kind in sorted(CONFIGS):
+        pl_names = ['leg_1', 'leg_2', 'leg_3'] if kind == 'prs3' else [
+            f'leg_{k}' for k in range(1, 7)]
+        for i in range(len(pl_names)):
+            marks = [pytest.mark.xfail(strict=True, reason=SIN_OF_INF)] if kind == \
+                'hexapod' else []
+            out.append(pytest.param(kind, i, id=f'{kind}-position[{i}]=1e308', marks=marks))
+    return out
+
+
+@pytest.mark.parametrize('kind', sorted(CONFIGS))
+def test_matrix_every_measurement_field_at_every_extreme(platforms, kind):
+    pl = platforms[kind]
+    matrix = Matrix()
+    for case, msg in _variants(pl):
+        if kind == 'hexapod' and case.startswith('position[') and case.endswith('=1e308'):
+            continue            # the known defect: its own expected failure below
+        _restart(pl)
+        if not case.startswith('stamp='):
+            msg.header.stamp.sec, msg.header.stamp.nanosec = pl.stamp()     # 10 ms later
+        matrix.check(case, judge_measurement, pl, msg, pl.node.tracker.pose[0])
+    _restart(pl)
+    matrix.check('next good measurement', judge_measurement, pl,
+                 _measurement(pl, stamp=(60, 0)), pl.node.tracker.pose[0])
+    matrix.assert_clean()
+    assert matrix.cases >= 18 * len(pl.names) + 15
+
+
+@pytest.mark.parametrize('kind, leg', _matrix_params())
+def test_matrix_one_leg_at_1e308(platforms, kind, leg):
+    pl = platforms[kind]
+    _restart(pl)
+    lengths = list(pl.home)
+    lengths[leg] = 1e308
+    assert judge_measurement(pl, _measurement(pl, lengths, stamp=(50, 0))) is None
+    _restart(pl)
+
+
+def _path_lengths(pl, count):
+    """Actuator positions along a slow smooth motion about home (1 mm at most)."""
+    g, m = pl.mechanism.geometry, pl.mechanism
+    t = np.linspace(0.0, 1.0, count)
+    out = []
+    for k in range(count):
+        p = g.home_position + 1e-3 * np.array([np.sin(3 * t[k]), np.cos(2 * t[k]) - 1.0,
+                                               0.5 * np.sin(5 * t[k])])
+        q = Rotation.from_euler('xy', [2e-3 * np.sin(4 * t[k]), 1e-3 * t[k]]).as_quat()
+        out.append(m.ik(*p, *q).commands)
+    return out
+
+
+@pytest.mark.parametrize('kind', sorted(CONFIGS))
+def test_burst_of_random_good_and_bad_measurements(platforms, kind):
+    """Good measurements along a motion, hostile ones mixed in; each judged on its own."""
+    pl = platforms[kind]
+    node = pl.node
+    count = 2_000 if kind == 'geng' else 10_000     # every mode in closed form: 0.7 ms each
+    rng = np.random.default_rng(16)
+    path = _path_lengths(pl, count)
+    _restart(pl)
+    # Hostile stamps are left to test_a_hostile_stamp_does_not_make_the_tracked_mode_jump.
+    bad = [(case, msg) for case, msg in _variants(pl) if not (
+        kind == 'hexapod' and case.startswith('position[') and case.endswith('=1e308'))
+        and not case.startswith('stamp=')]
+    matrix = Matrix()
+    previous = node.tracker.pose[0]
+    good = 0
+    history = []
+    pl.out.copying = False          # each output is judged before the next input
+    try:
+        for k in range(count):
+            stamp = pl.stamp()
+            if rng.random() < 0.5:
+                case, msg = 'good', _measurement(pl, path[k], stamp=stamp)
+                good += 1
+            else:
+                case, msg = bad[rng.integers(len(bad))]
+                if not case.startswith('stamp='):
+                    msg.header.stamp.sec, msg.header.stamp.nanosec = stamp
+            history = history[-3:] + [case]
+            matrix.check(f'{k} (after {", ".join(history[:-1])}): {case}', judge_measurement,
+                         pl, msg, previous, tol=1e-8)
+            poses = messages(pl.out, 'estimated_pose')
+            if poses:
+                p = poses[0].pose.position
+                previous = np.array([p.x, p.y, p.z])
+            elif case == 'good':
+                matrix.failures.append(f'{k} (after {", ".join(history[:-1])}): good '
+                                       'measurement refused')
+    finally:
+        pl.out.copying = True
+    matrix.assert_clean()
+    node._publish_diagnostics()
+    status = statuses(pl.out)[-1]
+    assert int(values(status)['measurements_rejected']) == node._rejected
+    assert good > count // 3
+
+
+def assert_true(value):
+    """Assert, as a function (for Matrix.check)."""
+    assert value
+
+
+#: Found by the burst: a hostile stamp lets the tracker jump to another assembly mode.
+STAMP_JUMP = ('fk_node/FK tracker: the cycle time comes from the stamps alone, so a stamp '
+              'far ahead (or one after a stamp that went back) opens delta to the time '
+              'between them and seeds Newton that far along the motion: the pose jumps to '
+              'another assembly mode')
+
+
+@pytest.mark.parametrize('kind', [
+    pytest.param('geng', marks=pytest.mark.xfail(strict=True, reason=STAMP_JUMP)),
+    pytest.param('hexapod', marks=pytest.mark.xfail(strict=True, reason=STAMP_JUMP)),
+    'prs3'])
+def test_a_hostile_stamp_does_not_make_the_tracked_mode_jump(platforms, kind):
+    """Along a motion, now and then home again (1 mm off) with each hostile stamp."""
+    pl = platforms[kind]
+    path = _path_lengths(pl, 800)
+    _restart(pl)
+    previous = pl.node.tracker.pose[0]
+    jumps = []
+    hostile = list(HOSTILE_STAMPS.values())
+    for k, lengths in enumerate(path):
+        stamp = pl.stamp()
+        if k % 20 == 10:
+            msg = _measurement(pl, stamp=hostile[(k // 20) % len(hostile)])
+        else:
+            msg = _measurement(pl, lengths, stamp=stamp)
+        pl.out.clear()
+        pl.node._on_joint_states(msg)
+        poses = messages(pl.out, 'estimated_pose')
+        if poses:
+            p = poses[0].pose.position
+            now = np.array([p.x, p.y, p.z])
+            if np.linalg.norm(now - previous) > 0.02:
+                jumps.append((k, float(np.linalg.norm(now - previous))))
+            previous = now
+    _restart(pl)
+    assert not jumps, jumps

@@ -16,7 +16,10 @@ from scipy.spatial.transform import Rotation
 
 from stewart_ros.core.mechanism import mechanism_from_file
 from stewart_ros.nodes.ik_node import IKNode
-from test_hardening_support import (assert_ik_outputs_safe, capture, messages, pose_msg,
+from test_hardening_support import (actuator_residuals, assert_ik_outputs_safe,
+                                    assert_refusal_diagnosed, capture,
+                                    extreme_variants, finite, header_variants, Matrix,
+                                    messages, pose_msg, rotation_matrix, statuses,
                                     trajectory_msg, twist_msg, values, warned_fields)
 from trajectory_msgs.msg import MultiDOFJointTrajectory
 
@@ -241,3 +244,162 @@ def test_huge_trajectory_query_answers_within_seconds(platforms, kind):
     assert values(status)['poses'] == str(n)
     # The executor is free again: the next target is answered at once.
     platform.expect_alive()
+
+
+# -- the hostile matrix: every field at every extreme, hostile headers, bursts ------------
+# Callbacks are called directly (what a callback published is known when it returns); each
+# input is either answered correctly, checked against the geometry alone, or refused with
+# the refusal counted and a diagnostic naming the field. Nothing unsafe is published.
+
+REASON_CHARS = 2000        # a refusal quotes what it refuses, shortened
+
+
+def _good_target(m, k=0, sec=40, nanosec=0):
+    g = m.geometry
+    wobble = 0.001 * math.sin(0.37 * k)
+    return pose_msg(g.home_position + [0.002 + wobble, -0.001, 0.003 - wobble],
+                    Rotation.from_euler('xy', [0.01 + wobble, -0.02]).as_quat(), sec=sec,
+                    nanosec=nanosec)
+
+
+def judge_target(platform, msg):
+    """Check the node's answer to one target: correct, or refused and diagnosed."""
+    node, out, m = platform.node, platform.out, platform.mechanism
+    out.clear()
+    received, rejected = node._received, node._rejected
+    node._on_target(msg)
+    assert node._received == received + 1
+    assert_ik_outputs_safe(node, out)
+    answers = messages(out, 'leg_lengths')
+    if answers:
+        assert node._rejected == rejected, 'answered and counted as rejected'
+        p, o = msg.pose.position, msg.pose.orientation
+        assert finite((p.x, p.y, p.z, o.x, o.y, o.z, o.w)), 'non-finite target answered'
+        answer = answers[0]
+        assert (answer.header.stamp.sec, answer.header.stamp.nanosec) == (
+            msg.header.stamp.sec, msg.header.stamp.nanosec)
+        assert list(messages(out, 'leg_length_commands')[0].data) == list(answer.position)
+        q = np.array([o.x, o.y, o.z, o.w])
+        if m.has_parasitic_motion:
+            reached = messages(out, 'reachable_pose')[0].pose
+            rp, ro = reached.position, reached.orientation
+            r = [ro.x, ro.y, ro.z, ro.w]
+            assert abs(rp.z - p.z) < 1e-9
+            assert_allclose(rotation_matrix(r)[:, 2], rotation_matrix(q / np.linalg.norm(q))
+                            [:, 2], atol=1e-9)
+            residual = actuator_residuals(m, answer.position, [rp.x, rp.y, rp.z], r)
+        else:
+            residual = actuator_residuals(m, answer.position, [p.x, p.y, p.z], q)
+        assert np.abs(residual).max() < 1e-9, residual
+        return True
+    assert node._rejected == rejected + 1, 'refused but not counted'
+    field, reason = node._last_rejection
+    assert field.startswith(('target_pose', 'target_twist')) or field == 'limits', field
+    assert reason and len(reason) < REASON_CHARS, len(reason)
+    assert_refusal_diagnosed(node, out, field, 'targets_rejected')
+    return False
+
+
+def judge_twist(platform, msg):
+    """Check that a twist is stored or refused and diagnosed, and a good target answered."""
+    node = platform.node
+    rejected = node._rejected
+    node._on_twist(msg)
+    t = msg.twist
+    values6 = (t.linear.x, t.linear.y, t.linear.z, t.angular.x, t.angular.y, t.angular.z)
+    frame_ok = msg.header.frame_id in ('', node.geometry.base_frame)
+    if frame_ok and finite(values6):
+        assert node._rejected == rejected
+    else:
+        assert node._rejected == rejected + 1
+        assert len(node._last_rejection[1]) < REASON_CHARS
+        if frame_ok:
+            assert node._twist is None          # a non-finite twist is forgotten
+    judge_target(platform, _good_target(platform.mechanism))
+
+
+def judge_query(platform, msg, topic):
+    """Check that a reachability query gets exactly one answer, safe and short."""
+    node, out = platform.node, platform.out
+    out.clear()
+    (node._on_check_pose if topic == 'check_pose' else node._on_check_trajectory)(msg)
+    answers = messages(out, 'reachability')
+    assert len(answers) == 1 and len(answers[0].status) == 1
+    status = answers[0].status[0]
+    assert status.level in (DiagnosticStatus.OK, DiagnosticStatus.ERROR)
+    assert len(status.message) < REASON_CHARS
+    assert (answers[0].header.stamp.sec, answers[0].header.stamp.nanosec) == (
+        msg.header.stamp.sec, msg.header.stamp.nanosec)
+    assert not messages(out, 'leg_lengths')
+
+
+@pytest.mark.parametrize('kind', sorted(CONFIGS))
+def test_matrix_every_target_field_at_every_extreme(platforms, kind):
+    platform = platforms[kind]
+    m = platform.mechanism
+    matrix = Matrix()
+    good = _good_target(m)
+    for case, _, msg in extreme_variants(good, skip=('header',)):
+        matrix.check(case, judge_target, platform, msg)
+    for case, msg in header_variants(good):
+        matrix.check(case, judge_target, platform, msg)
+    for case, _, msg in extreme_variants(twist_msg([0.01, 0.0, -0.02, 0.0, 0.05, 0.0])):
+        matrix.check(f'twist.{case}', judge_twist, platform, msg)
+    for case, msg in header_variants(twist_msg([0.01, 0.0, -0.02, 0.0, 0.05, 0.0])):
+        matrix.check(f'twist.{case}', judge_twist, platform, msg)
+    for case, _, msg in extreme_variants(good, skip=('header',)):
+        matrix.check(f'check_pose.{case}', judge_query, platform, msg, 'check_pose')
+    for case, msg in header_variants(good):
+        matrix.check(f'check_pose.{case}', judge_query, platform, msg, 'check_pose')
+    path = trajectory_msg([m.geometry.home_position] * 2, [IDENTITY] * 2, [[0.0] * 6] * 2,
+                          [[0.0] * 6] * 2)
+    for case, _, msg in extreme_variants(path):
+        matrix.check(f'check_trajectory.{case}', judge_query, platform, msg, 'check_trajectory')
+    for case, msg in header_variants(path):
+        matrix.check(f'check_trajectory.{case}', judge_query, platform, msg, 'check_trajectory')
+    node = platform.node
+    node._twist = None
+    matrix.check('next good target', lambda: assert_true(judge_target(platform, good)))
+    matrix.assert_clean()
+    assert matrix.cases > 300
+
+
+def assert_true(value):
+    """Assert, as a function (for Matrix.check)."""
+    assert value
+
+
+@pytest.mark.parametrize('kind', sorted(CONFIGS))
+def test_burst_of_random_good_and_bad_targets(platforms, kind):
+    """10 000 targets and twists, good and hostile mixed: each judged on its own."""
+    platform = platforms[kind]
+    node, m = platform.node, platform.mechanism
+    rng = np.random.default_rng(15)
+    pool = [msg for _, _, msg in extreme_variants(_good_target(m), skip=('header',))]
+    pool += [msg for _, msg in header_variants(_good_target(m))]
+    twists = [msg for _, _, msg in extreme_variants(twist_msg([0.0] * 6))]
+    matrix = Matrix()
+    node._twist = None
+    answered = 0
+    received, rejected = node._received, node._rejected
+    platform.out.copying = False        # each output is judged before the next input
+    try:
+        for k in range(10_000):
+            draw = rng.random()
+            if draw < 0.5:
+                matrix.check(k, lambda k=k: judge_target(platform, _good_target(m, k, sec=k)))
+                answered += 1
+            elif draw < 0.9:
+                matrix.check(k, judge_target, platform, pool[rng.integers(len(pool))])
+            else:
+                node._on_twist(twists[rng.integers(len(twists))])
+    finally:
+        platform.out.copying = True
+    matrix.assert_clean()
+    node._twist = None
+    assert judge_target(platform, _good_target(m))
+    assert node._received - received == matrix.cases + 1
+    assert node._accepted >= answered
+    node._publish_diagnostics()
+    status = statuses(platform.out)[-1]
+    assert int(values(status)['targets_rejected']) == node._rejected > rejected

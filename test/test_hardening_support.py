@@ -20,24 +20,35 @@ import numpy as np
 _IGNORED = ('/parameter_events', '/rosout')
 
 
+class Captured(list):
+    """
+    ``(topic name, message)`` pairs in publishing order.
+
+    :ivar copying: keep copies (the default), since nodes fill and publish the same message
+        object again; a test that looks at each output before the next input may turn it
+        off (much faster: a deep copy of a message costs about 60 us).
+    """
+
+    copying = True
+
+
 def capture(node):
     """
-    Wrap every publisher of ``node`` so that a copy of each message is appended to a list.
+    Wrap every publisher of ``node`` so that each message is appended to a list.
 
-    Copies, since nodes fill and publish the same message object again; and every
-    captured topic gets a subscription of its own, since a node may skip an output that
-    nobody listens to (``fk_solutions``).
+    Every captured topic gets a subscription of its own, since a node may skip an output
+    that nobody listens to (``fk_solutions``).
 
-    :returns: the list of ``(topic name, message)`` pairs, in publishing order.
+    :returns: a :class:`Captured` list.
     """
-    out = []
+    out = Captured()
     for pub in node.publishers:
         if pub.topic_name in _IGNORED:
             continue
         original = pub.publish
 
         def publish(msg, original=original, topic=pub.topic_name):
-            out.append((topic, copy.deepcopy(msg)))
+            out.append((topic, copy.deepcopy(msg) if out.copying else msg))
             original(msg)
         pub.publish = publish
         node.create_subscription(pub.msg_type, pub.topic_name, lambda msg: None, 10)
@@ -150,3 +161,148 @@ def assert_dynamics_outputs_safe(node, out):
         for p in msg.points:
             assert within_strokes(m, p.positions)
             assert finite(p.velocities) and finite(p.accelerations) and finite(p.effort)
+
+
+# -- the hostile-value matrix ---------------------------------------------------------------
+
+#: Extreme float values put into every float field, one field at a time.
+EXTREMES = {'1e308': 1e308, '-1e308': -1e308, '5e-324': 5e-324, '-0.0': -0.0,
+            'nan': math.nan, 'inf': math.inf, '-inf': -math.inf}
+#: Frame ids and names a sender should never send: 100 kB, non-ASCII, control characters.
+HOSTILE_TEXTS = {'100kB': 'b' * 100_000, 'non_ascii': 'báse_π_ベース', 'controls': 'base\x00\n\t',
+                 'rtl': '\u202ebase'}
+#: Header stamps (sec, nanosec): negative, zero, nanosec out of range, far in the future.
+HOSTILE_STAMPS = {'negative': (-5, 0), 'zero': (0, 0), 'nanosec_overflow': (12, 4_294_967_295),
+                  'far_future': (2_147_483_647, 999_999_999)}
+
+
+def float_paths(msg, prefix=''):
+    """
+    Yield the path of every float field of a message, nested ones and sequence items too.
+
+    Paths read like ``pose.position.x``, ``position[2]``, ``points[1].transforms[0].rotation.w``.
+    """
+    for name, kind in msg.get_fields_and_field_types().items():
+        value = getattr(msg, name)
+        path = f'{prefix}{name}'
+        if kind in ('double', 'float'):
+            yield path
+        elif kind.startswith(('sequence<double', 'sequence<float', 'double[', 'float[')):
+            for i in range(len(value)):
+                yield f'{path}[{i}]'
+        elif hasattr(value, 'get_fields_and_field_types'):
+            yield from float_paths(value, f'{path}.')
+        elif kind.startswith('sequence<') and len(value) and hasattr(
+                value[0], 'get_fields_and_field_types'):
+            for i, item in enumerate(value):
+                yield from float_paths(item, f'{path}[{i}].')
+
+
+def _steps(path):
+    for part in path.split('.'):
+        name, _, index = part.partition('[')
+        yield name, int(index[:-1]) if index else None
+
+
+def with_field(msg, path, value):
+    """Return a deep copy of ``msg`` with the field at ``path`` set to ``value``."""
+    out = copy.deepcopy(msg)
+    steps = list(_steps(path))
+    target = out
+    for name, index in steps[:-1]:
+        target = getattr(target, name)
+        if index is not None:
+            target = target[index]
+    name, index = steps[-1]
+    if index is None:
+        setattr(target, name, value)
+    else:
+        items = list(getattr(target, name))
+        items[index] = value
+        setattr(target, name, items)
+    return out
+
+
+def extreme_variants(msg, skip=()):
+    """Yield ``(case id, path, message)``: every float field of ``msg`` at every extreme."""
+    for path in float_paths(msg):
+        if not path.startswith(tuple(skip)):
+            for label, value in EXTREMES.items():
+                yield f'{path}={label}', path, with_field(msg, path, value)
+
+
+def header_variants(msg):
+    """Yield ``(case id, message)`` with hostile frame ids and stamps in its header."""
+    for label, text in HOSTILE_TEXTS.items():
+        out = copy.deepcopy(msg)
+        out.header.frame_id = text
+        yield f'frame_id={label}', out
+    for label, (sec, nanosec) in HOSTILE_STAMPS.items():
+        out = copy.deepcopy(msg)
+        out.header.stamp.sec, out.header.stamp.nanosec = sec, nanosec
+        yield f'stamp={label}', out
+
+
+class Matrix:
+    """Runs every variant through a check and collects what went wrong, to report at once."""
+
+    def __init__(self):
+        self.cases = 0
+        self.failures = []
+
+    def check(self, case, function, *args, **kwargs):
+        """Run ``function(*args, **kwargs)``; an AssertionError or any exception is a failure."""
+        self.cases += 1
+        try:
+            function(*args, **kwargs)
+        except Exception as err:        # noqa: B902 - every failure is collected
+            self.failures.append(f'{case}: {type(err).__name__}: {str(err)[:400]}')
+
+    def assert_clean(self):
+        """Fail with every collected failure."""
+        assert not self.failures, (f'{len(self.failures)} of {self.cases} cases failed:\n'
+                                   + '\n'.join(self.failures[:60]))
+
+
+def rotation_matrix(q):
+    """Return the rotation matrix of a unit quaternion (x, y, z, w) (written out here)."""
+    x, y, z, w = q
+    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+                     [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+                     [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
+
+
+def actuator_residuals(mechanism, positions, p, q):
+    """
+    How far actuator positions are from putting the platform at pose (p, q), m.
+
+    Hexapod: leg length minus ``|p + R a_i - b_i|``. 3-PRS: ``|A_i + d_i d0_i - B_i| - l``,
+    the leg length reached with slider position ``d_i``. Written from the geometry alone,
+    independent of the solvers under test.
+    """
+    g = mechanism.geometry
+    R = rotation_matrix(np.asarray(q, dtype=float) / np.linalg.norm(q))
+    x = np.asarray(positions, dtype=float)
+    if mechanism.name == 'stewart':
+        legs = np.asarray(p) + g.platform_joints @ R.T - g.base_joints
+        return x - np.linalg.norm(legs, axis=1)
+    joints = np.asarray(p) + g.platform_points @ R.T
+    sliders = g.rail_points + x[:, None] * g.rail_directions
+    return np.linalg.norm(joints - sliders, axis=1) - g.leg_length
+
+
+def assert_refusal_diagnosed(node, out, field, counter):
+    """
+    Check the diagnostic of a refusal just made: WARN or ERROR, the field, the count.
+
+    A node reports a refusal at once, at most every 0.1 s; when that report was held back
+    its next periodic report carries it, so that one is asked for.
+    """
+    fresh = statuses(out)
+    if not fresh:
+        node._publish_diagnostics()
+        fresh = statuses(out)
+    last = fresh[-1]
+    assert last.level in (DiagnosticStatus.WARN, DiagnosticStatus.ERROR), last
+    assert values(last)['last_rejection_field'] == field
+    assert int(values(last)[counter]) == node._rejected

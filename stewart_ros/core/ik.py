@@ -195,7 +195,8 @@ class FastIK:
 
     def _violations(self, x, y, z, qx, qy, qz, qw) -> tuple:
         R = quaternion_to_matrix(np.array([qx, qy, qz, qw]))
-        return solve(self.geometry, np.array([x, y, z]), R).violations
+        with np.errstate(over='ignore', invalid='ignore'):     # a pose 1e308 m away
+            return solve(self.geometry, np.array([x, y, z]), R).violations
 
 
 class BatchIK:

@@ -52,7 +52,7 @@ def validate_pose(position, quaternion, *,
         raise PoseError(f'position has non-finite values: {p.tolist()}', 'position')
     if not np.all(np.isfinite(q)):
         raise PoseError(f'quaternion has non-finite values: {q.tolist()}', 'orientation')
-    norm = float(np.linalg.norm(q))
+    norm = math.hypot(*q.tolist())      # no overflow warning for 1e308
     if abs(norm - 1.0) > norm_tolerance:
         raise PoseError(f'quaternion norm {norm:.6g} is not within {norm_tolerance:g} of 1',
                         'orientation')

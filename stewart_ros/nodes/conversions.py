@@ -8,6 +8,33 @@ from geometry_msgs.msg import Pose, PoseStamped
 import numpy as np
 
 
+#: Longest part of a text from a message (a frame id, a name) quoted in a log or diagnostic.
+QUOTE_CHARS = 80
+
+
+def _escaped(c: str) -> str:
+    if c == '"':
+        return '\\"'
+    if c == '\\' or not c.isprintable():
+        return c.encode('unicode_escape').decode('ascii')
+    return c
+
+
+def quoted(text: str) -> str:
+    """
+    Quote a text from a message for a log line or a diagnostic: escaped, and shortened.
+
+    A frame id may be 100 kB long or hold a newline that would forge a log line; this gives
+    ``"world"``, ``"base"`` followed by an escaped newline, or
+    ``"bbbb..." (100000 characters)``.
+    """
+    text = str(text)
+    escaped = ''.join(map(_escaped, text[:QUOTE_CHARS]))
+    if len(text) <= QUOTE_CHARS:
+        return f'"{escaped}"'
+    return f'"{escaped}..." ({len(text)} characters)'
+
+
 class MessageError(ValueError):
     """A message that cannot be converted; ``field`` names the offending field."""
 

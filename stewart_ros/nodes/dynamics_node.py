@@ -54,7 +54,9 @@ from stewart_ros.nodes import dynamics_params
 from stewart_ros.nodes.common import (command_qos, declare_mechanism, declare_parameters,
                                       DiagnosticsReporter, exit_with, OK, overridable, run,
                                       StartupError, WARN)
-from stewart_ros.nodes.conversions import MessageError, point_values, trajectory_arrays
+from stewart_ros.nodes.conversions import (MessageError, point_values, quoted,
+                                           trajectory_arrays)
+from stewart_ros.nodes.throttle import ThrottledWarnings
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint, MultiDOFJointTrajectory
 
 _COMMON = {s.name for s in dynamics_params.COMMON_PARAMETERS}
@@ -111,6 +113,7 @@ class DynamicsNode(Node):
         self._peak_forces = None
         self._defaulted = []
         self._last_immediate_ns = None
+        self._warnings = ThrottledWarnings(self.get_logger())
         self._diag_timer = self.create_timer(p['diagnostics_period'],
                                              self._publish_diagnostics)
 
@@ -143,7 +146,7 @@ class DynamicsNode(Node):
     def _on_wrench(self, msg: WrenchStamped) -> None:
         frame = msg.header.frame_id
         if frame and frame not in (self._base_frame, self._platform_frame):
-            self._reject('external_wrench.header.frame_id', f'wrench frame "{frame}" is '
+            self._reject('external_wrench.header.frame_id', f'wrench frame {quoted(frame)} is '
                          f'neither "{self._base_frame}" nor "{self._platform_frame}"')
             return
         f, m = msg.wrench.force, msg.wrench.torque
@@ -192,8 +195,8 @@ class DynamicsNode(Node):
         self._received += 1
         frame = msg.header.frame_id
         if frame and frame != self._base_frame:
-            self._reject('desired_trajectory.header.frame_id', f'trajectory frame "{frame}" '
-                         f'is not the base frame "{self._base_frame}"')
+            self._reject('desired_trajectory.header.frame_id', f'trajectory frame '
+                         f'{quoted(frame)} is not the base frame "{self._base_frame}"')
             return
         points = msg.points
         if not points:
@@ -359,16 +362,16 @@ class DynamicsNode(Node):
             self._last_excess[f'force_limit.{self._names[i]}'] = (
                 f'{forces[k, i]:.6g} N at t = {times[k]:.6g} s (point {k}), limit '
                 f'{limit[i]:.6g} N')
-        self.get_logger().warning('actuator force limit exceeded: ' + '; '.join(
+        self._warnings.warning(lambda: 'actuator force limit exceeded: ' + '; '.join(
             f'{k.split(".", 1)[1]}: {v}' for k, v in self._last_excess.items()),
-            throttle_duration_sec=self._throttle)
+            self._throttle, 'force_limit')
         self._immediate_diagnostics()
 
     def _reject(self, field: str, reason: str) -> None:
         self._rejected += 1
         self._last_rejection = (field, reason)
-        self.get_logger().warning(f'{field}: {reason}; nothing published',
-                                  throttle_duration_sec=self._throttle)
+        self._warnings.warning(f'{field}: {reason}; nothing published', self._throttle,
+                               'rejected')
         self._immediate_diagnostics()
 
     def _immediate_diagnostics(self) -> None:

@@ -30,8 +30,9 @@ from stewart_ros.nodes import ik_params
 from stewart_ros.nodes.common import (command_qos, declare_mechanism, declare_parameters,
                                       DiagnosticsReporter, exit_with, OK, overridable, run,
                                       WARN)
-from stewart_ros.nodes.conversions import (MessageError, pose_arrays, pose_stamped,
+from stewart_ros.nodes.conversions import (MessageError, pose_arrays, pose_stamped, quoted,
                                            trajectory_arrays)
+from stewart_ros.nodes.throttle import ThrottledWarnings
 from trajectory_msgs.msg import MultiDOFJointTrajectory
 
 
@@ -82,6 +83,7 @@ class IKNode(Node):
         self._last_rejection = None
         self._last_violations = ()
         self._last_immediate_ns = None
+        self._warnings = ThrottledWarnings(self.get_logger())
         self._diag_timer = self.create_timer(p['diagnostics_period'],
                                              self._publish_diagnostics)
 
@@ -100,7 +102,8 @@ class IKNode(Node):
     def _on_twist(self, msg: TwistStamped) -> None:
         if msg.header.frame_id and msg.header.frame_id != self._base_frame:
             self._reject('target_twist.header.frame_id', f'twist frame '
-                         f'"{msg.header.frame_id}" is not the base frame "{self._base_frame}"')
+                         f'{quoted(msg.header.frame_id)} is not the base frame '
+                         f'"{self._base_frame}"')
             return
         lin, ang = msg.twist.linear, msg.twist.angular
         twist = (lin.x, lin.y, lin.z, ang.x, ang.y, ang.z)
@@ -115,8 +118,8 @@ class IKNode(Node):
         self._received += 1
         frame = msg.header.frame_id
         if frame and frame != self._base_frame:
-            self._reject('target_pose.header.frame_id', f'target frame "{frame}" is not the '
-                         f'base frame "{self._base_frame}"')
+            self._reject('target_pose.header.frame_id', f'target frame {quoted(frame)} is not '
+                         f'the base frame "{self._base_frame}"')
             return
         pos, ori = msg.pose.position, msg.pose.orientation
         x, y, z = pos.x, pos.y, pos.z
@@ -185,8 +188,8 @@ class IKNode(Node):
                                   hardware_id=self.geometry.platform_frame)
         try:
             if header.frame_id and header.frame_id != self._base_frame:
-                raise MessageError(f'{topic}.header.frame_id', f'"{header.frame_id}" is not '
-                                   f'the base frame "{self._base_frame}"')
+                raise MessageError(f'{topic}.header.frame_id', f'{quoted(header.frame_id)} is '
+                                   f'not the base frame "{self._base_frame}"')
             poses, times = extract()
             if not poses:
                 raise MessageError(f'{topic}.points', 'no points to check')
@@ -221,8 +224,7 @@ class IKNode(Node):
         self._last_rejection = (field, reason)
         if field != 'limits':
             self._last_violations = ()
-        self.get_logger().warning(f'{field}: {reason}; nothing commanded',
-                                  throttle_duration_sec=self._throttle)
+        self._warnings.warning(f'{field}: {reason}; nothing commanded', self._throttle)
         now = self.get_clock().now().nanoseconds
         if self._last_immediate_ns is None or now - self._last_immediate_ns > 100_000_000:
             self._last_immediate_ns = now

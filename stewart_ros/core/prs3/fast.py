@@ -113,6 +113,7 @@ class Prs3FastKinematics:
             the slider and angle of a leg that cannot reach are NaN.
         """
         b = self._b
+        z = float(z)        # Python floats: a height of 1e308 overflows to inf, no warning
         sp, cp, st, ct = math.sin(psi), math.cos(psi), math.sin(theta), math.cos(theta)
         phi = math.atan2(sp * st, cp + ct)
         sf, cf = math.sin(phi), math.cos(phi)

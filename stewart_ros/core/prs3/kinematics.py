@@ -104,7 +104,8 @@ def solve_ik(geometry, z: float, psi: float, theta: float, *, roots=DEFAULT_ROOT
     if x_dot is not None and not unreachable:
         zd, pd, td = (float(v) for v in x_dot)
         rows = fast.evaluate(z, psi, theta, roots)[1]
-        rates = np.array([r[0] * zd + r[1] * pd + r[2] * td for r in rows])
+        with np.errstate(over='ignore', invalid='ignore'):      # rates of 1e308: inf
+            rates = np.array([r[0] * zd + r[1] * pd + r[2] * td for r in rows])
     return Prs3IKSolution(
         status=status, x=np.array([z, psi, theta], dtype=float), sliders=d,
         leg_angles=np.array(angles), position=np.array(position),

@@ -164,9 +164,9 @@ def _limbs(geometry, joints, vj, aj, roots) -> dict:
     leg = geometry.leg_length
     d0, e = geometry.rail_directions, geometry.radial
     L = joints - geometry.rail_points                          # (N, 3, 3)
-    ld = np.einsum('nij,ij->ni', L, d0)
-    disc = ld * ld - np.einsum('nij,nij->ni', L, L) + leg * leg
-    with np.errstate(invalid='ignore'):
+    with np.errstate(over='ignore', invalid='ignore'):         # 1e308 m away: unreachable
+        ld = np.einsum('nij,ij->ni', L, d0)
+        disc = ld * ld - np.einsum('nij,nij->ni', L, L) + leg * leg
         d = ld + roots * np.sqrt(disc)
     d = np.where(disc >= 0.0, d, np.nan)
     u = (L - d[:, :, None] * d0) / leg
