@@ -2,6 +2,7 @@
 # SPDX-License-Identifier: Apache-2.0
 """dynamics_node against bad trajectories and wrenches (hexapod, 3-PRS); huge trajectories."""
 
+import copy
 import math
 import time
 
@@ -19,8 +20,10 @@ from stewart_ros.core.dynamics import make_dynamics_model
 from stewart_ros.core.dynamics_base import make_trajectory
 from stewart_ros.core.mass_properties import mass_properties_from_parameters
 from stewart_ros.nodes.dynamics_node import DynamicsNode
-from test_hardening_support import (assert_dynamics_outputs_safe, capture, messages, statuses,
-                                    trajectory_msg, values, warned_fields)
+from test_hardening_support import (assert_dynamics_outputs_safe, assert_refusal_diagnosed,
+                                    capture, extreme_variants, header_variants,
+                                    HOSTILE_TEXTS, long_trajectory, Matrix, messages,
+                                    statuses, trajectory_msg, values, warned_fields)
 from trajectory_msgs.msg import MultiDOFJointTrajectory
 
 CONFIGS = {'hexapod': CONFIG_DIR / 'hexapod.yaml', 'prs3': CONFIG_DIR / 'prs3_li_xu2005.yaml'}
@@ -229,4 +232,214 @@ def test_huge_trajectory_is_answered_within_seconds(platforms, kind):
     assert elapsed < 10.0, elapsed
     assert len(messages(pl.out, 'leg_trajectory')[0].points) == n
     assert_dynamics_outputs_safe(pl.node, pl.out)
+    pl.expect_alive()
+
+
+# -- the hostile matrix: every field at every extreme, hostile headers, bursts ------------
+# Callbacks are called directly. Each trajectory is either answered with the forces of the
+# core models computed here on the same samples, or refused, counted and diagnosed with its
+# field; nothing unsafe is published.
+
+XI = np.array([[0.01, -0.02, 0.015, 0.05, -0.03, 0.02]] * 3)
+XID = np.array([[0.1, 0.05, -0.2, 0.3, 0.2, -0.1]] * 3)
+
+
+def reference_motion_forces(kind, P, Q, XI, XID, W=None):
+    """Return the forces of the core models for the samples (None where they refuse them)."""
+    Q = np.asarray(Q, dtype=float)
+    Q = Q / np.linalg.norm(Q, axis=1)[:, None]
+    try:
+        with np.errstate(all='ignore'):
+            if kind == 'hexapod':
+                forces = make_dynamics_model('lagrange', HEX, MASS).trajectory_forces(
+                    make_trajectory(P, Q, XI, XID, W)).forces
+            else:
+                forces = np.array([prs3.inverse_dynamics_from_motion(
+                    PRS3, 'full', p, q, xi, xid) for p, q, xi, xid in zip(P, Q, XI, XID)])
+    except (ValueError, ArithmeticError):
+        return None
+    return forces if np.all(np.isfinite(forces)) else None
+
+
+def _arrays(msg):
+    pts = msg.points
+    P = [[p.transforms[0].translation.x, p.transforms[0].translation.y,
+          p.transforms[0].translation.z] for p in pts]
+    Q = [[p.transforms[0].rotation.x, p.transforms[0].rotation.y, p.transforms[0].rotation.z,
+          p.transforms[0].rotation.w] for p in pts]
+
+    def six(items):
+        return [[t.linear.x, t.linear.y, t.linear.z, t.angular.x, t.angular.y, t.angular.z]
+                for t in items]
+    return (np.array(P), np.array(Q), np.array(six(p.velocities[0] for p in pts)),
+            np.array(six(p.accelerations[0] for p in pts)))
+
+
+def judge_trajectory(pl, msg, wrench=None, cache=None):
+    """
+    Check the answer to one trajectory: the reference forces, or refused and diagnosed.
+
+    :param cache: optional dict keeping the reference forces of messages seen before.
+    """
+    node, out = pl.node, pl.out
+    out.clear()
+    received, rejected = node._received, node._rejected
+    node._on_trajectory(msg)
+    assert node._received == received + 1
+    assert_dynamics_outputs_safe(node, out)
+    answers = messages(out, 'leg_forces')
+    if answers:
+        assert node._rejected == rejected, 'answered and counted as refused'
+        assert msg.header.frame_id in ('', pl.mechanism.geometry.base_frame)
+        P, Q, V, A = _arrays(msg)
+        assert np.all(np.isfinite(np.c_[P, Q, V, A])), 'non-finite trajectory answered'
+        W = None if wrench is None else np.tile(wrench, (len(P), 1))
+        if cache is None or id(msg) not in cache:
+            expected = reference_motion_forces(pl.kind, P, Q, V, A, W)
+            if cache is not None:
+                cache[id(msg)] = expected
+        expected = cache[id(msg)] if cache is not None else expected
+        assert expected is not None, 'answered where the reference model refuses'
+        assert_allclose(answers[0].effort, expected[0], rtol=1e-9, atol=1e-9)
+        assert (answers[0].header.stamp.sec, answers[0].header.stamp.nanosec) == (
+            msg.header.stamp.sec, msg.header.stamp.nanosec)
+        if len(P) > 1:
+            legs = messages(out, 'leg_trajectory')[0]
+            assert_allclose([p.effort for p in legs.points], expected, rtol=1e-9, atol=1e-9)
+        return True
+    assert node._rejected == rejected + 1, 'nothing published and no refusal counted'
+    field, reason = node._last_rejection
+    assert field.startswith('desired_trajectory') or field in ('limits', 'dynamics'), field
+    assert reason and len(reason) < 2000, len(reason)
+    assert_refusal_diagnosed(node, out, field, 'trajectories_rejected')
+    return False
+
+
+def _good_trajectory(pl, k=0, points=3):
+    wobble = 0.002 * np.sin(0.37 * k)
+    return trajectory_msg(pl.P[:points] + [wobble, 0.0, -wobble], pl.Q[:points],
+                          XI[:points] * (1 + wobble), XID[:points], dt=0.01)
+
+
+@pytest.mark.parametrize('kind', sorted(CONFIGS))
+def test_matrix_every_trajectory_field_at_every_extreme(platforms, kind):
+    pl = platforms[kind]
+    matrix = Matrix()
+    for points in (1, 3):       # the one-point path and the general one
+        good = _good_trajectory(pl, points=points)
+        for case, _, msg in extreme_variants(good):
+            matrix.check(f'{points} points: {case}', judge_trajectory, pl, msg)
+        for case, msg in header_variants(good):
+            matrix.check(f'{points} points: {case}', judge_trajectory, pl, msg)
+        for label, text in HOSTILE_TEXTS.items():
+            msg = _good_trajectory(pl, points=points)
+            msg.joint_names = [text] * 3            # not used: answered as usual
+            matrix.check(f'{points} points: joint_names={label}', judge_trajectory, pl, msg)
+    matrix.check('empty', judge_trajectory, pl, MultiDOFJointTrajectory())
+    matrix.check('next good trajectory', lambda: assert_true(judge_trajectory(
+        pl, _good_trajectory(pl))))
+    matrix.assert_clean()
+    assert matrix.cases > 500
+
+
+def assert_true(value):
+    """Assert, as a function (for Matrix.check)."""
+    assert value
+
+
+def judge_wrench(pl, msg):
+    """Check that a wrench is applied (reference forces) or refused and diagnosed."""
+    node = pl.node
+    rejected = node._rejected
+    node._on_wrench(msg)
+    f, m = msg.wrench.force, msg.wrench.torque
+    values6 = [f.x, f.y, f.z, m.x, m.y, m.z]
+    if node._rejected == rejected + 1:
+        assert len(node._last_rejection[1]) < 2000
+        node._wrench = None
+        return
+    assert node._rejected == rejected and msg.header.frame_id in ('', 'base')
+    assert np.all(np.isfinite(values6))
+    try:
+        judge_trajectory(pl, _good_trajectory(pl), np.array(values6))
+    finally:
+        node._wrench = None
+
+
+def test_matrix_every_wrench_field_at_every_extreme(platforms):
+    pl = platforms['hexapod']
+    matrix = Matrix()
+    good = _wrench([1.0, -2.0, 3.0])
+    good.wrench.torque.x = 0.2
+    for case, _, msg in extreme_variants(good, skip=('header',)):
+        matrix.check(case, judge_wrench, pl, msg)
+    for case, msg in header_variants(good):
+        if not case.startswith('frame_id'):
+            msg.header.frame_id = ''
+        matrix.check(case, judge_wrench, pl, msg)
+    matrix.assert_clean()
+    assert matrix.cases > 40
+
+
+@pytest.mark.parametrize('kind', sorted(CONFIGS))
+def test_burst_of_random_good_and_bad_trajectories(platforms, kind):
+    """10 000 setpoints and trajectories, good and hostile mixed: each judged on its own."""
+    pl = platforms[kind]
+    node = pl.node
+    rng = np.random.default_rng(17)
+    pool = [msg for points in (1, 3) for _, _, msg in extreme_variants(
+        _good_trajectory(pl, points=points))]
+    pool += [msg for _, msg in header_variants(_good_trajectory(pl, points=1))]
+    good = [_good_trajectory(pl, k, points=1 + 2 * (k % 10 == 0)) for k in range(40)]
+    matrix, cache = Matrix(), {}
+    received = node._received
+    pl.out.copying = False          # each output is judged before the next input
+    try:
+        for k in range(10_000):
+            if rng.random() < 0.5:
+                msg = good[rng.integers(len(good))]
+                matrix.check(k, lambda msg=msg: assert_true(judge_trajectory(pl, msg,
+                                                                             cache=cache)))
+            else:
+                matrix.check(k, judge_trajectory, pl, pool[rng.integers(len(pool))],
+                             cache=cache)
+    finally:
+        pl.out.copying = True
+    matrix.assert_clean()
+    assert node._received - received == 10_000
+    node._publish_diagnostics()
+    assert int(values(statuses(pl.out)[-1])['trajectories_rejected']) == node._rejected
+
+
+@pytest.mark.parametrize('kind', sorted(CONFIGS))
+def test_trajectory_of_10_5_points_is_answered_and_with_a_bad_last_point_refused(
+        platforms, kind):
+    pl = platforms[kind]
+    node, out = pl.node, pl.out
+    n = 100_000
+    msg = long_trajectory(pl.P[0], pl.Q[0], n)
+    out.clear()
+    out.copying = False             # looked at before the next input; a copy takes seconds
+    try:
+        node._on_trajectory(msg)
+    finally:
+        out.copying = True
+    legs = messages(out, 'leg_trajectory')
+    assert len(legs) == 1 and len(legs[0].points) == n
+    assert_dynamics_outputs_safe(node, out)
+    expected = reference_forces(kind, pl.P[:1], pl.Q[:1])[0]
+    assert_allclose(legs[0].points[-1].effort, expected, rtol=1e-9)
+    if kind != 'hexapod':
+        return
+    # The same with the last point out of reach: refused, and the point named.
+    last = copy.deepcopy(msg.points[-1])
+    last.transforms = [copy.deepcopy(last.transforms[0])]
+    last.transforms[0].translation.z = 5.0
+    msg.points = msg.points[:-1] + [last]
+    out.clear()
+    rejected = node._rejected
+    node._on_trajectory(msg)
+    assert not messages(out, 'leg_forces') and node._rejected == rejected + 1
+    assert node._last_rejection[0] == 'limits'
+    assert f'point {n - 1} ' in node._last_rejection[1]
     pl.expect_alive()

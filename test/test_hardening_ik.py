@@ -2,6 +2,7 @@
 # SPDX-License-Identifier: Apache-2.0
 """ik_node against bad messages (hexapod, 3-PRS): nothing unsafe, a diagnostic, still alive."""
 
+import copy
 import math
 import time
 
@@ -17,8 +18,8 @@ from scipy.spatial.transform import Rotation
 from stewart_ros.core.mechanism import mechanism_from_file
 from stewart_ros.nodes.ik_node import IKNode
 from test_hardening_support import (actuator_residuals, assert_ik_outputs_safe,
-                                    assert_refusal_diagnosed, capture,
-                                    extreme_variants, finite, header_variants, Matrix,
+                                    assert_refusal_diagnosed, capture, extreme_variants,
+                                    finite, header_variants, long_trajectory, Matrix,
                                     messages, pose_msg, rotation_matrix, statuses,
                                     trajectory_msg, twist_msg, values, warned_fields)
 from trajectory_msgs.msg import MultiDOFJointTrajectory
@@ -403,3 +404,24 @@ def test_burst_of_random_good_and_bad_targets(platforms, kind):
     node._publish_diagnostics()
     status = statuses(platform.out)[-1]
     assert int(values(status)['targets_rejected']) == node._rejected > rejected
+
+
+@pytest.mark.parametrize('kind', sorted(CONFIGS))
+def test_reachability_query_of_10_5_points_names_a_bad_last_point(platforms, kind):
+    platform = platforms[kind]
+    node, out = platform.node, platform.out
+    n = 100_000
+    home = platform.mechanism.geometry.home_position
+    msg = long_trajectory(home, IDENTITY, n)
+    last = copy.deepcopy(msg.points[-1])
+    last.transforms = [copy.deepcopy(last.transforms[0])]
+    last.transforms[0].translation.z = 5.0
+    msg.points = msg.points[:-1] + [last]
+    out.clear()
+    node._on_check_trajectory(msg)
+    status = _answers(platform)[0]
+    assert status.level == DiagnosticStatus.ERROR and not messages(out, 'leg_lengths')
+    assert values(status)['poses'] == str(n)
+    assert values(status)['first_failure_index'] == str(n - 1)
+    assert len(status.message) < REASON_CHARS
+    platform.expect_alive()

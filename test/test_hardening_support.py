@@ -306,3 +306,30 @@ def assert_refusal_diagnosed(node, out, field, counter):
     assert last.level in (DiagnosticStatus.WARN, DiagnosticStatus.ERROR), last
     assert values(last)['last_rejection_field'] == field
     assert int(values(last)[counter]) == node._rejected
+
+
+def long_trajectory(position, quaternion, count: int, dt: float = 1e-3):
+    """
+    Build a MultiDOFJointTrajectory of ``count`` points at one pose, at rest, ``dt`` apart.
+
+    The points share their transform and twist objects (only the times differ), so that
+    10^5 points take a fraction of a second to build; what goes on the wire is the same.
+    """
+    from builtin_interfaces.msg import Duration
+    from geometry_msgs.msg import Transform, Twist
+    from trajectory_msgs.msg import MultiDOFJointTrajectory, MultiDOFJointTrajectoryPoint
+    tf = Transform()
+    tf.translation.x, tf.translation.y, tf.translation.z = (float(v) for v in position)
+    r = tf.rotation
+    r.x, r.y, r.z, r.w = (float(v) for v in quaternion)
+    transforms, rest = [tf], [Twist()]
+    msg = MultiDOFJointTrajectory()
+    msg.header.frame_id = 'base'
+    points = []
+    for k in range(count):
+        ns = int(round(k * dt * 1e9))
+        points.append(MultiDOFJointTrajectoryPoint(
+            transforms=transforms, velocities=rest, accelerations=rest,
+            time_from_start=Duration(sec=ns // 10**9, nanosec=ns % 10**9)))
+    msg.points = points
+    return msg

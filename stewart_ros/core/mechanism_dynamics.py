@@ -352,7 +352,9 @@ class MechanismDynamics:
         g = self.geometry
         x, x_dot, x_ddot = prs3_coordinates(traj.positions, traj.rotations, traj.twists,
                                             traj.accelerations)
-        result = prs3.inverse_dynamics_trajectory(g, self.model, x, x_dot, x_ddot)
+        # Rates of 1e308 overflow to inf, which the caller refuses: no numpy warning.
+        with np.errstate(over='ignore', invalid='ignore', divide='ignore'):
+            result = prs3.inverse_dynamics_trajectory(g, self.model, x, x_dot, x_ddot)
         m = result.motion
         with np.errstate(invalid='ignore'):
             reachable = np.all((m.sliders >= g.slider_min) & (m.sliders <= g.slider_max),

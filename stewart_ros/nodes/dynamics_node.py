@@ -265,6 +265,12 @@ class DynamicsNode(Node):
 
     def _trajectory(self, msg) -> None:
         """Answer a trajectory of any length through arrays (the general path)."""
+        # Every value and every result is checked for finiteness here: numpy's overflow
+        # warnings for hostile values (1e308) would only be noise on stderr.
+        with np.errstate(over='ignore', invalid='ignore', divide='ignore'):
+            self._checked_trajectory(msg)
+
+    def _checked_trajectory(self, msg) -> None:
         try:
             arrays = trajectory_arrays(msg.points, 'desired_trajectory.points')
         except MessageError as err:

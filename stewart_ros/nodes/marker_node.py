@@ -3,18 +3,20 @@
 """
 ``marker_node``: RViz markers of the mechanism at the estimated pose.
 
-Subscribes ``estimated_pose`` (geometry_msgs/PoseStamped, from ``fk_node``) and publishes
+Subscribes ``estimated_pose`` (geometry_msgs/PoseStamped, from ``fk_node``; frame id the
+base frame or empty, a pose in any other frame is not drawn) and publishes
 ``markers`` (visualization_msgs/MarkerArray, frame = base frame, stamp of the pose): the
 base outline (grey), the platform outline (blue), the rails of a 3-PRS (grey), and each leg
 coloured by its stroke usage (:func:`stewart_ros.core.visual.usage_colour`: green at
 mid-stroke, red at a limit; a 3-PRS leg that cannot reach the pose is left out), at most
 ``marker_rate`` times a second. Its status (poses drawn, rejected, the largest stroke
-usage) goes to ``/diagnostics`` every second.
+usage, the reason of the last pose not drawn) goes to ``/diagnostics`` every second.
 """
 
 import math
 
 from geometry_msgs.msg import Point, PoseStamped
+import numpy as np
 from rclpy.node import Node
 from std_msgs.msg import ColorRGBA
 
@@ -22,6 +24,8 @@ from stewart_ros.core.visual import scene, usage_colour
 from stewart_ros.nodes import marker_params
 from stewart_ros.nodes.common import (declare_mechanism, declare_parameters,
                                       DiagnosticsReporter, exit_with, OK, run, WARN)
+from stewart_ros.nodes.conversions import quoted
+from stewart_ros.nodes.throttle import ThrottledWarnings
 from visualization_msgs.msg import Marker, MarkerArray
 
 
@@ -46,12 +50,21 @@ class MarkerNode(Node):
                                                 self.mechanism.geometry.platform_frame)
         self._drawn = self._rejected = self._reported_rejected = 0
         self._usage = None
+        self._last_rejection = None
+        self._warnings = ThrottledWarnings(self.get_logger())
         self.create_timer(1.0, self._publish_diagnostics)
+
+    def _refuse(self, key: str, text: str) -> None:
+        self._rejected += 1
+        self._last_rejection = text
+        self._warnings.warning(text, 1.0, key)
 
     def _publish_diagnostics(self) -> None:
         rejected = self._rejected - self._reported_rejected
         self._reported_rejected = self._rejected
         values = {'poses_drawn': self._drawn, 'poses_rejected': self._rejected}
+        if self._last_rejection is not None:
+            values['last_rejection'] = self._last_rejection
         if self._usage is not None:
             known = [u for u in self._usage if math.isfinite(u)]
             values['largest_stroke_usage'] = max(known) if known else math.nan
@@ -76,16 +89,21 @@ class MarkerNode(Node):
         now = self.get_clock().now().nanoseconds
         if self._last_ns is not None and now - self._last_ns < self._period_ns:
             return
+        frame = msg.header.frame_id
+        if frame and frame != self._frame:
+            self._refuse('frame', f'estimated_pose: frame {quoted(frame)} is not the base '
+                         f'frame "{self._frame}"; not drawn')
+            return
         p, o = msg.pose.position, msg.pose.orientation
         values = (p.x, p.y, p.z, o.x, o.y, o.z, o.w)
         norm = math.hypot(o.x, o.y, o.z, o.w)   # a float ** 2 may raise OverflowError
         if not all(math.isfinite(v) for v in values) or abs(norm - 1.0) > 1e-3:
-            self.get_logger().warning('estimated_pose: not a finite pose with a unit '
-                                      'quaternion; not drawn', throttle_duration_sec=1.0)
-            self._rejected += 1
+            self._refuse('pose', 'estimated_pose: not a finite pose with a unit quaternion; '
+                         'not drawn')
             return
         self._last_ns = now
-        s = scene(self.mechanism, values[:3], [v / norm for v in values[3:]])
+        with np.errstate(over='ignore', invalid='ignore'):     # a pose 1e308 m away
+            s = scene(self.mechanism, values[:3], [v / norm for v in values[3:]])
         stamp = msg.header.stamp
         # A 3-PRS leg that cannot reach the pose has no lower end: it is left out.
         drawn, missing = [], []
@@ -93,9 +111,9 @@ class MarkerNode(Node):
             finite = all(math.isfinite(v) for point in leg for v in point)
             (drawn if finite else missing).append(k)
         if missing:
-            self.get_logger().warning(
-                f'estimated_pose: leg(s) {", ".join(str(k + 1) for k in missing)} cannot '
-                'reach it; not drawn', throttle_duration_sec=1.0)
+            self._warnings.warning(
+                lambda: f'estimated_pose: leg(s) {", ".join(str(k + 1) for k in missing)} '
+                'cannot reach it; not drawn', 1.0, 'legs')
         colours = []
         for k in drawn:
             r, g, b = usage_colour(float(s.usage[k]))

@@ -23,6 +23,13 @@ from stewart_ros.nodes import sim_params
 from stewart_ros.nodes.common import (command_qos, declare_mechanism, declare_parameters,
                                       DiagnosticsReporter, exit_with, OK, overridable, run,
                                       WARN)
+from stewart_ros.nodes.throttle import ThrottledWarnings
+
+
+def _shown(values, count: int = 8) -> str:
+    """Return the first values of a long command for a log line."""
+    shown = ', '.join(f'{v:.6g}' for v in list(values[:count]))
+    return f'[{shown}{", ..." if len(values) > count else ""}]'
 
 
 class SimNode(Node):
@@ -46,6 +53,7 @@ class SimNode(Node):
         self._diagnostics = DiagnosticsReporter(self, f'{self.get_name()}: actuators',
                                                 m.geometry.platform_frame)
         self._rejected = 0
+        self._warnings = ThrottledWarnings(self.get_logger())
         self._last_ns = None
         self.create_timer(1.0 / p['sim_rate'], self._step)
         self.create_timer(1.0, self._publish_diagnostics)
@@ -66,13 +74,14 @@ class SimNode(Node):
         return SetParametersResult(successful=True)
 
     def _on_command(self, msg: Float64MultiArray) -> None:
-        data = list(msg.data)
+        data = msg.data
         if len(data) != len(self._names) or not all(math.isfinite(v) for v in data):
             self._rejected += 1
-            self.get_logger().warning(f'leg_length_commands: expected {len(self._names)} '
-                                      f'finite values, got {data}', throttle_duration_sec=1.0)
+            self._warnings.warning(lambda: f'leg_length_commands: expected '
+                                   f'{len(self._names)} finite values, got {len(data)}: '
+                                   f'{_shown(data)}; ignored', 1.0)
             return
-        self.bank.set_command(data)
+        self.bank.set_command(list(data))
 
     def _step(self) -> None:
         now = self.get_clock().now()
