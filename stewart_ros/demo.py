@@ -5,9 +5,11 @@
 
 Trajectory generator -> ``ik_node`` -> ``sim_node`` (simulated actuators) -> ``fk_node``
 -> estimated pose, with ``dynamics_node`` computing the feed-forward forces and
-``marker_node`` drawing the mechanism; see :mod:`stewart_ros.closed_loop`. Prints the
-tracking error, the FK statuses seen, actuator ranges against their strokes, peak rates and
-forces, and the limits hit; writes PNG plots to ``--out``.
+``marker_node`` drawing the mechanism, on simulated time in lock-step (the same numbers on
+every run, on an idle or a loaded machine); see :mod:`stewart_ros.closed_loop`. Prints the
+tracking error, the status of every FK cycle, actuator ranges against their strokes, peak
+rates and forces, and the limits hit (targets refused, actuators at their rate limit or at
+a hard stop, forces over the limit); writes PNG plots to ``--out``.
 """
 
 import argparse
@@ -28,32 +30,35 @@ def default_config() -> Path:
     raise FileNotFoundError('hexapod.yaml not found; pass --config')
 
 
-def print_report(report, config, out=sys.stdout) -> None:
-    """Print the compact summary of a run."""
+def print_report(report, config, out=None) -> None:
+    """Print the compact summary of a run (to ``out``, default the current sys.stdout)."""
+    out = sys.stdout if out is None else out
+
     def mm(x):
         return f'{x * 1e3:.3f} mm' if math.isfinite(x) else 'n/a'
 
     def deg(x):
         return f'{math.degrees(x):.3f} deg' if math.isfinite(x) else 'n/a'
 
-    print(f'stewart_demo: {Path(config).name} ({report.mechanism}), {report.duration:g} s, '
-          f'{report.targets} targets, {report.estimates} estimated poses', file=out)
+    print(f'stewart_demo: {Path(config).name} ({report.mechanism}), {report.duration:g} s '
+          f'simulated, {report.targets} targets, {report.estimates} estimated poses', file=out)
     print(f'  tracking error (after settling): position RMS {mm(report.position_error_rms)}, '
           f'max {mm(report.position_error_max)}; angle RMS {deg(report.angle_error_rms)}, '
           f'max {deg(report.angle_error_max)}', file=out)
     statuses = ', '.join(f'{k} x{v}' for k, v in sorted(report.fk_status.items())) or 'none'
-    print(f'  FK statuses in diagnostics: {statuses}', file=out)
+    print(f'  FK cycles: {report.measurements} measurements, {statuses}', file=out)
     for name, (lo, hi), (smin, smax) in zip(report.actuator_names, report.actuator_range,
                                             report.actuator_limits):
         print(f'  {name}: {lo * 1e3:9.2f} .. {hi * 1e3:9.2f} mm   stroke [{smin * 1e3:.1f}, '
               f'{smax * 1e3:.1f}] mm', file=out)
     print(f'  peak actuator speed {report.peak_rate * 1e3:.1f} mm/s, peak feed-forward force '
           f'{report.peak_force:.2f} N', file=out)
-    if report.limits_hit:
-        for name, message in sorted(report.limits_hit.items()):
-            print(f'  warning: {name}: {message}', file=out)
-    else:
+    for name, message in sorted(report.limits_hit.items()):
+        print(f'  limit hit: {name}: {message}', file=out)
+    if not report.limits_hit:
         print('  limits hit: none', file=out)
+    for name, message in sorted(report.warnings.items()):
+        print(f'  warning: {name}: {message}', file=out)
 
 
 def main(argv=None) -> int:
@@ -61,7 +66,8 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(prog='stewart_demo', description=__doc__.split('\n\n')[0])
     parser.add_argument('--config', type=Path,
                         help='params file (default: the shipped hexapod.yaml)')
-    parser.add_argument('--duration', type=float, default=6.0, help='seconds (default 6)')
+    parser.add_argument('--duration', type=float, default=6.0,
+                        help='simulated seconds (default 6)')
     parser.add_argument('--rate', type=float, default=100.0, help='target rate, Hz')
     parser.add_argument('--scale', type=float, default=1.0, help='motion amplitude factor')
     parser.add_argument('--out', type=Path, default=Path('demo_output'),
@@ -70,13 +76,18 @@ def main(argv=None) -> int:
     parser.add_argument('--executor', choices=('events', 'single'), default='events')
     args = parser.parse_args(argv)
     from stewart_ros.closed_loop import run_closed_loop
+    from stewart_ros.lockstep import LockstepStopped
     config = args.config or default_config()
     try:
         report = run_closed_loop(config, duration=args.duration, rate=args.rate,
-                                 motion_scale=args.scale, executor=args.executor)
+                                 motion_scale=args.scale, executor=args.executor,
+                                 handle_signals=True)
     except ConfigError as err:
         print(f'stewart_demo: {err}', file=sys.stderr)
         return 2
+    except LockstepStopped:
+        print('stewart_demo: stopped', file=sys.stderr)
+        return 130
     print_report(report, config)
     if not args.no_plots:
         from stewart_ros.plots import plot_report

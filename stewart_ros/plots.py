@@ -19,13 +19,16 @@ def _rpy(rows):
     return Rotation.from_quat(np.asarray(rows)[:, 4:8]).as_euler('xyz', degrees=True)
 
 
-def _actuator_plot(plt, report, t, values, ylabel, title, path, limits=None):
+def _actuator_plot(plt, report, t, values, ylabel, title, path, limits=None, marked=None):
     fig, ax = plt.subplots(figsize=(8, 4.5))
     for i, name in enumerate(report.actuator_names):
         line, = ax.plot(t - t[0], values[:, i], label=name)
         if limits is not None:
             for bound in limits[i]:
                 ax.axhline(bound, color=line.get_color(), ls=':', lw=0.8)
+        if marked is not None and marked[:, i].any():
+            ax.plot((t - t[0])[marked[:, i]], values[marked[:, i], i], 'x',
+                    color=line.get_color(), ms=4)
     ax.set_xlabel('t [s]')
     ax.set_ylabel(ylabel)
     ax.set_title(title)
@@ -67,10 +70,14 @@ def plot_report(report, folder) -> list:
         plt.close(fig)
     js = np.asarray(report.series['joint_states'])
     if len(js):
+        n = len(report.actuator_names)
+        rate = report.series.get('rate_limit')
+        marked = None if rate is None else np.abs(js[:, 1 + n:]) >= rate * (1 - 1e-9)
         paths.append(_actuator_plot(
-            plt, report, js[:, 0], js[:, 1:1 + len(report.actuator_names)] * 1e3,
-            'actuator position [mm]', 'measured actuator positions and their strokes (dotted)',
-            folder / 'actuators.png', limits=np.asarray(report.actuator_limits) * 1e3))
+            plt, report, js[:, 0], js[:, 1:1 + n] * 1e3, 'actuator position [mm]',
+            'measured actuator positions, their strokes (dotted), x: at the rate limit',
+            folder / 'actuators.png', limits=np.asarray(report.actuator_limits) * 1e3,
+            marked=marked))
     forces = np.asarray(report.series['forces'])
     if len(forces):
         paths.append(_actuator_plot(

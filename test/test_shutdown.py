@@ -110,3 +110,17 @@ def test_each_node_stops_cleanly_on_a_signal(signum):
         for process in processes.values():
             process.stop(signal.SIGKILL)
     assert not any(verdicts.values()), verdicts
+
+
+def test_the_demo_stops_on_sigint_without_a_traceback():
+    process = NodeProcess('stewart_demo', ['--duration', '600', '--no-plots'],
+                          tag='shutdown_demo')
+    try:
+        time.sleep(3.0)                 # started, and running the loop
+        assert process.alive(), process.output()[-2000:]
+        code = process.stop(signal.SIGINT, timeout=20.0)
+    finally:
+        process.stop(signal.SIGKILL)
+    assert code == 130, process.output()[-2000:]
+    assert 'stewart_demo: stopped' in process.output()
+    assert not UNCLEAN.search(process.output()), process.output()[-2000:]

@@ -57,6 +57,7 @@ class ActuatorBank:
         self.command = self.position.copy()
         self.params = params
         self.at_stop = np.zeros(self.position.shape, dtype=bool)
+        self.rate_limited = np.zeros(self.position.shape, dtype=bool)
         self._rng = np.random.default_rng(seed)
 
     def set_command(self, command) -> None:
@@ -67,14 +68,21 @@ class ActuatorBank:
         self.command = command
 
     def step(self, dt: float) -> None:
-        """Advance the actuators by ``dt`` seconds."""
+        """
+        Advance the actuators by ``dt`` seconds.
+
+        Afterwards ``rate_limited`` tells which actuators the speed limit held back in this
+        step, and ``at_stop`` which ones sit at a hard stop.
+        """
         if dt <= 0.0:
             return
         tau = self.params.time_constant
         target = self.command if tau == 0.0 else (
             self.command + (self.position - self.command) * math.exp(-dt / tau))
-        move = np.clip(target - self.position, -self.params.max_rate * dt,
-                       self.params.max_rate * dt)
+        wanted = target - self.position
+        limit = self.params.max_rate * dt
+        self.rate_limited = np.abs(wanted) > limit
+        move = np.clip(wanted, -limit, limit)
         new = np.clip(self.position + move, self.lower, self.upper)
         self.at_stop = (new <= self.lower) | (new >= self.upper)
         self.velocity = (new - self.position) / dt

@@ -8,11 +8,14 @@ Subscribes ``leg_length_commands`` (std_msgs/Float64MultiArray in leg order, as 
 stops at its stroke (:mod:`stewart_ros.core.actuators`), starting at the home pose.
 Publishes ``joint_states`` (sensor_msgs/JointState: leg names, measured positions with
 optional noise, velocities) every ``1 / sim_rate`` seconds, and its own status on
-``/diagnostics``.
+``/diagnostics`` every second: WARN when an actuator ran at its rate limit or sat at a hard
+stop since the last report (with the steps of each), and the counts since the start
+(``steps``, ``rate_limited_steps``, ``hard_stop_steps``, also kept as attributes).
 """
 
 import math
 
+import numpy as np
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
@@ -50,11 +53,18 @@ class SimNode(Node):
                                           qos_overriding_options=overridable())
         self.create_subscription(Float64MultiArray, 'leg_length_commands', self._on_command,
                                  command_qos(10), qos_overriding_options=overridable())
-        self._diagnostics = DiagnosticsReporter(self, f'{self.get_name()}: actuators',
+        self.diagnostics_name = f'{self.get_name()}: actuators'
+        self._diagnostics = DiagnosticsReporter(self, self.diagnostics_name,
                                                 m.geometry.platform_frame)
         self._rejected = 0
         self._warnings = ThrottledWarnings(self.get_logger())
         self._last_ns = None
+        n = len(self._names)
+        #: Simulation steps so far, and per actuator those at the rate limit and at a stop.
+        self.steps = 0
+        self.rate_limited_steps = np.zeros(n, dtype=int)
+        self.hard_stop_steps = np.zeros(n, dtype=int)
+        self._reported = (self.rate_limited_steps.copy(), self.hard_stop_steps.copy())
         self.create_timer(1.0 / p['sim_rate'], self._step)
         self.create_timer(1.0, self._publish_diagnostics)
 
@@ -86,7 +96,12 @@ class SimNode(Node):
     def _step(self) -> None:
         now = self.get_clock().now()
         if self._last_ns is not None:
-            self.bank.step((now.nanoseconds - self._last_ns) * 1e-9)
+            dt = (now.nanoseconds - self._last_ns) * 1e-9
+            self.bank.step(dt)
+            if dt > 0.0:
+                self.steps += 1
+                self.rate_limited_steps += self.bank.rate_limited
+                self.hard_stop_steps += self.bank.at_stop
         self._last_ns = now.nanoseconds
         position, velocity = self.bank.measure()
         msg = JointState()
@@ -97,13 +112,25 @@ class SimNode(Node):
         self._pub.publish(msg)
 
     def _publish_diagnostics(self) -> None:
+        rate = self.rate_limited_steps - self._reported[0]
+        stop = self.hard_stop_steps - self._reported[1]
+        self._reported = (self.rate_limited_steps.copy(), self.hard_stop_steps.copy())
         at_stop = [n for n, s in zip(self._names, self.bank.at_stop) if s]
-        level = WARN if at_stop or self._rejected else OK
-        message = (f'at hard stop: {", ".join(at_stop)}' if at_stop else
-                   f'{self._rejected} command(s) rejected' if self._rejected else 'running')
-        self._diagnostics.publish(level, message, {
+        parts = []
+        if rate.any():
+            parts.append('rate limit: ' + ', '.join(
+                f'{n} ({k} steps)' for n, k in zip(self._names, rate.tolist()) if k))
+        if stop.any() or at_stop:
+            parts.append('at hard stop: ' + ', '.join(
+                f'{n} ({k} steps)' for n, k in zip(self._names, stop.tolist()) if k or n in
+                at_stop))
+        if self._rejected:
+            parts.append(f'{self._rejected} command(s) rejected')
+        self._diagnostics.publish(WARN if parts else OK, '; '.join(parts) or 'running', {
             'positions': self.bank.position.tolist(), 'commands': self.bank.command.tolist(),
-            'commands_rejected': self._rejected})
+            'commands_rejected': self._rejected, 'steps': self.steps,
+            'rate_limited_steps': self.rate_limited_steps.tolist(),
+            'hard_stop_steps': self.hard_stop_steps.tolist()})
 
 
 def main(args=None) -> None:
