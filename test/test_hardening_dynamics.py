@@ -21,9 +21,10 @@ from stewart_ros.core.dynamics_base import make_trajectory
 from stewart_ros.core.mass_properties import mass_properties_from_parameters
 from stewart_ros.nodes.dynamics_node import DynamicsNode
 from test_hardening_support import (assert_dynamics_outputs_safe, assert_refusal_diagnosed,
-                                    capture, extreme_variants, header_variants,
-                                    HOSTILE_TEXTS, long_trajectory, Matrix, messages,
-                                    statuses, trajectory_msg, values, warned_fields)
+                                    call_counted, capture, extreme_variants,
+                                    header_variants, HOSTILE_TEXTS, long_trajectory, Matrix,
+                                    messages, statuses, trajectory_msg, values,
+                                    warned_fields)
 from trajectory_msgs.msg import MultiDOFJointTrajectory
 
 CONFIGS = {'hexapod': CONFIG_DIR / 'hexapod.yaml', 'prs3': CONFIG_DIR / 'prs3_li_xu2005.yaml'}
@@ -282,11 +283,7 @@ def judge_trajectory(pl, msg, wrench=None, cache=None):
     :param cache: optional dict keeping the reference forces of messages seen before.
     """
     node, out = pl.node, pl.out
-    out.clear()
-    received, rejected = node._received, node._rejected
-    node._on_trajectory(msg)
-    assert node._received == received + 1
-    assert_dynamics_outputs_safe(node, out)
+    rejected = call_counted(node, out, node._on_trajectory, msg, assert_dynamics_outputs_safe)
     answers = messages(out, 'leg_forces')
     if answers:
         assert node._rejected == rejected, 'answered and counted as refused'

@@ -17,10 +17,10 @@ from stewart_ros.nodes import fk_params
 from stewart_ros.nodes.fk_node import FKNode
 from stewart_ros.nodes.ik_node import IKNode
 from test_hardening_support import (actuator_residuals, assert_fk_outputs_safe,
-                                    assert_refusal_diagnosed, capture, extreme_variants,
-                                    finite, header_variants, HOSTILE_STAMPS, HOSTILE_TEXTS,
-                                    joint_state,
-                                    Matrix, messages, pose_msg, statuses, twist_msg, values,
+                                    assert_refusal_diagnosed, call_counted, capture,
+                                    extreme_variants, finite, header_variants,
+                                    HOSTILE_STAMPS, HOSTILE_TEXTS, joint_state, Matrix,
+                                    messages, pose_msg, statuses, twist_msg, values,
                                     warned_fields)
 
 CONFIGS = {'geng': CONFIG_DIR / 'geng1992_example.yaml', 'hexapod': CONFIG_DIR / 'hexapod.yaml',
@@ -253,11 +253,7 @@ def _restart(pl):
 def judge_measurement(pl, msg, previous=None, *, tol=1e-9):
     """Check the node's answer to one measurement: a correct pose, or refused and diagnosed."""
     node, out, m = pl.node, pl.out, pl.mechanism
-    out.clear()
-    received, rejected = node._received, node._rejected
-    node._on_joint_states(msg)
-    assert node._received == received + 1
-    assert_fk_outputs_safe(node, out)
+    rejected = call_counted(node, out, node._on_joint_states, msg, assert_fk_outputs_safe)
     poses = messages(out, 'estimated_pose')
     index = {name: k for k, name in enumerate(msg.name)}
     if poses:
@@ -384,8 +380,9 @@ def test_burst_of_random_good_and_bad_measurements(platforms, kind):
     try:
         for k in range(count):
             stamp = pl.stamp()
-            if rng.random() < 0.5:
-                case, msg = 'good', _measurement(pl, path[k], stamp=stamp)
+            if rng.random() < 0.5:          # velocities in one in ten (a 3-PRS twist: 2 ms)
+                rates = None if rng.random() < 0.1 else ()
+                case, msg = 'good', _measurement(pl, path[k], rates, stamp=stamp)
                 good += 1
             else:
                 case, msg = bad[rng.integers(len(bad))]

@@ -18,10 +18,11 @@ from scipy.spatial.transform import Rotation
 from stewart_ros.core.mechanism import mechanism_from_file
 from stewart_ros.nodes.ik_node import IKNode
 from test_hardening_support import (actuator_residuals, assert_ik_outputs_safe,
-                                    assert_refusal_diagnosed, capture, extreme_variants,
-                                    finite, header_variants, long_trajectory, Matrix,
-                                    messages, pose_msg, rotation_matrix, statuses,
-                                    trajectory_msg, twist_msg, values, warned_fields)
+                                    assert_refusal_diagnosed, call_counted, capture,
+                                    extreme_variants, finite, header_variants,
+                                    long_trajectory, Matrix, messages, pose_msg,
+                                    rotation_matrix, statuses, trajectory_msg, twist_msg,
+                                    values, warned_fields)
 from trajectory_msgs.msg import MultiDOFJointTrajectory
 
 CONFIGS = {'hexapod': CONFIG_DIR / 'hexapod.yaml', 'prs3': CONFIG_DIR / 'prs3_li_xu2005.yaml'}
@@ -266,11 +267,7 @@ def _good_target(m, k=0, sec=40, nanosec=0):
 def judge_target(platform, msg):
     """Check the node's answer to one target: correct, or refused and diagnosed."""
     node, out, m = platform.node, platform.out, platform.mechanism
-    out.clear()
-    received, rejected = node._received, node._rejected
-    node._on_target(msg)
-    assert node._received == received + 1
-    assert_ik_outputs_safe(node, out)
+    rejected = call_counted(node, out, node._on_target, msg, assert_ik_outputs_safe)
     answers = messages(out, 'leg_lengths')
     if answers:
         assert node._rejected == rejected, 'answered and counted as rejected'

@@ -238,6 +238,16 @@ class Remote:
             self.executor.spin_once(timeout_sec=0.01)
         return bool(predicate())
 
+    def alive(self, name) -> bool:
+        """Tell whether the process of the node still runs."""
+        return self.processes[name].alive()
+
+    def assert_clean(self, name) -> None:
+        """Check that the process still runs and printed no traceback and no FATAL."""
+        process = self.processes[name]
+        assert process.alive()
+        assert not UNCLEAN.search(process.output()), process.output()[-3000:]
+
     def close(self):
         codes = {name: p.stop() for name, p in self.processes.items()}
         self.executor.remove_node(self.node)
@@ -245,22 +255,6 @@ class Remote:
         self.executor.shutdown()
         rclpy.shutdown(context=self.context)
         return codes
-
-
-@pytest.fixture(scope='module')
-def remote():
-    r = Remote()
-    try:
-        yield r
-    finally:
-        r.close()
-
-
-@pytest.mark.parametrize('node_name', list(WRITABLE))
-@pytest.mark.parametrize('what, case', CASES)
-def test_process_answers_a_malformed_request_and_goes_on(remote, node_name, what, case):
-    _run_case(remote.clients[node_name], node_name, what, case)
-    assert remote.processes[node_name].alive()
 
 
 def _answers(node, spin_until, prefix, node_name):
@@ -316,14 +310,6 @@ def _correct(node_name, inbox):
     return bool(points) and all(np.isfinite(points))
 
 
-@pytest.mark.parametrize('node_name', list(WRITABLE))
-def test_process_answers_its_next_message_and_printed_no_traceback(remote, node_name):
-    process = remote.processes[node_name]
-    _answers(remote.node, remote.spin_until, f'/{node_name[:-5]}', node_name)
-    assert process.alive()
-    assert not UNCLEAN.search(process.output()), process.output()[-3000:]
-
-
 # -- the same nodes in this process -------------------------------------------------------
 
 
@@ -346,6 +332,14 @@ class Local:
         self.spin.spin(until=predicate, duration=timeout, timeout_sec=0.01)
         return bool(predicate())
 
+    def alive(self, name) -> bool:
+        """Tell whether the node is up: in this process, always (no exception escaped)."""
+        return not self.spin.stopping
+
+    def assert_clean(self, name) -> None:
+        """Check that no exception had to be caught: every request was refused by a check."""
+        assert self.spin.errors.count == 0
+
     def close(self):
         self.spin.shutdown()
         for node in self.nodes + [self.node]:
@@ -353,22 +347,24 @@ class Local:
         rclpy.shutdown(context=self.context)
 
 
-@pytest.fixture(scope='module', params=['events', 'single'])
-def local(request):
-    r = Local(request.param)
+@pytest.fixture(scope='module', params=['processes', 'events', 'single'])
+def nodes(request):
+    """Return the five nodes: each in a process of its own, or here with one executor."""
+    under_test = Remote() if request.param == 'processes' else Local(request.param)
     try:
-        yield r
+        yield under_test
     finally:
-        r.close()
+        under_test.close()
 
 
 @pytest.mark.parametrize('node_name', list(WRITABLE))
 @pytest.mark.parametrize('what, case', CASES)
-def test_in_process_node_answers_a_malformed_request_and_goes_on(local, node_name, what, case):
-    _run_case(local.clients[node_name], node_name, what, case)
+def test_node_answers_a_malformed_request_and_goes_on(nodes, node_name, what, case):
+    _run_case(nodes.clients[node_name], node_name, what, case)
+    assert nodes.alive(node_name)
 
 
 @pytest.mark.parametrize('node_name', list(WRITABLE))
-def test_in_process_node_answers_its_next_message(local, node_name):
-    _answers(local.node, local.spin_until, f'/{node_name[:-5]}', node_name)
-    assert local.spin.errors.count == 0
+def test_node_answers_its_next_message_and_printed_no_traceback(nodes, node_name):
+    _answers(nodes.node, nodes.spin_until, f'/{node_name[:-5]}', node_name)
+    nodes.assert_clean(node_name)

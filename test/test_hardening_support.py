@@ -333,3 +333,20 @@ def long_trajectory(position, quaternion, count: int, dt: float = 1e-3):
             time_from_start=Duration(sec=ns // 10**9, nanosec=ns % 10**9)))
     msg.points = points
     return msg
+
+
+def call_counted(node, out, callback, msg, assert_safe) -> int:
+    """
+    Call one callback of ``node`` with ``msg``, its outputs captured afresh in ``out``.
+
+    Checks that the input was counted as received and that every output is safe
+    (``assert_safe(node, out)``).
+
+    :returns: the node's count of refused inputs before the call.
+    """
+    out.clear()
+    received, rejected = node._received, node._rejected
+    callback(msg)
+    assert node._received == received + 1
+    assert_safe(node, out)
+    return rejected

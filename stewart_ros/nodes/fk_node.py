@@ -44,6 +44,7 @@ from stewart_ros.nodes.common import (command_qos, declare_mechanism, declare_pa
                                       DiagnosticsReporter, ERROR, exit_with, OK, overridable,
                                       run, sensor_data_qos, STALE, StartupError, WARN)
 from stewart_ros.nodes.conversions import MessageError
+from stewart_ros.nodes.throttle import ThrottledWarnings
 
 _LEVELS = {TrackStatus.OK: OK, TrackStatus.AMBIGUOUS: WARN,
            TrackStatus.NO_SOLUTION_IN_DELTA: WARN, TrackStatus.NOT_ACQUIRED: WARN,
@@ -96,6 +97,7 @@ class FKNode(Node):
         self._reported_rejected = 0
         self._warnings = self._reported_warnings = 0
         self._last_immediate_ns = None
+        self._warning_log = ThrottledWarnings(self.get_logger())
         # Outgoing messages are filled in place (publishing serialises them): building
         # fresh ones costs more than the forward kinematics of a Newton cycle.
         self._pose_msg = PoseStamped()
@@ -297,7 +299,7 @@ class FKNode(Node):
         if counted:
             self._rejected += 1
         self._last_rejection = (field, reason)
-        self.get_logger().warning(f'{field}: {reason}', throttle_duration_sec=self._throttle)
+        self._warning_log.warning(f'{field}: {reason}', self._throttle)
         now = self.get_clock().now().nanoseconds
         if self._last_immediate_ns is None or now - self._last_immediate_ns > 100_000_000:
             self._last_immediate_ns = now
