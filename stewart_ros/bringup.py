@@ -21,6 +21,7 @@ from rclpy.executors import ExternalShutdownException
 from rclpy.signals import SignalHandlerOptions
 
 from stewart_ros.nodes.common import StartupError
+# make_executor lives with the spin now; it stays importable from here (benchmarks, tests).
 from stewart_ros.nodes.spin import make_executor, spin_until_stopped  # noqa: F401
 
 #: Node name -> "module:class" of every node the suite provides.

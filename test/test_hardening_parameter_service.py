@@ -5,11 +5,11 @@ Malformed parameter-service requests over DDS: every node answers them and goes 
 
 Raw ``rcl_interfaces`` requests (unknown types, a type that does not name the filled field,
 empty, huge and non-ASCII names, 1 MB strings, odd prefixes and depths) go to each node of
-the suite, once running in a process of its own (started with its console script, one
-namespace each) and once in this process (the events executor, as ``stewart_bringup``
-spins them). After each request the node is still up and answers a good request
-correctly; at the end it answers its next good message correctly and has printed no
-traceback and no FATAL line.
+the suite: each running in a process of its own (started with its console script, one
+namespace each), all five in one ``stewart_bringup`` process, and all five in this process
+(with the events executor, as ``stewart_bringup`` spins them, and the single-threaded one).
+After each request the node is still up and answers a good request correctly; at the end
+it answers its next good message correctly and has printed no traceback and no FATAL line.
 """
 
 import array
@@ -218,19 +218,36 @@ def _run_case(client, node_name, what, case):
 
 
 class Remote:
-    """Five console scripts, one namespace each, and a client node in this process."""
+    """
+    The five nodes in other processes, one namespace each, and a client node in this one.
 
-    def __init__(self):
-        self.processes = {name: NodeProcess(name, [
-            '--ros-args', '--params-file', str(CONFIG), '-r', f'__ns:=/{name[:-5]}'],
-            tag=f'parameter_service_{name}') for name in WRITABLE}
+    :param bringup: one ``stewart_bringup`` process running the five (the namespaces by
+        node-name remaps), else one console script each.
+    """
+
+    def __init__(self, bringup: bool):
+        self.prefix = '/b' if bringup else ''
+        if bringup:
+            remaps = [a for name in WRITABLE for a in ('-r', f'{name}:__ns:=/b/{name[:-5]}')]
+            process = NodeProcess('stewart_bringup', [
+                '--params-file', str(CONFIG), '--nodes', *WRITABLE, '--ros-args', *remaps],
+                tag='parameter_service_bringup')
+            self.processes = dict.fromkeys(WRITABLE, process)
+        else:
+            self.processes = {name: NodeProcess(name, [
+                '--ros-args', '--params-file', str(CONFIG), '-r', f'__ns:=/{name[:-5]}'],
+                tag=f'parameter_service_{name}') for name in WRITABLE}
         self.context = Context()
         rclpy.init(context=self.context)
         self.node = Node('parameter_prober', context=self.context)
         self.executor = make_executor('single', self.context)
         self.executor.add_node(self.node)
-        self.clients = {name: Client(self.node, f'/{name[:-5]}/{name}', self.spin_until)
-                        for name in WRITABLE}
+        self.clients = {name: Client(self.node, f'{self.namespace(name)}/{name}',
+                                     self.spin_until) for name in WRITABLE}
+
+    def namespace(self, name) -> str:
+        """Return the namespace of a node."""
+        return f'{self.prefix}/{name[:-5]}'.replace('//', '/')
 
     def spin_until(self, predicate, timeout):
         deadline = time.monotonic() + timeout
@@ -249,7 +266,7 @@ class Remote:
         assert not UNCLEAN.search(process.output()), process.output()[-3000:]
 
     def close(self):
-        codes = {name: p.stop() for name, p in self.processes.items()}
+        codes = {name: p.stop() for name, p in self.processes.items()}   # shared: once
         self.executor.remove_node(self.node)
         self.node.destroy_node()
         self.executor.shutdown()
@@ -325,8 +342,12 @@ class Local:
         self.node = Node('parameter_prober', context=self.context)
         self.spin = ResilientSpin(make_executor(executor, self.context),
                                   self.nodes + [self.node])
-        self.clients = {name: Client(self.node, f'/{name[:-5]}/{name}', self.spin_until)
-                        for name in WRITABLE}
+        self.clients = {name: Client(self.node, f'{self.namespace(name)}/{name}',
+                                     self.spin_until) for name in WRITABLE}
+
+    def namespace(self, name) -> str:
+        """Return the namespace of a node."""
+        return f'/{name[:-5]}'
 
     def spin_until(self, predicate, timeout):
         self.spin.spin(until=predicate, duration=timeout, timeout_sec=0.01)
@@ -347,10 +368,11 @@ class Local:
         rclpy.shutdown(context=self.context)
 
 
-@pytest.fixture(scope='module', params=['processes', 'events', 'single'])
+@pytest.fixture(scope='module', params=['processes', 'bringup', 'events', 'single'])
 def nodes(request):
-    """Return the five nodes: each in a process of its own, or here with one executor."""
-    under_test = Remote() if request.param == 'processes' else Local(request.param)
+    """Return the five nodes: in processes of their own, in stewart_bringup, or here."""
+    under_test = Remote(request.param == 'bringup') if request.param in (
+        'processes', 'bringup') else Local(request.param)
     try:
         yield under_test
     finally:
@@ -366,5 +388,5 @@ def test_node_answers_a_malformed_request_and_goes_on(nodes, node_name, what, ca
 
 @pytest.mark.parametrize('node_name', list(WRITABLE))
 def test_node_answers_its_next_message_and_printed_no_traceback(nodes, node_name):
-    _answers(nodes.node, nodes.spin_until, f'/{node_name[:-5]}', node_name)
+    _answers(nodes.node, nodes.spin_until, nodes.namespace(node_name), node_name)
     nodes.assert_clean(node_name)

@@ -17,7 +17,9 @@ the exception type and the place that raised it), and the callback counts as don
 service answers with its default response; the parameter services answer every parameter
 (:mod:`stewart_ros.nodes.parameter_requests`). An exception that still escapes the
 executor (raised while taking a message, or by an entity created after the last check) is
-caught around ``spin_once`` and logged the same way.
+caught around ``spin_once`` and logged the same way. The loop calls ``spin_once`` with a
+timeout rather than ``spin()``: the events executor's ``spin()`` does not return on
+shutdown in this rclpy release.
 
 Shutdown: rclpy's own SIGINT handler shuts the contexts down from a thread of its own,
 while a callback may be running and about to publish ("publisher's context is invalid").
