@@ -301,9 +301,9 @@ def run_closed_loop(config, *, duration: float = 5.0, rate: float = 100.0,
         recorder = Recorder(context=context, parameter_overrides=SIM_TIME)
         driver = Node('loop_clock', context=context)
         cycles = FKCycles(loop['fk_node'])
-        clock = LockstepClock(None, nodes + [generator, recorder], driver)
         nodes += [generator, recorder, driver]
-        spin = clock.spin = ResilientSpin(make_executor(executor, context), nodes)
+        spin = ResilientSpin(make_executor(executor, context), nodes)
+        clock = LockstepClock(spin, nodes[:-1], driver)
         with stop_on_signals(spin) if handle_signals else nullcontext():
             _drive(clock, generator, duration, rate)
         return _report(mechanism, duration, generator, recorder.record, settle,

@@ -91,8 +91,7 @@ class LockstepClock:
     """
     Drives ``/clock`` for nodes spun by a :class:`~stewart_ros.nodes.spin.ResilientSpin`.
 
-    :param spin: the resilient spin of the nodes (and of ``driver``); may be set later,
-        before :meth:`start` (the ledger must wrap the callbacks before the spin sees them).
+    :param spin: the resilient spin of the nodes and of ``driver``.
     :param nodes: the nodes on simulated time (``use_sim_time`` true).
     :param driver: a node of the same context that publishes ``/clock``.
     :param settle_timeout: longest wall time to settle one instant, s.
