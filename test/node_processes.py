@@ -32,7 +32,7 @@ def environment() -> dict:
     LOG_DIR.mkdir(parents=True, exist_ok=True)
     return dict(os.environ, ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST',
                 ROS_DOMAIN_ID=os.environ['ROS_DOMAIN_ID'], ROS_LOG_DIR=str(LOG_DIR),
-                PYTHONUNBUFFERED='1')
+                PYTHONUNBUFFERED='1', PYTHONFAULTHANDLER='1')
 
 
 class NodeProcess:
@@ -76,6 +76,9 @@ class NodeProcess:
         """
         Send ``signum`` (None: none, already sent) and wait; kill after ``timeout`` s.
 
+        A process that does not end in time gets SIGABRT first, so that its output shows
+        where every thread was (the Python fault handler is on in the children).
+
         :returns: the exit code, or None when the process had to be killed.
         """
         if self.alive():
@@ -84,7 +87,11 @@ class NodeProcess:
             try:
                 self.process.wait(timeout=timeout)
             except subprocess.TimeoutExpired:
-                self.process.kill()
-                self.process.wait(timeout=timeout)
+                self.process.send_signal(signal.SIGABRT)
+                try:
+                    self.process.wait(timeout=3.0)
+                except subprocess.TimeoutExpired:
+                    self.process.kill()
+                    self.process.wait(timeout=timeout)
                 return None
         return self.process.returncode

@@ -45,7 +45,7 @@ def _verdict(process, code):
     text = process.output()
     if code == 0 and not UNCLEAN.search(text):
         return ''
-    return f'exit code {code}:\n{text[-2000:]}'
+    return f'exit code {code} (None: killed after the timeout):\n{text[-4000:]}'
 
 
 def test_bringup_of_every_node_stops_cleanly_on_sigint_at_a_random_moment():
