@@ -228,7 +228,7 @@ def test_tracking_into_a_singular_pose_publishes_no_wrong_twist(kind):
 # lengths (checked against the geometry alone) and continues the tracked mode, or is
 # refused, counted and diagnosed with the field; nothing unsafe is published.
 
-#: Known defect, owned with the FK core: one leg at 1e308 ends in math.sin(inf).
+#: Known defect of the Newton FK (pose.rotate_by_vector): one leg at 1e308 ends in sin(inf).
 SIN_OF_INF = 'fk_node (hexapod, Newton): one leg at 1e308 raises ValueError from math.sin(inf)'
 
 
