@@ -33,6 +33,7 @@ from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.parameter import Parameter
 from rclpy.qos import qos_profile_sensor_data, QoSProfile, ReliabilityPolicy
 from rclpy.qos_overriding_options import QoSOverridingOptions
+from rclpy.signals import SignalHandlerOptions
 
 from stewart_ros.core.config import (BOOL, coerce, DOUBLE, DOUBLE_ARRAY, INTEGER,
                                      MECHANISM_PARAMETER, STRING, STRING_ARRAY)
@@ -40,6 +41,7 @@ from stewart_ros.core.mechanism import parameter_specs
 from stewart_ros.core.params_file import ParamsFileError, read_params_file
 from stewart_ros.nodes.gate import check_parameters, summary
 from stewart_ros.nodes.specs import SUITE_PARAMETERS, usage
+from stewart_ros.nodes.spin import spin_until_stopped
 
 _TYPES = {DOUBLE: Parameter.Type.DOUBLE, DOUBLE_ARRAY: Parameter.Type.DOUBLE_ARRAY,
           STRING: Parameter.Type.STRING, STRING_ARRAY: Parameter.Type.STRING_ARRAY,
@@ -290,7 +292,7 @@ def _init_failure(err, argv) -> str:
     return re.sub(r', at [^,]*:[0-9]+', '', str(err)).strip()
 
 
-def init_or_fatal(args, name: str) -> bool:
+def init_or_fatal(args, name: str, **options) -> bool:
     """
     Call ``rclpy.init(args=args)``; when rcl refuses the command line, log why and say so.
 
@@ -298,11 +300,12 @@ def init_or_fatal(args, name: str) -> bool:
     is explained by :func:`~stewart_ros.core.params_file.read_params_file`, with its line,
     in one FATAL line under ``name``.
 
+    :param options: further keyword arguments of ``rclpy.init`` (signal handler options).
     :returns: True when rclpy is initialised.
     """
     argv = sys.argv if args is None else args
     try:
-        rclpy.init(args=args)
+        rclpy.init(args=args, **options)
     except _rclpy.RCLError as err:          # a params file or argument rcl cannot parse
         rclpy.logging.get_logger(name).fatal(f'cannot start: {_init_failure(err, argv)}')
         return False
@@ -320,31 +323,40 @@ def _create(node_class, name: str):
     return None
 
 
+class _NotStarted(Exception):
+    """The node refused to start (the reason is logged already)."""
+
+
 def run(node_class, args=None) -> int:
     """
-    Jazzy-correct main(): init, spin, clean shutdown; exit code 1 on a bad start-up.
+    Jazzy-correct main(): init, resilient spin, clean shutdown; exit code 1 on a bad start-up.
 
-    ``-h``/``--help`` prints the node's usage and exits 0; a start-up refusal is one
-    FATAL line under the node's ROS name.
+    ``-h``/``--help`` prints the node's usage and exits 0; a start-up refusal is one FATAL
+    line under the node's ROS name. rclpy's signal handlers are replaced by
+    :func:`stewart_ros.nodes.spin.stop_on_signals` (SIGINT and SIGTERM stop the spin between
+    callbacks, exit code 0), and no exception in a callback ends the node
+    (:class:`stewart_ros.nodes.spin.ResilientSpin`).
     """
     argv = sys.argv if args is None else args
     name = default_node_name(node_class)
     if wants_help(argv):
         print(usage(name, sys.modules[node_class.__module__].__doc__ or ''))
         return 0
-    if not init_or_fatal(args, name):
+    if not init_or_fatal(args, name, signal_handler_options=SignalHandlerOptions.NO):
         return 1
-    node = None
-    try:
+
+    def make_nodes():
         node = _create(node_class, name)
         if node is None:
-            return 1
-        rclpy.spin(node)
+            raise _NotStarted()
+        return [node]
+    try:
+        spin_until_stopped(make_nodes)
+    except _NotStarted:
+        return 1
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:
-        if node is not None:
-            node.destroy_node()
         rclpy.try_shutdown()
     return 0
 
