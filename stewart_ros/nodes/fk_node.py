@@ -182,10 +182,11 @@ class FKNode(Node):
                                    'no twist')
         return lengths, rates, None
 
-    def _arrival_ns(self) -> int:
+    def _arrival_ns(self, steady_ns: int) -> int:
+        """Arrival time for the stamp check: the node's clock when it follows simulated time."""
         if self._sim_time:
             return self.get_clock().now().nanoseconds
-        return time.monotonic_ns()
+        return steady_ns
 
     def _on_joint_states(self, msg: JointState) -> None:
         self._received += 1
@@ -195,8 +196,10 @@ class FKNode(Node):
             self._reject(err.field, str(err))
             return
         stamp = msg.header.stamp
-        self._last_receive_ns = now_ns = self._arrival_ns()
-        step = self._stamps.step(stamp.sec * 1_000_000_000 + stamp.nanosec, now_ns)
+        # Staleness is judged on the steady clock (cheap, never jumps), whatever the stamps.
+        self._last_receive_ns = time.monotonic_ns()
+        step = self._stamps.step(stamp.sec * 1_000_000_000 + stamp.nanosec,
+                                 self._arrival_ns(self._last_receive_ns))
         if step.action == REFUSE:
             self._reject('joint_states.header.stamp', step.reason)
             return
