@@ -14,7 +14,10 @@ import os
 import platform
 import sys
 
+import numpy as np
+
 from stewart_ros.benchmarks.timing import format_table
+from stewart_ros.configs import config_path
 
 #: Benchmark modules of stewart_ros.benchmarks and the config each one runs on.
 SUITES = {
@@ -29,17 +32,10 @@ SUITES = {
 }
 
 
-def config_path(name):
-    """Return the path of a shipped config (source tree or installed share folder)."""
-    from stewart_ros.demo import default_config
-    return default_config().with_name(name)
-
-
 def machine() -> str:
     """Describe the machine the figures come from."""
-    import numpy
     return (f'{platform.processor() or platform.machine()}, {os.cpu_count()} cores, '
-            f'Python {platform.python_version()}, numpy {numpy.__version__}')
+            f'Python {platform.python_version()}, numpy {np.__version__}')
 
 
 def main(argv=None) -> int:

@@ -36,13 +36,13 @@ from rclpy.parameter import Parameter
 from sensor_msgs.msg import JointState
 
 from stewart_ros.bringup import create_nodes, make_executor
-from stewart_ros.core.config import load_params_file
-from stewart_ros.core.mechanism import mechanism_from_file
-from stewart_ros.core.motion import demo_motion
+from stewart_ros.core.params import load_params_file
 from stewart_ros.core.pose import quaternion_to_matrix, rotation_angle
+from stewart_ros.core.registry import mechanism_from_file
 from stewart_ros.lockstep import LockstepClock
 from stewart_ros.nodes.spin import ResilientSpin, stop_on_signals
 from stewart_ros.parameters import parameter_overrides
+from stewart_ros.sim.motion import demo_motion
 from trajectory_msgs.msg import MultiDOFJointTrajectory, MultiDOFJointTrajectoryPoint
 
 #: Nodes of the closed loop, in creation order.

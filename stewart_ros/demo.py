@@ -17,17 +17,11 @@ import math
 from pathlib import Path
 import sys
 
-from stewart_ros.core.config import ConfigError
-
-
-def default_config() -> Path:
-    """Return the shipped hexapod config (source tree or installed share folder)."""
-    here = Path(__file__).resolve().parent
-    for candidate in (here.parent / 'config' / 'hexapod.yaml',
-                      Path(sys.prefix) / 'share' / 'stewart_ros' / 'config' / 'hexapod.yaml'):
-        if candidate.exists():
-            return candidate
-    raise FileNotFoundError('hexapod.yaml not found; pass --config')
+from stewart_ros.closed_loop import run_closed_loop
+from stewart_ros.configs import default_config
+from stewart_ros.core.params import ConfigError
+from stewart_ros.lockstep import LockstepStopped
+from stewart_ros.plots import plot_report
 
 
 def print_report(report, config, out=None) -> None:
@@ -75,8 +69,6 @@ def main(argv=None) -> int:
     parser.add_argument('--no-plots', action='store_true', help='skip the plots')
     parser.add_argument('--executor', choices=('events', 'single'), default='events')
     args = parser.parse_args(argv)
-    from stewart_ros.closed_loop import run_closed_loop
-    from stewart_ros.lockstep import LockstepStopped
     config = args.config or default_config()
     try:
         report = run_closed_loop(config, duration=args.duration, rate=args.rate,
@@ -90,7 +82,6 @@ def main(argv=None) -> int:
         return 130
     print_report(report, config)
     if not args.no_plots:
-        from stewart_ros.plots import plot_report
         paths = plot_report(report, args.out)
         print(f'  plots written to {args.out}/: ' + ', '.join(Path(p).name for p in paths))
     return 0 if report.estimates else 1

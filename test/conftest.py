@@ -1,48 +1,18 @@
 # Copyright 2026 stewart_ros contributors
 # SPDX-License-Identifier: Apache-2.0
-"""Shared fixtures: shipped configs, random geometries and an isolated ROS environment."""
+"""Shared fixtures: an isolated ROS environment and a seeded random generator."""
 
-import math
 import os
-from pathlib import Path
 
 import numpy as np
 import pytest
 
-from stewart_ros.core.geometry import make_stewart_geometry
-
-ROOT = Path(__file__).resolve().parents[1]
-CONFIG_DIR = ROOT / 'config'
-DATA_DIR = Path(__file__).resolve().parent / 'data'
+from support.mechanisms import ROOT
 
 # Keep DDS on loopback and every test run on its own domain and log folder.
 os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
 os.environ.setdefault('ROS_DOMAIN_ID', str(100 + os.getpid() % 100))
 os.environ.setdefault('ROS_LOG_DIR', str(ROOT / 'build' / 'ros_log'))
-
-
-def random_geometry(rng, *, six_three=False, coplanar=False):
-    """
-    Build a random, non-symmetric hexapod with limits wide enough for its home pose.
-
-    Base joints on a perturbed circle of radius about 0.5 m (heights up to 0.1 m unless
-    coplanar), platform joints about 0.3 m; home pose 0.6 m above the base.
-    """
-    angles = np.sort(rng.uniform(0.0, 2 * math.pi, 6))
-    radius = rng.uniform(0.4, 0.6, 6)
-    b = np.c_[radius * np.cos(angles), radius * np.sin(angles),
-              np.zeros(6) if coplanar else rng.uniform(-0.05, 0.05, 6)]
-    n = 3 if six_three else 6
-    pa = np.sort(rng.uniform(0.0, 2 * math.pi, n)) + angles[0]
-    pr = rng.uniform(0.2, 0.35, n)
-    a = np.c_[pr * np.cos(pa), pr * np.sin(pa), rng.uniform(-0.03, 0.03, n)]
-    if six_three:
-        a = np.repeat(a, 2, axis=0)
-    home = np.r_[rng.normal(0.0, 0.02, 2), 0.6, 0.0, 0.0, 0.0, 1.0]
-    lengths = np.linalg.norm(home[:3] + a - b, axis=1)
-    return make_stewart_geometry(
-        base_joints=b.ravel(), platform_joints=a.ravel(), leg_min_length=lengths - 0.25,
-        leg_max_length=lengths + 0.25, home_pose=home)
 
 
 @pytest.fixture

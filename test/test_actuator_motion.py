@@ -2,13 +2,14 @@
 # SPDX-License-Identifier: Apache-2.0
 """Actuator rates and accelerations of platform motions: batch, single pose, references."""
 
-from conftest import CONFIG_DIR, random_geometry
 import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from stewart_ros.core import ik
-from stewart_ros.core.mechanism import mechanism_from_file, StewartMechanism
+from stewart_ros.core.hexapod import ik
+from stewart_ros.core.hexapod.mechanism import StewartMechanism
+from stewart_ros.core.registry import mechanism_from_file
+from support.mechanisms import CONFIG_DIR, random_geometry
 
 
 def motions(rng, geometry, n):

@@ -8,7 +8,7 @@ import numpy as np
 from numpy.testing import assert_allclose
 import pytest
 
-from stewart_ros.core.actuators import ActuatorBank, ActuatorParams
+from stewart_ros.sim.actuators import ActuatorBank, ActuatorParams
 
 
 def test_step_response_is_exponential():

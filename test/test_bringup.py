@@ -6,14 +6,14 @@ import ast
 import importlib.util
 import re
 
-from conftest import CONFIG_DIR, ROOT
 import pytest
 import rclpy
 from rclpy.context import Context
 
 from stewart_ros.bringup import create_nodes, make_executor, node_class, NODES
-from stewart_ros.core.config import load_params_file
+from stewart_ros.core.params import load_params_file
 from stewart_ros.parameters import parameter_overrides
+from support.mechanisms import CONFIG_DIR, ROOT
 
 
 def console_scripts():

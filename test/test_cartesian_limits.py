@@ -8,12 +8,12 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from stewart_ros.core.cartesian_limits import (cartesian_limits, CartesianLimits,
-                                               tilt_and_yaw, tilts_and_yaws)
-from stewart_ros.core.config import check_types
-from stewart_ros.core.frames import BASE, TOOL, WORK
-from stewart_ros.core.motion_params import (motion_config_from_parameters, MOTION_PARAMETERS,
+from stewart_ros.core.motion.cartesian_limits import (cartesian_limits, CartesianLimits,
+                                                      tilt_and_yaw, tilts_and_yaws)
+from stewart_ros.core.motion.frames import BASE, TOOL, WORK
+from stewart_ros.core.motion.params import (motion_config_from_parameters, MOTION_PARAMETERS,
                                             MotionParameterError)
+from stewart_ros.core.params import check_types
 
 IDENTITY = (0.0, 0.0, 0.0, 1.0)
 

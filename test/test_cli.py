@@ -4,15 +4,15 @@
 
 import json
 
-from conftest import CONFIG_DIR, DATA_DIR, ROOT
 import numpy as np
 from numpy.testing import assert_allclose
 import pytest
 
 from stewart_ros.cli import main
 from stewart_ros.cli.params import readme_block
-from stewart_ros.core import ik
-from stewart_ros.core.config import geometry_from_file
+from stewart_ros.core.hexapod import ik
+from stewart_ros.core.hexapod.params import geometry_from_file
+from support.mechanisms import CONFIG_DIR, DATA_DIR, ROOT
 
 HEXAPOD = str(CONFIG_DIR / 'hexapod.yaml')
 

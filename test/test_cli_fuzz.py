@@ -15,8 +15,9 @@ import random
 import subprocess
 import sys
 
-from conftest import CONFIG_DIR, ROOT
 import pytest
+
+from support.mechanisms import CONFIG_DIR, ROOT
 
 CASES = int(os.environ.get('STEWART_CLI_FUZZ_CASES', '100'))
 SEED = int(os.environ.get('STEWART_CLI_FUZZ_SEED', '20261215'))

@@ -7,13 +7,13 @@ import os
 import subprocess
 import sys
 
-from conftest import CONFIG_DIR, ROOT
 import numpy as np
 import pytest
 
 from stewart_ros.cli import CLOSED_PIPE, main
 import stewart_ros.cli.dynamics as dynamics_command
 from stewart_ros.core.trajectory_csv import TrajectoryTable
+from support.mechanisms import CONFIG_DIR, ROOT
 
 HEXAPOD = CONFIG_DIR / 'hexapod.yaml'
 GENG = CONFIG_DIR / 'geng1992_example.yaml'

@@ -16,14 +16,14 @@ import re
 import subprocess
 import sys
 
-from conftest import CONFIG_DIR, ROOT
 import numpy as np
 import pytest
 
 from stewart_ros import demo
 from stewart_ros.closed_loop import run_closed_loop
-from stewart_ros.core.mechanism import mechanism_from_file
+from stewart_ros.core.registry import mechanism_from_file
 from stewart_ros.plots import plot_report
+from support.mechanisms import CONFIG_DIR, ROOT
 
 POSITION_RMS = 5e-3        # m
 ANGLE_RMS = 0.6 * math.pi / 180.0

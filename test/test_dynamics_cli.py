@@ -5,7 +5,6 @@
 import argparse
 import csv
 
-from conftest import CONFIG_DIR
 import numpy as np
 from numpy.testing import assert_allclose
 import pytest
@@ -13,11 +12,13 @@ from scipy.spatial.transform import Rotation
 
 from stewart_ros.cli import dynamics
 from stewart_ros.core import prs3
-from stewart_ros.core.config import geometry_from_file, load_params_file
-from stewart_ros.core.dynamics import make_dynamics_model
-from stewart_ros.core.dynamics_base import make_trajectory
-from stewart_ros.core.mass_properties import mass_properties_from_parameters
+from stewart_ros.core.hexapod.dynamics.models import make_dynamics_model
+from stewart_ros.core.hexapod.mass_properties import mass_properties_from_parameters
+from stewart_ros.core.hexapod.params import geometry_from_file
+from stewart_ros.core.params import load_params_file
 from stewart_ros.core.prs3.energy import mechanism_energy
+from stewart_ros.core.trajectory import make_trajectory
+from support.mechanisms import CONFIG_DIR
 
 CONFIG = CONFIG_DIR / 'hexapod.yaml'
 GEOMETRY = geometry_from_file(CONFIG)

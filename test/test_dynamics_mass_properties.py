@@ -2,14 +2,16 @@
 # SPDX-License-Identifier: Apache-2.0
 """Validation of the mass properties and their parameters in the shipped configs."""
 
-from conftest import CONFIG_DIR
 import numpy as np
 import pytest
 
-from stewart_ros.core.config import check_types, geometry_from_file, load_params_file
-from stewart_ros.core.geometry import GeometryError
-from stewart_ros.core.mass_properties import (MASS_PARAMETERS, mass_properties_from_parameters,
-                                              MassPropertiesError)
+from stewart_ros.core.hexapod.mass_properties import (MASS_PARAMETERS,
+                                                      mass_properties_from_parameters,
+                                                      MassPropertiesError)
+from stewart_ros.core.hexapod.params import geometry_from_file
+from stewart_ros.core.params import check_types, load_params_file
+from stewart_ros.core.validation import GeometryError
+from support.mechanisms import CONFIG_DIR
 
 # The hexapod configs that carry a mass block.
 SHIPPED = [CONFIG_DIR / 'hexapod.yaml', CONFIG_DIR / 'geng1992_example.yaml']

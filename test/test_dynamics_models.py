@@ -10,18 +10,21 @@ agreement of the two models and of the per-sample and vectorised paths.
 
 import dataclasses
 
-from dynamics_cases import CASES, energies, leg_rates, SmoothMotion, tool_velocity
 import numpy as np
 from numpy.testing import assert_allclose
 import pytest
 from scipy.integrate import simpson
 from scipy.spatial.transform import Rotation
 
-from stewart_ros.core import ik
-from stewart_ros.core.dynamics import LagrangeDynamics, make_dynamics_model, MODEL_NAMES
-from stewart_ros.core.dynamics_base import DynamicsError, make_trajectory, solve_leg_forces
-from stewart_ros.core.dynamics_reference import LagrangianReference
-from stewart_ros.core.energy_balance import EnergyBalanceDynamics, static_forces
+from stewart_ros.core.hexapod import ik
+from stewart_ros.core.hexapod.dynamics.energy_balance import EnergyBalanceDynamics, static_forces
+from stewart_ros.core.hexapod.dynamics.lagrange import LagrangeDynamics
+from stewart_ros.core.hexapod.dynamics.legs import solve_leg_forces
+from stewart_ros.core.hexapod.dynamics.models import DYNAMICS_MODELS
+from stewart_ros.core.hexapod.dynamics.models import make_dynamics_model
+from stewart_ros.core.hexapod.dynamics.reference import LagrangianReference
+from stewart_ros.core.trajectory import DynamicsError, make_trajectory
+from support.dynamics_cases import CASES, energies, leg_rates, SmoothMotion, tool_velocity
 
 IDS = [c.__name__ for c in CASES]
 
@@ -55,7 +58,7 @@ def _random_states(case, rng, n):
 
 
 @pytest.mark.parametrize('wrench_scale', [0.0, 0.5])
-@pytest.mark.parametrize('model_name', MODEL_NAMES)
+@pytest.mark.parametrize('model_name', DYNAMICS_MODELS)
 def test_actuator_work_equals_energy_change(case, wrench_scale, model_name):
     """
     Work of the leg forces + external work = change of kinetic + potential energy.
@@ -136,7 +139,7 @@ def test_energy_balance_ignores_leg_masses(case, rng):
     assert_allclose(a, b, rtol=1e-12, atol=1e-12 * np.abs(a).max())
 
 
-@pytest.mark.parametrize('model_name', MODEL_NAMES)
+@pytest.mark.parametrize('model_name', DYNAMICS_MODELS)
 def test_per_sample_path_equals_vectorised_path(case, rng, model_name):
     """The pure-Python per-sample path and the batched path give the same numbers."""
     model = make_dynamics_model(model_name, case.geometry, case.mass)
@@ -297,7 +300,7 @@ def test_trajectory_input_is_validated():
     assert len(traj) == 1 and np.all(traj.twists == 0.0) and np.all(traj.wrenches == 0.0)
 
 
-@pytest.mark.parametrize('model_name', MODEL_NAMES)
+@pytest.mark.parametrize('model_name', DYNAMICS_MODELS)
 def test_chunked_passes_equal_one_pass(case, rng, model_name):
     """Splitting a trajectory into chunks changes nothing."""
     model = make_dynamics_model(model_name, case.geometry, case.mass)

@@ -4,26 +4,28 @@
 
 import contextlib
 
-from conftest import CONFIG_DIR
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from geometry_msgs.msg import WrenchStamped
-from messages import trajectory_msg
 import numpy as np
 from numpy.testing import assert_allclose
 import pytest
 from rclpy.parameter import Parameter
-from ros_harness import RosHarness
 from scipy.spatial.transform import Rotation
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 
 from stewart_ros.core import prs3
-from stewart_ros.core.config import geometry_from_file, load_params_file
-from stewart_ros.core.dynamics import make_dynamics_model
-from stewart_ros.core.dynamics_base import make_trajectory
-from stewart_ros.core.mass_properties import mass_properties_from_parameters
+from stewart_ros.core.hexapod.dynamics.models import make_dynamics_model
+from stewart_ros.core.hexapod.mass_properties import mass_properties_from_parameters
+from stewart_ros.core.hexapod.params import geometry_from_file
+from stewart_ros.core.params import load_params_file
+from stewart_ros.core.trajectory import make_trajectory
 from stewart_ros.nodes.common import StartupError
 from stewart_ros.nodes.dynamics_node import DynamicsNode
+from support.mechanisms import CONFIG_DIR
+from support.messages import trajectory_msg
+from support.ros_harness import RosHarness
+
 from trajectory_msgs.msg import JointTrajectory, MultiDOFJointTrajectory
 
 HEXAPOD_FILE = CONFIG_DIR / 'hexapod.yaml'

@@ -9,14 +9,14 @@ desired initial state. The open-loop system is unstable, so the check is per sho
 the drift over each window must stay at the integrator's tolerance level.
 """
 
-from dynamics_cases import CASES, SmoothMotion
 import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 from scipy.spatial.transform import Rotation
 
-from stewart_ros.core.dynamics import LagrangeDynamics
-from stewart_ros.core.dynamics_base import make_trajectory
+from stewart_ros.core.hexapod.dynamics.lagrange import LagrangeDynamics
+from stewart_ros.core.trajectory import make_trajectory
+from support.dynamics_cases import CASES, SmoothMotion
 
 WINDOW = 0.2        # s
 STARTS = (0.1, 0.6)

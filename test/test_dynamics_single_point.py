@@ -11,25 +11,27 @@ point is refused with the field and reason the general path gives.
 
 import math
 
-from conftest import CONFIG_DIR
 from geometry_msgs.msg import WrenchStamped
 import numpy as np
 from numpy.testing import assert_allclose
 import pytest
 import rclpy
 from rclpy.context import Context
-from ros_harness import overrides
 from scipy.spatial.transform import Rotation
 
 from stewart_ros.core import prs3
-from stewart_ros.core.mechanism_dynamics import MODELS
+from stewart_ros.core.registry import MECHANISMS
 from stewart_ros.nodes.dynamics_node import DynamicsNode
-from test_hardening_support import capture, messages, trajectory_msg
+from support.hardening import capture, messages, trajectory_msg
+from support.mechanisms import CONFIG_DIR
+from support.ros_harness import overrides
+
 from trajectory_msgs.msg import MultiDOFJointTrajectory
 
 CONFIGS = {'stewart': CONFIG_DIR / 'hexapod.yaml', '3prs': CONFIG_DIR / 'prs3_li_xu2005.yaml'}
 NAN, INF, BIG = math.nan, math.inf, 1.7e308
-CASES = [pytest.param(kind, model, id=model) for kind in CONFIGS for model in MODELS[kind]]
+CASES = [pytest.param(kind, model, id=model) for kind in CONFIGS
+         for model in MECHANISMS[kind].dynamics_models]
 
 
 @pytest.fixture(scope='module')

@@ -2,14 +2,14 @@
 # SPDX-License-Identifier: Apache-2.0
 """The FK benchmark's fsolve baseline reaches every mode the closed form finds."""
 
-from conftest import CONFIG_DIR
 import numpy as np
 from scipy.spatial.transform import Rotation
 
 from stewart_ros.benchmarks.fk import fsolve_fk, fsolve_starts_for_all_modes
-from stewart_ros.core import ik
-from stewart_ros.core.config import geometry_from_file
-from stewart_ros.core.fk_closed_form import ClosedFormFK
+from stewart_ros.core.hexapod import ik
+from stewart_ros.core.hexapod.fk.closed_form import ClosedFormFK
+from stewart_ros.core.hexapod.params import geometry_from_file
+from support.mechanisms import CONFIG_DIR
 
 
 def test_fsolve_baseline_starts_reach_every_closed_form_mode():

@@ -9,18 +9,18 @@ closed form's every mode (6-3), Newton from many seeds (6-6), and finite differe
 the bounds its constants rest on.
 """
 
-from conftest import CONFIG_DIR, random_geometry
 import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from stewart_ros.core import ik
-from stewart_ros.core.config import geometry_from_file
-from stewart_ros.core.fk_certificate import UniquenessCertificate
-from stewart_ros.core.fk_closed_form import ClosedFormFK
-from stewart_ros.core.fk_newton import NewtonFK
-from stewart_ros.core.fk_tracker import pose_distance
+from stewart_ros.core.hexapod import ik
+from stewart_ros.core.hexapod.fk.certificate import UniquenessCertificate
+from stewart_ros.core.hexapod.fk.closed_form import ClosedFormFK
+from stewart_ros.core.hexapod.fk.newton import NewtonFK
+from stewart_ros.core.hexapod.params import geometry_from_file
 from stewart_ros.core.pose import quaternion_to_matrix
+from stewart_ros.core.tracking import pose_distance
+from support.mechanisms import CONFIG_DIR, random_geometry
 
 HEXAPOD = geometry_from_file(CONFIG_DIR / 'hexapod.yaml')
 GENG = geometry_from_file(CONFIG_DIR / 'geng1992_example.yaml')

@@ -4,15 +4,15 @@
 
 import json
 
-from conftest import CONFIG_DIR
 import numpy as np
 from numpy.testing import assert_allclose
 import pytest
 from scipy.spatial.transform import Rotation
 
 from stewart_ros.cli import build_parser
-from stewart_ros.core import ik
-from stewart_ros.core.config import geometry_from_file
+from stewart_ros.core.hexapod import ik
+from stewart_ros.core.hexapod.params import geometry_from_file
+from support.mechanisms import CONFIG_DIR
 
 GENG_FILE = CONFIG_DIR / 'geng1992_example.yaml'
 HEXAPOD_FILE = CONFIG_DIR / 'hexapod.yaml'

@@ -4,19 +4,19 @@
 
 import math
 
-from conftest import CONFIG_DIR, random_geometry
 import numpy as np
 from numpy.testing import assert_allclose
 import pytest
 from scipy.spatial.transform import Rotation
 
-from stewart_ros.core import ik
-from stewart_ros.core.config import geometry_from_file
-from stewart_ros.core.fk_closed_form import (ClosedFormFK, FKInputError, FKStatus,
-                                             solve_closed_form)
-from stewart_ros.core.fk_polynomial import pair_circle, side_coefficients
-from stewart_ros.core.geometry import make_stewart_geometry
+from stewart_ros.core.candidates import FKInputError
+from stewart_ros.core.hexapod import ik
+from stewart_ros.core.hexapod.fk.closed_form import ClosedFormFK, FKStatus, solve_closed_form
+from stewart_ros.core.hexapod.geometry import make_stewart_geometry
+from stewart_ros.core.hexapod.params import geometry_from_file
 from stewart_ros.core.pose import matrix_to_quaternion_tuple
+from stewart_ros.core.three_circles.polynomial import pair_circle, side_coefficients
+from support.mechanisms import CONFIG_DIR, random_geometry
 
 GENG = geometry_from_file(CONFIG_DIR / 'geng1992_example.yaml')
 HEXAPOD = geometry_from_file(CONFIG_DIR / 'hexapod.yaml')

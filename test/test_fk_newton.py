@@ -4,21 +4,20 @@
 
 import math
 
-from conftest import CONFIG_DIR, random_geometry
 import numpy as np
 from numpy.testing import assert_allclose
 import pytest
 from scipy.spatial.transform import Rotation
 
-from stewart_ros.core import ik
-from stewart_ros.core.config import geometry_from_file
-from stewart_ros.core.fk_closed_form import ClosedFormFK
-from stewart_ros.core.fk_newton import (_solve6, CHORD_FACTOR, NewtonFK, NewtonStatus,
-                                        solve_newton)
-from stewart_ros.core.fk_tracker import pose_distance
-from stewart_ros.core.geometry import make_stewart_geometry
-from stewart_ros.core.pose import (quaternion_to_matrix, rotate_by_vector,
-                                   rotation_vector_between)
+from stewart_ros.core.hexapod import ik
+from stewart_ros.core.hexapod.fk.closed_form import ClosedFormFK
+from stewart_ros.core.hexapod.fk.newton import (_solve6, CHORD_FACTOR, NewtonFK, NewtonStatus,
+                                                solve_newton)
+from stewart_ros.core.hexapod.geometry import make_stewart_geometry
+from stewart_ros.core.hexapod.params import geometry_from_file
+from stewart_ros.core.pose import quaternion_to_matrix, rotate_by_vector, rotation_vector_between
+from stewart_ros.core.tracking import pose_distance
+from support.mechanisms import CONFIG_DIR, random_geometry
 
 pytestmark = pytest.mark.numerics
 HEXAPOD = geometry_from_file(CONFIG_DIR / 'hexapod.yaml')

@@ -4,23 +4,23 @@
 
 import math
 
-from conftest import CONFIG_DIR
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseArray, PoseStamped, TwistStamped
-from messages import joint_state
 import numpy as np
 from numpy.testing import assert_allclose
 import pytest
-from ros_harness import overrides, RosHarness
 from scipy.spatial.transform import Rotation
 from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
 
-from stewart_ros.core import ik
-from stewart_ros.core.config import geometry_from_file
+from stewart_ros.core.hexapod import ik
+from stewart_ros.core.hexapod.params import geometry_from_file
 from stewart_ros.nodes.common import StartupError
 from stewart_ros.nodes.fk_node import FKNode
 from stewart_ros.nodes.ik_node import IKNode
+from support.mechanisms import CONFIG_DIR
+from support.messages import joint_state
+from support.ros_harness import overrides, RosHarness
 
 GENG_FILE = CONFIG_DIR / 'geng1992_example.yaml'
 HEXAPOD_FILE = CONFIG_DIR / 'hexapod.yaml'

@@ -16,27 +16,26 @@ machine's rounding.
 
 import math
 
-from conftest import CONFIG_DIR, random_geometry
-from fk_reference import match, prs3_system, random_starts, six_three_system
 import numpy as np
 from numpy.testing import assert_allclose
 import pytest
 from scipy.optimize import fsolve
 from scipy.spatial.transform import Rotation
 
-from stewart_ros.core import ik
-from stewart_ros.core.config import geometry_from_file
-from stewart_ros.core.fk_closed_form import ClosedFormFK
-from stewart_ros.core.fk_modes import ThreeCircles
-from stewart_ros.core.fk_polynomial import INTERPOLATION
-from stewart_ros.core.fk_roots import group_angles, root_groups, RootGroup
-from stewart_ros.core.fk_search import solve_modes
-from stewart_ros.core.geometry import make_stewart_geometry
-from stewart_ros.core.prs3 import (forward_kinematics_all, prs3_geometry_from_file,
-                                   solve_ik)
+from stewart_ros.core.hexapod import ik
+from stewart_ros.core.hexapod.fk.closed_form import ClosedFormFK
+from stewart_ros.core.hexapod.geometry import make_stewart_geometry
+from stewart_ros.core.hexapod.params import geometry_from_file
+from stewart_ros.core.prs3 import forward_kinematics_all, prs3_geometry_from_file, solve_ik
 from stewart_ros.core.prs3.fk_all import leg_circles
 from stewart_ros.core.prs3.fk_result import joints_from_leg_angles
 from stewart_ros.core.prs3.geometry import make_prs3_geometry
+from stewart_ros.core.three_circles.modes import ThreeCircles
+from stewart_ros.core.three_circles.polynomial import INTERPOLATION
+from stewart_ros.core.three_circles.roots import group_angles, root_groups, RootGroup
+from stewart_ros.core.three_circles.search import solve_modes
+from support.fk_reference import match, prs3_system, random_starts, six_three_system
+from support.mechanisms import CONFIG_DIR, random_geometry
 
 pytestmark = pytest.mark.numerics
 

@@ -2,13 +2,13 @@
 # SPDX-License-Identifier: Apache-2.0
 """The assembly-mode tracker on the 3-PRS: start-up, tracking, jumps, wrong input."""
 
-from conftest import CONFIG_DIR
 import numpy as np
 from numpy.testing import assert_allclose
 
 from stewart_ros.core import prs3
-from stewart_ros.core.fk_tracker import FKTracker, TrackStatus
-from stewart_ros.core.mechanism import mechanism_from_file
+from stewart_ros.core.registry import mechanism_from_file
+from stewart_ros.core.tracking import FKTracker, TrackStatus
+from support.mechanisms import CONFIG_DIR, mechanism_of
 
 GEOMETRY = mechanism_from_file(CONFIG_DIR / 'prs3_li_xu2005.yaml').geometry
 
@@ -19,7 +19,7 @@ def path(t):
 
 
 def test_startup_acquires_home_mode_among_all_modes():
-    tracker = FKTracker(GEOMETRY)
+    tracker = FKTracker(mechanism_of(GEOMETRY))
     d = prs3.solve_ik(GEOMETRY, *GEOMETRY.home).sliders
     result = tracker.update(d, 0.01)
     assert result.status is TrackStatus.OK and result.acquired
@@ -29,7 +29,8 @@ def test_startup_acquires_home_mode_among_all_modes():
 
 
 def test_tracks_a_trajectory_and_reproduces_every_pose():
-    tracker = FKTracker(GEOMETRY, initial_pose=prs3.constrained_pose(GEOMETRY, *path(0.0)))
+    tracker = FKTracker(mechanism_of(GEOMETRY),
+                        initial_pose=prs3.constrained_pose(GEOMETRY, *path(0.0)))
     dt = 0.002
     worst = 0.0
     for k in range(1, 1500):
@@ -46,8 +47,8 @@ def test_tracks_a_trajectory_and_reproduces_every_pose():
 
 
 def test_jump_larger_than_delta_is_flagged_and_pose_kept():
-    tracker = FKTracker(GEOMETRY, initial_pose=(GEOMETRY.home_position,
-                                                GEOMETRY.home_quaternion),
+    tracker = FKTracker(mechanism_of(GEOMETRY),
+                        initial_pose=(GEOMETRY.home_position, GEOMETRY.home_quaternion),
                         max_actuator_speed=0.1)
     d_far = prs3.solve_ik(GEOMETRY, 0.50, 0.3, -0.2).sliders
     result = tracker.update(d_far, 0.001)
@@ -57,6 +58,6 @@ def test_jump_larger_than_delta_is_flagged_and_pose_kept():
 
 
 def test_invalid_sliders_rejected():
-    tracker = FKTracker(GEOMETRY)
+    tracker = FKTracker(mechanism_of(GEOMETRY))
     for bad in ([0.0, np.nan, 0.0], [0.0, 0.0]):
         assert tracker.update(bad, 0.01).status is TrackStatus.INVALID_INPUT

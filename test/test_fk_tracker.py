@@ -4,22 +4,22 @@
 
 import math
 
-from conftest import CONFIG_DIR, random_geometry
 import numpy as np
 from numpy.testing import assert_allclose
 import pytest
 from scipy.spatial.transform import Rotation, Slerp
 
-from stewart_ros.core import ik
-from stewart_ros.core.actuators import ActuatorBank, ActuatorParams
-from stewart_ros.core.config import geometry_from_file
-from stewart_ros.core.fk_closed_form import (check_lengths, check_lengths_list, ClosedFormFK,
-                                             FKInputError)
-from stewart_ros.core.fk_tracker import FKTracker, pose_distance, TrackStatus
-from stewart_ros.core.geometry import make_stewart_geometry
-from stewart_ros.core.mechanism import mechanism_from_file
-from stewart_ros.core.motion import demo_motion
+from stewart_ros.core.candidates import FKInputError
+from stewart_ros.core.hexapod import ik
+from stewart_ros.core.hexapod.fk.closed_form import check_lengths, check_lengths_list, ClosedFormFK
+from stewart_ros.core.hexapod.geometry import make_stewart_geometry
+from stewart_ros.core.hexapod.params import geometry_from_file
 from stewart_ros.core.pose import quaternion_to_matrix
+from stewart_ros.core.registry import mechanism_from_file
+from stewart_ros.core.tracking import FKTracker, pose_distance, TrackStatus
+from stewart_ros.sim.actuators import ActuatorBank, ActuatorParams
+from stewart_ros.sim.motion import demo_motion
+from support.mechanisms import CONFIG_DIR, mechanism_of, random_geometry
 
 GENG = geometry_from_file(CONFIG_DIR / 'geng1992_example.yaml')
 HEXAPOD = geometry_from_file(CONFIG_DIR / 'hexapod.yaml')
@@ -69,7 +69,7 @@ def test_trajectory_past_another_mode_is_tracked_without_jump(seed):
     p1, q1, separation = found
     p0, q0 = geometry.home_position, geometry.home_quaternion
     dt = 1e-3
-    tracker = FKTracker(geometry, delta_floor=2e-4, delta_margin=2.0,
+    tracker = FKTracker(mechanism_of(geometry), delta_floor=2e-4, delta_margin=2.0,
                         initial_pose=(p0, q0))
     positions, quats = path(p0, q0, p1, q1, 500)
     closest_other = math.inf
@@ -86,7 +86,7 @@ def test_newton_tracks_a_6_6_trajectory():
     p0, q0 = HEXAPOD.home_position, HEXAPOD.home_quaternion
     p1 = p0 + [0.04, -0.03, 0.05]
     q1 = Rotation.from_rotvec([0.1, 0.05, -0.2]).as_quat()
-    tracker = FKTracker(HEXAPOD, initial_pose=(p0, q0))
+    tracker = FKTracker(mechanism_of(HEXAPOD), initial_pose=(p0, q0))
     assert tracker.method == 'newton'
     for p, q in zip(*path(p0, q0, p1, q1, 200)):
         result = tracker.update(lengths_of(HEXAPOD, p, q), 0.005)
@@ -98,7 +98,7 @@ def test_newton_tracks_a_6_6_trajectory():
 @pytest.mark.parametrize('geometry', [GENG, HEXAPOD], ids=['6-3', '6-6'])
 def test_measurement_jump_is_flagged_and_pose_kept(geometry):
     p0, q0 = geometry.home_position, geometry.home_quaternion
-    tracker = FKTracker(geometry, initial_pose=(p0, q0), delta_floor=1e-3)
+    tracker = FKTracker(mechanism_of(geometry), initial_pose=(p0, q0), delta_floor=1e-3)
     for k in range(1, 11):                     # 1 mm/s at 100 Hz: 0.01 mm per cycle
         result = tracker.update(lengths_of(geometry, p0 + [0.0, 0.0, 1e-5 * k], q0), 0.01)
         assert result.status is TrackStatus.OK
@@ -116,7 +116,7 @@ def test_measurement_jump_is_flagged_and_pose_kept(geometry):
 
 
 def test_restart_reacquires_by_rule():
-    tracker = FKTracker(GENG)
+    tracker = FKTracker(mechanism_of(GENG))
     assert not tracker.acquired
     p = GENG.home_position + [0.01, -0.005, 0.02]
     q = Rotation.from_rotvec([0.05, 0.0, 0.02]).as_quat()
@@ -141,7 +141,7 @@ def test_startup_refuses_to_guess_between_admissible_modes():
         geometry = random_geometry(rng, six_three=True)
         p = geometry.home_position + rng.normal(0.0, 0.02, 3)
         q = Rotation.from_rotvec(rng.normal(0.0, 0.1, 3)).as_quat()
-        probe = FKTracker(geometry, acquisition_margin=0.0)
+        probe = FKTracker(mechanism_of(geometry), acquisition_margin=0.0)
         result = probe.update(lengths_of(geometry, p, q), 0.01)
         if result.acquired and math.isfinite(result.next_distance):
             break
@@ -149,7 +149,7 @@ def test_startup_refuses_to_guess_between_admissible_modes():
         pytest.fail('no geometry with two admissible modes found')
     # Two modes pass limits and "above the base"; the rule picks the nearer to home only
     # with a clear margin.
-    strict = FKTracker(geometry, acquisition_margin=result.next_distance + 1.0)
+    strict = FKTracker(mechanism_of(geometry), acquisition_margin=result.next_distance + 1.0)
     refused = strict.update(lengths_of(geometry, p, q), 0.01)
     assert refused.status is TrackStatus.NOT_ACQUIRED
     assert 'not guessing' in refused.reason
@@ -158,8 +158,8 @@ def test_startup_refuses_to_guess_between_admissible_modes():
 
 def test_ambiguity_is_reported_with_the_margin():
     lengths = lengths_of(GENG, GENG.home_position, GENG.home_quaternion)
-    tracker = FKTracker(GENG, delta_floor=1.0, initial_pose=(GENG.home_position,
-                                                             GENG.home_quaternion))
+    tracker = FKTracker(mechanism_of(GENG), delta_floor=1.0,
+                        initial_pose=(GENG.home_position, GENG.home_quaternion))
     result = tracker.update(lengths, 0.01)
     assert result.status is TrackStatus.AMBIGUOUS
     assert result.distance < 1e-9                   # the nearest is still the home pose
@@ -175,7 +175,8 @@ def test_ambiguity_is_reported_with_the_margin():
     ([0.3] * 6, math.nan),
 ])
 def test_invalid_input(lengths, dt):
-    tracker = FKTracker(GENG, initial_pose=(GENG.home_position, GENG.home_quaternion))
+    tracker = FKTracker(mechanism_of(GENG),
+                        initial_pose=(GENG.home_position, GENG.home_quaternion))
     result = tracker.update(lengths, dt)
     assert result.status is TrackStatus.INVALID_INPUT
     assert result.reason
@@ -183,7 +184,8 @@ def test_invalid_input(lengths, dt):
 
 
 def test_no_real_solution_keeps_pose():
-    tracker = FKTracker(GENG, initial_pose=(GENG.home_position, GENG.home_quaternion))
+    tracker = FKTracker(mechanism_of(GENG),
+                        initial_pose=(GENG.home_position, GENG.home_quaternion))
     result = tracker.update([0.25, 0.9, 0.3, 0.4, 0.4, 0.3], 0.01)
     assert result.status is TrackStatus.NO_REAL_SOLUTION
     assert_allclose(tracker.pose[0], GENG.home_position)
@@ -206,7 +208,7 @@ def test_delta_follows_the_measured_leg_motion_not_the_clock(geometry):
     L1 = lengths_of(geometry, p1, q1)
     expected = 1e-3 + 2.0 * first_order_motion(geometry, p0, q0, L1 - L0)
     for dt in (1e-9, 1e-3, 0.3):
-        tracker = FKTracker(geometry, delta_floor=1e-3, delta_margin=2.0,
+        tracker = FKTracker(mechanism_of(geometry), delta_floor=1e-3, delta_margin=2.0,
                             max_actuator_speed=math.inf, initial_pose=(p0, q0))
         result = tracker.update(L1, dt)
         assert result.status is TrackStatus.OK, result.reason
@@ -216,17 +218,17 @@ def test_delta_follows_the_measured_leg_motion_not_the_clock(geometry):
             pose_distance(p0, quaternion_to_matrix(q0), p1, quaternion_to_matrix(q1),
                           geometry.characteristic_length), abs=1e-9)
     # Legs at rest: delta is the floor, however long ago the last measurement was.
-    tracker = FKTracker(geometry, initial_pose=(p0, q0), delta_floor=1e-3)
+    tracker = FKTracker(mechanism_of(geometry), initial_pose=(p0, q0), delta_floor=1e-3)
     assert tracker.update(L0, 0.4).delta == pytest.approx(1e-3, abs=1e-15)
 
 
 def test_bad_configuration_rejected():
     with pytest.raises(ValueError, match='closed_form'):
-        FKTracker(HEXAPOD, method='closed_form')
+        FKTracker(mechanism_of(HEXAPOD), method='closed_form')
     with pytest.raises(ValueError, match='unknown'):
-        FKTracker(HEXAPOD, method='magic')
+        FKTracker(mechanism_of(HEXAPOD), method='magic')
     with pytest.raises(ValueError, match='delta_floor'):
-        FKTracker(HEXAPOD, delta_floor=-1.0)
+        FKTracker(mechanism_of(HEXAPOD), delta_floor=-1.0)
 
 
 def test_platform_starting_from_rest_stays_tracked():
@@ -238,7 +240,7 @@ def test_platform_starting_from_rest_stays_tracked():
     the first 20 ms cycle at 10 m/s^2: more than the 1 mm floor.
     """
     g = HEXAPOD
-    tracker = FKTracker(g, initial_pose=(g.home_position, g.home_quaternion),
+    tracker = FKTracker(mechanism_of(g), initial_pose=(g.home_position, g.home_quaternion),
                         max_actuator_speed=3.0)
     dt = 0.02
     R = np.eye(3)
@@ -262,8 +264,9 @@ def test_prediction_saves_an_iteration_and_keeps_the_pose_exact():
     g = HEXAPOD
     motion = demo_motion(g.home_position)
     samples = [motion.sample(k * 1e-3) for k in range(300)]
-    predicted = FKTracker(g, initial_pose=(samples[0].position, samples[0].quaternion))
-    plain = FKTracker(g, initial_pose=(samples[0].position, samples[0].quaternion))
+    predicted = FKTracker(mechanism_of(g),
+                          initial_pose=(samples[0].position, samples[0].quaternion))
+    plain = FKTracker(mechanism_of(g), initial_pose=(samples[0].position, samples[0].quaternion))
     its_predicted, its_plain = [], []
     for previous, s in zip(samples, samples[1:]):
         L = lengths_of(g, s.position, s.quaternion)
@@ -282,7 +285,7 @@ def test_sudden_reversal_is_tracked_from_the_prediction_or_the_previous_pose():
     """A motion that reverses at once (infinite jerk) is still tracked without a jump."""
     g = HEXAPOD
     p0 = g.home_position
-    tracker = FKTracker(g, initial_pose=(p0, g.home_quaternion), delta_floor=1e-3)
+    tracker = FKTracker(mechanism_of(g), initial_pose=(p0, g.home_quaternion), delta_floor=1e-3)
     q = g.home_quaternion
     for k in list(range(20)) + list(range(20, -20, -1)):
         p = p0 + [1e-3 * k, 0.0, 5e-4 * k]
@@ -333,7 +336,7 @@ def test_startup_takes_the_home_side_of_the_base_for_any_mount(geometry, mount):
     p = g.home_position + R_mount @ [0.01, -0.005, 0.008]
     q = (Rotation.from_rotvec(R_mount @ [0.05, 0.0, -0.02])
          * Rotation.from_quat(g.home_quaternion)).as_quat()
-    result = FKTracker(g).update(lengths_of(g, p, q), 0.01)
+    result = FKTracker(mechanism_of(g)).update(lengths_of(g, p, q), 0.01)
     assert result.status is TrackStatus.OK and result.acquired, result.reason
     assert joint_error(g, result.position, result.quaternion, p, q) < 1e-9
     if geometry is GENG:
@@ -369,7 +372,7 @@ def test_a_step_target_through_rate_limited_actuators_stays_tracked(config):
     bank = ActuatorBank(home, mechanism.actuator_min, mechanism.actuator_max,
                         ActuatorParams())
     bank.set_command(target.commands)
-    tracker = FKTracker(g, initial_pose=(g.home_position, g.home_quaternion))
+    tracker = FKTracker(mechanism_of(g), initial_pose=(g.home_position, g.home_quaternion))
     dt = 1.0 / 200.0
     fastest = 0.0
     for _ in range(100):
@@ -386,7 +389,7 @@ def test_a_step_target_through_rate_limited_actuators_stays_tracked(config):
 
 def test_a_gap_longer_than_the_timeout_reacquires_and_says_so():
     g = HEXAPOD
-    tracker = FKTracker(g, initial_pose=(g.home_position, g.home_quaternion),
+    tracker = FKTracker(mechanism_of(g), initial_pose=(g.home_position, g.home_quaternion),
                         track_timeout=0.5)
     p = g.home_position + [0.02, 0.0, 0.01]
     result = tracker.update(lengths_of(g, p, g.home_quaternion), 0.6)
@@ -401,7 +404,7 @@ def test_a_gap_longer_than_the_timeout_reacquires_and_says_so():
 def test_delta_never_admits_the_whole_workspace():
     """A measurement whose first-order motion is beyond a linear bound is re-acquired."""
     g = HEXAPOD
-    tracker = FKTracker(g, initial_pose=(g.home_position, g.home_quaternion),
+    tracker = FKTracker(mechanism_of(g), initial_pose=(g.home_position, g.home_quaternion),
                         max_actuator_speed=math.inf)
     assert tracker.max_motion == pytest.approx(0.5 * g.characteristic_length)
     p = g.home_position
@@ -425,8 +428,8 @@ def test_certified_tracking_equals_selection_among_every_mode_on_the_demo_motion
     """
     g = GENG
     motion = demo_motion(g.home_position)
-    lazy = FKTracker(g, initial_pose=(g.home_position, g.home_quaternion))
-    full = FKTracker(g, initial_pose=(g.home_position, g.home_quaternion))
+    lazy = FKTracker(mechanism_of(g), initial_pose=(g.home_position, g.home_quaternion))
+    full = FKTracker(mechanism_of(g), initial_pose=(g.home_position, g.home_quaternion))
     certified = 0
     for k in range(1, 3001):
         s = motion.sample(k * 1e-3)

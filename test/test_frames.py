@@ -4,16 +4,16 @@
 
 import math
 
-from motion_cases import homogeneous
 import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from stewart_ros.core.frames import (BASE, Frames, frames_from_values, pose_from_values, TOOL,
-                                     WORK)
+from stewart_ros.core.motion.frames import (BASE, Frames, frames_from_values, pose_from_values,
+                                            TOOL, WORK)
 from stewart_ros.core.pose import PoseError
 from stewart_ros.core.rotation_vectors import (angular_motion, angular_motions,
                                                quaternions_from_rotation_vectors)
+from support.motion_cases import homogeneous
 
 
 def random_frames(seed) -> Frames:

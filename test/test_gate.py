@@ -4,11 +4,11 @@
 
 import math
 
-from conftest import CONFIG_DIR
 import pytest
 
-from stewart_ros.core.config import load_params_file
+from stewart_ros.core.params import load_params_file
 from stewart_ros.nodes.gate import check_parameters, summary
+from support.mechanisms import CONFIG_DIR
 
 HEXAPOD = load_params_file(CONFIG_DIR / 'hexapod.yaml')
 PRS3 = load_params_file(CONFIG_DIR / 'prs3_li_xu2005.yaml')

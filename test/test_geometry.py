@@ -4,12 +4,15 @@
 
 import math
 
-from conftest import CONFIG_DIR, DATA_DIR, random_geometry
 import numpy as np
 import pytest
-from stewart_ros.core.config import (ConfigError, geometry_from_file, load_params_file,
-                                     stewart_geometry_from_parameters)
-from stewart_ros.core.geometry import find_pairs, GeometryError, make_stewart_geometry
+
+from stewart_ros.core.hexapod.geometry import find_pairs, make_stewart_geometry
+from stewart_ros.core.hexapod.params import geometry_from_file, stewart_geometry_from_parameters
+from stewart_ros.core.params import ConfigError, load_params_file
+from stewart_ros.core.validation import GeometryError
+from support.mechanisms import CONFIG_DIR, DATA_DIR, random_geometry
+
 import yaml
 
 HEXAPOD = CONFIG_DIR / 'hexapod.yaml'

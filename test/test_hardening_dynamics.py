@@ -6,25 +6,26 @@ import copy
 import math
 import time
 
-from conftest import CONFIG_DIR
 from geometry_msgs.msg import WrenchStamped
 import numpy as np
 from numpy.testing import assert_allclose
 import pytest
-from ros_harness import overrides, RosHarness
 from scipy.spatial.transform import Rotation
 
 from stewart_ros.core import prs3
-from stewart_ros.core.config import geometry_from_file, load_params_file
-from stewart_ros.core.dynamics import make_dynamics_model
-from stewart_ros.core.dynamics_base import make_trajectory
-from stewart_ros.core.mass_properties import mass_properties_from_parameters
+from stewart_ros.core.hexapod.dynamics.models import make_dynamics_model
+from stewart_ros.core.hexapod.mass_properties import mass_properties_from_parameters
+from stewart_ros.core.hexapod.params import geometry_from_file
+from stewart_ros.core.params import load_params_file
+from stewart_ros.core.trajectory import make_trajectory
 from stewart_ros.nodes.dynamics_node import DynamicsNode
-from test_hardening_support import (assert_dynamics_outputs_safe, assert_refusal_diagnosed,
-                                    call_counted, capture, extreme_variants,
-                                    header_variants, HOSTILE_TEXTS, long_trajectory, Matrix,
-                                    messages, statuses, trajectory_msg, values,
-                                    warned_fields)
+from support.hardening import (assert_dynamics_outputs_safe, assert_refusal_diagnosed,
+                               call_counted, capture, extreme_variants, header_variants,
+                               HOSTILE_TEXTS, long_trajectory, Matrix, messages, statuses,
+                               trajectory_msg, values, warned_fields)
+from support.mechanisms import CONFIG_DIR
+from support.ros_harness import overrides, RosHarness
+
 from trajectory_msgs.msg import MultiDOFJointTrajectory
 
 CONFIGS = {'hexapod': CONFIG_DIR / 'hexapod.yaml', 'prs3': CONFIG_DIR / 'prs3_li_xu2005.yaml'}

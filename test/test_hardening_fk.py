@@ -4,24 +4,23 @@
 
 import math
 
-from conftest import CONFIG_DIR
 from diagnostic_msgs.msg import DiagnosticStatus
 import numpy as np
 from numpy.testing import assert_allclose
 import pytest
-from ros_harness import overrides, RosHarness
 from scipy.spatial.transform import Rotation
 from sensor_msgs.msg import JointState
 
 from stewart_ros.nodes import fk_params
 from stewart_ros.nodes.fk_node import FKNode
 from stewart_ros.nodes.ik_node import IKNode
-from test_hardening_support import (actuator_residuals, assert_fk_outputs_safe,
-                                    assert_refusal_diagnosed, call_counted, capture,
-                                    extreme_variants, finite, header_variants,
-                                    HOSTILE_STAMPS, HOSTILE_TEXTS, joint_state, Matrix,
-                                    messages, pose_msg, statuses, twist_msg, values,
-                                    warned_fields)
+from support.hardening import (actuator_residuals, assert_fk_outputs_safe,
+                               assert_refusal_diagnosed, call_counted, capture, extreme_variants,
+                               finite, header_variants, HOSTILE_STAMPS, HOSTILE_TEXTS, joint_state,
+                               Matrix, messages, pose_msg, statuses, twist_msg, values,
+                               warned_fields)
+from support.mechanisms import CONFIG_DIR
+from support.ros_harness import overrides, RosHarness
 
 CONFIGS = {'geng': CONFIG_DIR / 'geng1992_example.yaml', 'hexapod': CONFIG_DIR / 'hexapod.yaml',
            'prs3': CONFIG_DIR / 'prs3_li_xu2005.yaml'}

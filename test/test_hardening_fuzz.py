@@ -12,26 +12,26 @@ estimated pose that reproduces the measured lengths).
 import math
 
 from builtin_interfaces.msg import Duration
-from conftest import CONFIG_DIR
 from geometry_msgs.msg import Transform, Twist, WrenchStamped
 from hypothesis import example, given, HealthCheck, settings, strategies as st
 import numpy as np
 import pytest
 import rclpy
 from rclpy.context import Context
-from ros_harness import overrides
 from sensor_msgs.msg import JointState
 
 from stewart_ros.core.trajectory_csv import (ACCELERATION, POSE, read_trajectory,
                                              TrajectoryFileError, TWIST, WRENCH)
-from stewart_ros.nodes.conversions import (MessageError, point_values, pose_arrays,
-                                           pose_message, pose_stamped, trajectory_arrays)
+from stewart_ros.nodes.conversions import (MessageError, point_values, pose_arrays, pose_message,
+                                           pose_stamped, trajectory_arrays)
 from stewart_ros.nodes.dynamics_node import DynamicsNode
 from stewart_ros.nodes.fk_node import FKNode
 from stewart_ros.nodes.ik_node import IKNode
-from test_hardening_support import (assert_dynamics_outputs_safe, assert_fk_outputs_safe,
-                                    assert_ik_outputs_safe, capture, messages, pose_msg,
-                                    twist_msg)
+from support.hardening import (assert_dynamics_outputs_safe, assert_fk_outputs_safe,
+                               assert_ik_outputs_safe, capture, messages, pose_msg, twist_msg)
+from support.mechanisms import CONFIG_DIR
+from support.ros_harness import overrides
+
 from trajectory_msgs.msg import MultiDOFJointTrajectory, MultiDOFJointTrajectoryPoint
 
 CONFIGS = {'geng': CONFIG_DIR / 'geng1992_example.yaml', 'hexapod': CONFIG_DIR / 'hexapod.yaml',

@@ -6,23 +6,23 @@ import copy
 import math
 import time
 
-from conftest import CONFIG_DIR
 from diagnostic_msgs.msg import DiagnosticStatus
 from geometry_msgs.msg import PoseStamped, TwistStamped
 import numpy as np
 from numpy.testing import assert_allclose
 import pytest
-from ros_harness import overrides, RosHarness
 from scipy.spatial.transform import Rotation
 
-from stewart_ros.core.mechanism import mechanism_from_file
+from stewart_ros.core.registry import mechanism_from_file
 from stewart_ros.nodes.ik_node import IKNode
-from test_hardening_support import (actuator_residuals, assert_ik_outputs_safe,
-                                    assert_refusal_diagnosed, call_counted, capture,
-                                    extreme_variants, finite, header_variants,
-                                    long_trajectory, Matrix, messages, pose_msg,
-                                    rotation_matrix, statuses, trajectory_msg, twist_msg,
-                                    values, warned_fields)
+from support.hardening import (actuator_residuals, assert_ik_outputs_safe,
+                               assert_refusal_diagnosed, call_counted, capture, extreme_variants,
+                               finite, header_variants, long_trajectory, Matrix, messages,
+                               pose_msg, rotation_matrix, statuses, trajectory_msg, twist_msg,
+                               values, warned_fields)
+from support.mechanisms import CONFIG_DIR
+from support.ros_harness import overrides, RosHarness
+
 from trajectory_msgs.msg import MultiDOFJointTrajectory
 
 CONFIGS = {'hexapod': CONFIG_DIR / 'hexapod.yaml', 'prs3': CONFIG_DIR / 'prs3_li_xu2005.yaml'}

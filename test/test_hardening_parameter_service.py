@@ -15,9 +15,7 @@ it answers its next good message correctly and has printed no traceback and no F
 import array
 import time
 
-from conftest import CONFIG_DIR
 from geometry_msgs.msg import PoseStamped
-from node_processes import NodeProcess, UNCLEAN
 import numpy as np
 from numpy.testing import assert_allclose
 import pytest
@@ -27,15 +25,18 @@ from rcl_interfaces.srv import (DescribeParameters, GetParameters, GetParameterT
 import rclpy
 from rclpy.context import Context
 from rclpy.node import Node
-from ros_harness import overrides
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 
 from stewart_ros.bringup import node_class
-from stewart_ros.core.mechanism import mechanism_from_file
+from stewart_ros.core.registry import mechanism_from_file
 from stewart_ros.nodes.spin import make_executor, ResilientSpin
+from support.hardening import joint_state, pose_msg, trajectory_msg
+from support.mechanisms import CONFIG_DIR
+from support.node_processes import NodeProcess, UNCLEAN
+from support.ros_harness import overrides
 from test_hardening_dynamics import reference_forces
-from test_hardening_support import joint_state, pose_msg, trajectory_msg
+
 from trajectory_msgs.msg import MultiDOFJointTrajectory
 from visualization_msgs.msg import MarkerArray
 

@@ -5,7 +5,6 @@
 import itertools
 import math
 
-from conftest import CONFIG_DIR
 from diagnostic_msgs.msg import DiagnosticStatus
 import numpy as np
 from numpy.testing import assert_allclose
@@ -13,13 +12,13 @@ import pytest
 from rclpy.exceptions import ParameterUninitializedException
 from rclpy.parameter import Parameter
 from rclpy.parameter_client import AsyncParameterClient
-from ros_harness import overrides, RosHarness
 
 from stewart_ros.nodes.dynamics_node import DynamicsNode
 from stewart_ros.nodes.fk_node import FKNode
 from stewart_ros.nodes.ik_node import IKNode
-from test_hardening_support import (capture, joint_state, messages, pose_msg, statuses,
-                                    trajectory_msg)
+from support.hardening import capture, joint_state, messages, pose_msg, statuses, trajectory_msg
+from support.mechanisms import CONFIG_DIR
+from support.ros_harness import overrides, RosHarness
 
 CONFIGS = {'hexapod': CONFIG_DIR / 'hexapod.yaml', 'prs3': CONFIG_DIR / 'prs3_li_xu2005.yaml'}
 NAN = math.nan

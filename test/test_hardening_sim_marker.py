@@ -13,21 +13,20 @@ Every refusal is counted and reported on ``/diagnostics``.
 
 import math
 
-from conftest import CONFIG_DIR
 from diagnostic_msgs.msg import DiagnosticStatus
 import numpy as np
 import pytest
 import rclpy
 from rclpy.context import Context
-from ros_harness import overrides
 from scipy.spatial.transform import Rotation
 from std_msgs.msg import Float64MultiArray, MultiArrayDimension
 
 from stewart_ros.nodes.marker_node import MarkerNode
 from stewart_ros.nodes.sim_node import SimNode
-from test_hardening_support import (capture, extreme_variants, finite, header_variants,
-                                    HOSTILE_TEXTS, Matrix, messages, pose_msg,
-                                    rotation_matrix, statuses, values)
+from support.hardening import (capture, extreme_variants, finite, header_variants, HOSTILE_TEXTS,
+                               Matrix, messages, pose_msg, rotation_matrix, statuses, values)
+from support.mechanisms import CONFIG_DIR
+from support.ros_harness import overrides
 
 CONFIGS = {'hexapod': CONFIG_DIR / 'hexapod.yaml', 'prs3': CONFIG_DIR / 'prs3_li_xu2005.yaml'}
 

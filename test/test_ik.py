@@ -4,17 +4,16 @@
 
 import math
 
-from conftest import CONFIG_DIR, random_geometry
 import numpy as np
 from numpy.testing import assert_allclose
 import pytest
 from scipy.spatial.transform import Rotation
 
-from stewart_ros.core import ik
-from stewart_ros.core.config import geometry_from_file
-from stewart_ros.core.geometry import make_stewart_geometry
-from stewart_ros.core.pose import (quaternion_to_matrix, quaternion_to_matrix_tuple,
-                                   validate_pose)
+from stewart_ros.core.hexapod import ik
+from stewart_ros.core.hexapod.geometry import make_stewart_geometry
+from stewart_ros.core.hexapod.params import geometry_from_file
+from stewart_ros.core.pose import quaternion_to_matrix, quaternion_to_matrix_tuple, validate_pose
+from support.mechanisms import CONFIG_DIR, random_geometry
 
 GENG = geometry_from_file(CONFIG_DIR / 'geng1992_example.yaml')
 HEXAPOD = geometry_from_file(CONFIG_DIR / 'hexapod.yaml')

@@ -4,22 +4,22 @@
 
 import math
 
-from conftest import CONFIG_DIR, DATA_DIR
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from geometry_msgs.msg import PoseStamped, TwistStamped
 import numpy as np
 from numpy.testing import assert_allclose
 import pytest
 from rclpy.parameter import Parameter
-from ros_harness import RosHarness
 from scipy.spatial.transform import Rotation
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 
-from stewart_ros.core import ik
-from stewart_ros.core.config import geometry_from_file
+from stewart_ros.core.hexapod import ik
+from stewart_ros.core.hexapod.params import geometry_from_file
 from stewart_ros.nodes.common import StartupError
 from stewart_ros.nodes.ik_node import IKNode
+from support.mechanisms import CONFIG_DIR, DATA_DIR
+from support.ros_harness import RosHarness
 
 HEXAPOD_FILE = CONFIG_DIR / 'hexapod.yaml'
 HEXAPOD = geometry_from_file(HEXAPOD_FILE)
@@ -160,7 +160,7 @@ def test_bad_params_file_stops_start_up():
 
 def test_prs3_mechanism_commands_sliders_and_reached_pose():
     from stewart_ros.core import prs3
-    from stewart_ros.core.mechanism import mechanism_from_file
+    from stewart_ros.core.registry import mechanism_from_file
     config = CONFIG_DIR / 'prs3_li_xu2005.yaml'
     geometry = mechanism_from_file(config).geometry
     with RosHarness() as ros:

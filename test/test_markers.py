@@ -2,17 +2,18 @@
 # SPDX-License-Identifier: Apache-2.0
 """Markers: scene geometry against IK, colours at the limits, the node in-process."""
 
-from conftest import CONFIG_DIR
 from geometry_msgs.msg import PoseStamped
 import numpy as np
 from numpy.testing import assert_allclose
 import pytest
-from ros_harness import RosHarness
 
-from stewart_ros.core import ik
-from stewart_ros.core.mechanism import mechanism_from_file
+from stewart_ros.core.hexapod import ik
+from stewart_ros.core.registry import mechanism_from_file
 from stewart_ros.core.visual import scene, usage_colour
 from stewart_ros.nodes.marker_node import MarkerNode
+from support.mechanisms import CONFIG_DIR
+from support.ros_harness import RosHarness
+
 from visualization_msgs.msg import MarkerArray
 
 

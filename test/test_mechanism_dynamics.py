@@ -2,21 +2,25 @@
 # SPDX-License-Identifier: Apache-2.0
 """One dynamics interface for both mechanisms: models, defaults, reachability and physics."""
 
-from conftest import CONFIG_DIR
 import numpy as np
 from numpy.testing import assert_allclose
 import pytest
 from scipy.spatial.transform import Rotation
 
 from stewart_ros.core import prs3
-from stewart_ros.core.config import load_params_file
-from stewart_ros.core.dynamics import make_dynamics_model
-from stewart_ros.core.dynamics_base import DynamicsError, make_trajectory
-from stewart_ros.core.mass_properties import mass_properties_from_parameters
-from stewart_ros.core.mechanism import mechanism_from_parameters
-from stewart_ros.core.mechanism_dynamics import (dynamics_from_parameters, force_limits,
-                                                 MODELS, prs3_coordinates, resolve_model)
+from stewart_ros.core.dynamics import dynamics_from_parameters, force_limits, resolve_model
+from stewart_ros.core.hexapod.dynamics.models import make_dynamics_model
+from stewart_ros.core.hexapod.mass_properties import mass_properties_from_parameters
+from stewart_ros.core.params import load_params_file
 from stewart_ros.core.prs3.energy import mechanism_energy
+from stewart_ros.core.prs3.models import coordinates_of_motions
+from stewart_ros.core.registry import mechanism_class, MECHANISMS
+from stewart_ros.core.registry import mechanism_from_parameters
+from stewart_ros.core.trajectory import DynamicsError, make_trajectory
+from support.mechanisms import CONFIG_DIR
+
+#: The models of each mechanism, the default first.
+MODELS = {name: m.dynamics_models for name, m in MECHANISMS.items()}
 
 HEXAPOD = load_params_file(CONFIG_DIR / 'hexapod.yaml')
 PRS3 = load_params_file(CONFIG_DIR / 'prs3_li_xu2005.yaml')
@@ -41,7 +45,7 @@ def test_defaults_resolve_per_mechanism_and_bad_names_are_named():
     assert build(HEXAPOD)[1].model == 'lagrange'
     assert build(PRS3)[1].model == 'full'
     assert build(PRS3, dynamics_model='auto')[1].model == 'full'
-    assert resolve_model('3prs', 'simplified') == 'simplified'
+    assert resolve_model(mechanism_class('3prs'), 'simplified') == 'simplified'
     with pytest.raises(DynamicsError, match='dynamics_model.*full, full_virtual_work'):
         build(PRS3, dynamics_model='lagrange')
     with pytest.raises(DynamicsError, match='dynamics_model.*lagrange, energy_balance'):
@@ -82,7 +86,7 @@ def test_batched_coordinates_equal_the_per_sample_conversion():
     P = rng.normal(0.0, 0.3, (n, 3))
     Q = Rotation.from_rotvec(rng.normal(0.0, 0.6, (n, 3))).as_quat()
     XI, XID = rng.normal(0.0, 1.0, (n, 6)), rng.normal(0.0, 5.0, (n, 6))
-    x, xd, xdd = prs3_coordinates(P, Rotation.from_quat(Q).as_matrix(), XI, XID)
+    x, xd, xdd = coordinates_of_motions(P, Rotation.from_quat(Q).as_matrix(), XI, XID)
     for k in range(n):
         expected = prs3.coordinates_from_motion(P[k], Q[k], XI[k], XID[k])
         for got, want in zip((x[k], xd[k], xdd[k]), expected):

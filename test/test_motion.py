@@ -6,7 +6,7 @@ import numpy as np
 from numpy.testing import assert_allclose
 from scipy.spatial.transform import Rotation
 
-from stewart_ros.core.motion import demo_motion
+from stewart_ros.sim.motion import demo_motion
 
 
 def test_twist_and_acceleration_match_finite_differences():

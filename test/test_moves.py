@@ -15,18 +15,18 @@ import math
 import threading
 import time
 
-from conftest import CONFIG_DIR
-from motion_cases import homogeneous, make_generator, run
 import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from stewart_ros.core import ik
-from stewart_ros.core.frames import BASE, TOOL, WORK
-from stewart_ros.core.mechanism import mechanism_from_file
-from stewart_ros.core.motion_params import motion_config_from_parameters
-from stewart_ros.core.moves import IDLE, MotionError, MotionGenerator, MOVING, STOPPING
+from stewart_ros.core.hexapod import ik
+from stewart_ros.core.motion.frames import BASE, TOOL, WORK
+from stewart_ros.core.motion.moves import IDLE, MotionError, MotionGenerator, MOVING, STOPPING
+from stewart_ros.core.motion.params import motion_config_from_parameters
 from stewart_ros.core.pose import PoseError
+from stewart_ros.core.registry import mechanism_from_file
+from support.mechanisms import CONFIG_DIR
+from support.motion_cases import homogeneous, make_generator, run
 
 HEXAPOD = CONFIG_DIR / 'hexapod.yaml'
 EPS = np.finfo(float).eps

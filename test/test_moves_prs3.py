@@ -9,19 +9,19 @@ other two coordinates and the yaw follow from the constraints; the plan reports 
 the reached tool pose is from the requested one.
 """
 
-from conftest import CONFIG_DIR
-from motion_cases import homogeneous, make_generator, run
 import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
 from stewart_ros.core import prs3
-from stewart_ros.core.frames import BASE, WORK
-from stewart_ros.core.mechanism import mechanism_from_file
-from stewart_ros.core.motion_params import motion_config_from_parameters
-from stewart_ros.core.moves import IDLE, MotionGenerator
+from stewart_ros.core.motion.frames import BASE, WORK
+from stewart_ros.core.motion.moves import IDLE, MotionGenerator
+from stewart_ros.core.motion.params import motion_config_from_parameters
 from stewart_ros.core.prs3.fast import fast_kinematics
 from stewart_ros.core.prs3.fast_motion import fast_motion
+from stewart_ros.core.registry import mechanism_from_file
+from support.mechanisms import CONFIG_DIR
+from support.motion_cases import homogeneous, make_generator, run
 
 PRS3 = CONFIG_DIR / 'prs3_li_xu2005.yaml'
 DT = 1e-3

@@ -4,13 +4,13 @@
 
 import math
 
-from conftest import CONFIG_DIR
 import pytest
 import rclpy
 from rclpy.context import Context
 
-from stewart_ros.core.config import ConfigError, load_params_file
+from stewart_ros.core.params import ConfigError, load_params_file
 from stewart_ros.core.params_file import ParamsFileError, read_params_file, scalar_value
+from support.mechanisms import CONFIG_DIR
 
 #: Scalar spellings where YAML 1.1 (PyYAML) and rcl disagree, and the usual ones.
 SCALARS = [

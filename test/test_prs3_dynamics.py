@@ -17,7 +17,7 @@ from numpy.testing import assert_allclose
 import pytest
 from scipy.spatial.transform import Rotation
 
-from stewart_ros.core.config import load_params_file
+from stewart_ros.core.params import load_params_file
 from stewart_ros.core.prs3 import (coordinates_from_motion, platform_motion,
                                    prs3_geometry_from_parameters)
 from stewart_ros.core.prs3.dynamics import (FULL, FULL_VIRTUAL_WORK, inverse_dynamics,

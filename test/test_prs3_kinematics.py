@@ -12,18 +12,17 @@ import pytest
 from scipy.optimize import fsolve
 from scipy.spatial.transform import Rotation
 
-from stewart_ros.core.config import ConfigError, load_params_file
-from stewart_ros.core.geometry import GeometryError
+from stewart_ros.core.params import ConfigError, load_params_file
 from stewart_ros.core.prs3 import (constraint_residuals, coordinates_from_motion,
                                    coordinates_from_pose, forward_kinematics_all,
                                    forward_kinematics_newton, jacobian, platform_motion,
                                    prs3_geometry_from_file, prs3_geometry_from_parameters,
-                                   Prs3FKTracker, ROOT_LOWER, ROOT_UPPER, select_mode,
-                                   solve_ik)
+                                   Prs3FKTracker, ROOT_LOWER, ROOT_UPPER, select_mode, solve_ik)
 from stewart_ros.core.prs3.fk_result import AMBIGUOUS, CONVERGED, OUT_OF_NEIGHBOURHOOD
 from stewart_ros.core.prs3.kinematics import LIMIT, OK, SLIDER_MAX, UNREACHABLE
 from stewart_ros.core.prs3.motion import slider_jacobian
 from stewart_ros.core.prs3.orientation import euler_to_matrix, matrix_to_euler, parasitic_yaw
+from stewart_ros.core.validation import GeometryError
 
 CONFIG = Path(__file__).resolve().parents[1] / 'config' / 'prs3_li_xu2005.yaml'
 PARAMS = load_params_file(CONFIG)

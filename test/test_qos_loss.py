@@ -14,7 +14,6 @@ change what the node actually creates.
 
 import time
 
-from conftest import CONFIG_DIR
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseStamped
 import numpy as np
@@ -22,14 +21,15 @@ from numpy.testing import assert_allclose
 import pytest
 import rclpy
 from rclpy.qos import QoSProfile, ReliabilityPolicy
-from ros_harness import overrides, RosHarness
 from sensor_msgs.msg import JointState
 
 from stewart_ros.benchmarks.load import index_of, motion_stream, sensor_qos_preserved
-from stewart_ros.core.fk_tracker import pose_distance
 from stewart_ros.core.pose import quaternion_to_matrix
+from stewart_ros.core.tracking import pose_distance
 from stewart_ros.nodes.fk_node import FKNode
 from stewart_ros.nodes.ik_node import IKNode
+from support.mechanisms import CONFIG_DIR
+from support.ros_harness import overrides, RosHarness
 
 HEXAPOD_FILE = CONFIG_DIR / 'hexapod.yaml'
 GENG_FILE = CONFIG_DIR / 'geng1992_example.yaml'

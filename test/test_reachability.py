@@ -4,15 +4,15 @@
 
 import json
 
-from conftest import CONFIG_DIR
 import numpy as np
 import pytest
 
 from stewart_ros.cli import main
-from stewart_ros.core.mechanism import mechanism_from_file
 from stewart_ros.core.reachability import check_poses
+from stewart_ros.core.registry import mechanism_from_file
 from stewart_ros.core.trajectory_csv import (ACCELERATION, POSE, read_trajectory,
                                              TrajectoryFileError, TWIST, write_csv)
+from support.mechanisms import CONFIG_DIR
 
 HEXAPOD = CONFIG_DIR / 'hexapod.yaml'
 

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import ruckig
 
-from stewart_ros.core.ruckig_sampling import sample_with_at_time, SampledTrajectory
+from stewart_ros.core.motion.ruckig_sampling import sample_with_at_time, SampledTrajectory
 
 
 def random_trajectory(rng, *, moving, interface, synchronization, dofs=6):

@@ -17,14 +17,14 @@ import random
 import signal
 import time
 
-from conftest import CONFIG_DIR
-from node_processes import NodeProcess, UNCLEAN
 import pytest
 import rclpy
 from rclpy.context import Context
 from rclpy.node import Node
 
 from stewart_ros.bringup import NODES
+from support.mechanisms import CONFIG_DIR
+from support.node_processes import NodeProcess, UNCLEAN
 
 CONFIG = CONFIG_DIR / 'hexapod.yaml'
 CYCLES = 50

@@ -2,15 +2,15 @@
 # SPDX-License-Identifier: Apache-2.0
 """The actuator simulator in-process: starts at home, follows commands, holds its stops."""
 
-from conftest import CONFIG_DIR
 import numpy as np
 from numpy.testing import assert_allclose
-from ros_harness import RosHarness
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 
-from stewart_ros.core.mechanism import mechanism_from_file
+from stewart_ros.core.registry import mechanism_from_file
 from stewart_ros.nodes.sim_node import SimNode
+from support.mechanisms import CONFIG_DIR
+from support.ros_harness import RosHarness
 
 
 def test_sim_follows_commands_from_home():

@@ -15,7 +15,6 @@ latencies are printed, not asserted.
 
 import math
 
-from conftest import CONFIG_DIR
 from geometry_msgs.msg import PoseStamped
 import numpy as np
 from numpy.testing import assert_allclose
@@ -25,10 +24,13 @@ from sensor_msgs.msg import JointState
 from stewart_ros.benchmarks.load import motion_stream, Session
 from stewart_ros.benchmarks.soak import (dynamics_factory, fk_factory, ik_factory,
                                          soak_nodes_process, together_case)
-from stewart_ros.core.config import geometry_from_file, load_params_file
-from stewart_ros.core.dynamics import make_dynamics_model
-from stewart_ros.core.dynamics_base import make_trajectory
-from stewart_ros.core.mass_properties import mass_properties_from_parameters
+from stewart_ros.core.hexapod.dynamics.models import make_dynamics_model
+from stewart_ros.core.hexapod.mass_properties import mass_properties_from_parameters
+from stewart_ros.core.hexapod.params import geometry_from_file
+from stewart_ros.core.params import load_params_file
+from stewart_ros.core.trajectory import make_trajectory
+from support.mechanisms import CONFIG_DIR
+
 from trajectory_msgs.msg import MultiDOFJointTrajectory
 
 HEXAPOD_FILE = CONFIG_DIR / 'hexapod.yaml'

@@ -16,17 +16,15 @@ import os
 import subprocess
 import sys
 
-from conftest import CONFIG_DIR, ROOT
 import pytest
 import rclpy
 from rclpy.context import Context
 from rclpy.parameter import Parameter
 from rclpy.parameter_client import AsyncParameterClient
-from ros_harness import RosHarness
 
 from stewart_ros.cli import main as stewart
-from stewart_ros.core.config import (BOOL, DOUBLE, DOUBLE_ARRAY, INTEGER, load_params_file,
-                                     STRING, STRING_ARRAY)
+from stewart_ros.core.params import (BOOL, DOUBLE, DOUBLE_ARRAY, INTEGER, load_params_file, STRING,
+                                     STRING_ARRAY)
 from stewart_ros.nodes.common import run, StartupError
 from stewart_ros.nodes.dynamics_node import DynamicsNode
 from stewart_ros.nodes.fk_node import FKNode
@@ -34,7 +32,10 @@ from stewart_ros.nodes.ik_node import IKNode
 from stewart_ros.nodes.marker_node import MarkerNode
 from stewart_ros.nodes.sim_node import SimNode
 from stewart_ros.nodes.specs import node_parameter_modules, node_specs, suite_specs
-from test_hardening_support import trajectory_msg
+from support.hardening import trajectory_msg
+from support.mechanisms import CONFIG_DIR, ROOT
+from support.ros_harness import RosHarness
+
 import yaml
 
 NODES = (IKNode, FKNode, DynamicsNode, SimNode, MarkerNode)

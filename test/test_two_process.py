@@ -12,18 +12,18 @@ import signal
 import subprocess
 import sys
 
-from conftest import CONFIG_DIR, ROOT
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from geometry_msgs.msg import PoseStamped
 import numpy as np
 from numpy.testing import assert_allclose
-from ros_harness import RosHarness
 from scipy.spatial.transform import Rotation
 from std_srvs.srv import Trigger
 
-from stewart_ros.core.config import geometry_from_file
+from stewart_ros.core.hexapod.params import geometry_from_file
 from stewart_ros.nodes.fk_node import FKNode
-from test_hardening_support import pose_msg
+from support.hardening import pose_msg
+from support.mechanisms import CONFIG_DIR, ROOT
+from support.ros_harness import RosHarness
 
 HEXAPOD_FILE = CONFIG_DIR / 'hexapod.yaml'
 HEXAPOD = geometry_from_file(HEXAPOD_FILE)

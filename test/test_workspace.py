@@ -2,15 +2,16 @@
 # SPDX-License-Identifier: Apache-2.0
 """Workspace maps against per-point IK, and the orientation range at its boundary."""
 
-from conftest import CONFIG_DIR
 import numpy as np
 from numpy.testing import assert_allclose
 import pytest
 from scipy.spatial.transform import Rotation
 
-from stewart_ros.core import ik
-from stewart_ros.core.mechanism import mechanism_from_file
-from stewart_ros.core.workspace import orientation_range, position_slice, tilt_slice
+from stewart_ros.core.hexapod import ik
+from stewart_ros.core.hexapod.workspace import orientation_range, position_slice
+from stewart_ros.core.prs3.workspace import tilt_slice
+from stewart_ros.core.registry import mechanism_from_file
+from support.mechanisms import CONFIG_DIR
 
 HEXAPOD = mechanism_from_file(CONFIG_DIR / 'hexapod.yaml').geometry
 

@@ -13,12 +13,14 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from stewart_ros.benchmarks.timing import Row, time_per_call
-from stewart_ros.core.config import geometry_from_file
-from stewart_ros.core.dynamics import LagrangeDynamics
-from stewart_ros.core.dynamics_base import make_trajectory
-from stewart_ros.core.dynamics_reference import LagrangianReference
-from stewart_ros.core.energy_balance import EnergyBalanceDynamics
-from stewart_ros.core.mass_properties import mass_properties_from_parameters
+from stewart_ros.configs import config_path
+from stewart_ros.core.hexapod.dynamics.energy_balance import EnergyBalanceDynamics
+from stewart_ros.core.hexapod.dynamics.lagrange import LagrangeDynamics
+from stewart_ros.core.hexapod.dynamics.reference import LagrangianReference
+from stewart_ros.core.hexapod.mass_properties import mass_properties_from_parameters
+from stewart_ros.core.hexapod.params import geometry_from_file
+from stewart_ros.core.params import load_params_file
+from stewart_ros.core.trajectory import make_trajectory
 
 #: Per-sample target of the massive-leg model, us.
 TARGET_US = 100.0
@@ -61,8 +63,6 @@ def canonical_form_forces(model, p, R, xi, xid, wrench):
 
 def run(quick: bool = False) -> list:
     """Benchmark both models on the shipped laboratory hexapod; returns rows."""
-    from stewart_ros.bench import config_path
-    from stewart_ros.core.config import load_params_file
     path = config_path('hexapod.yaml')
     geometry = geometry_from_file(path)
     mass = mass_properties_from_parameters(load_params_file(path), geometry)

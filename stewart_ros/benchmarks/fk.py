@@ -26,18 +26,19 @@ from scipy.optimize import fsolve
 from scipy.spatial.transform import Rotation
 
 from stewart_ros.benchmarks.timing import Row, time_per_call
-from stewart_ros.core import ik
-from stewart_ros.core.fk_closed_form import ClosedFormFK
-from stewart_ros.core.fk_newton import NewtonFK
-from stewart_ros.core.fk_tracker import FKTracker
-from stewart_ros.core.geometry import make_stewart_geometry
-from stewart_ros.core.motion import demo_motion
+from stewart_ros.configs import config_path
+from stewart_ros.core.hexapod import ik
+from stewart_ros.core.hexapod.fk.closed_form import ClosedFormFK
+from stewart_ros.core.hexapod.fk.newton import NewtonFK
+from stewart_ros.core.hexapod.geometry import make_stewart_geometry
+from stewart_ros.core.hexapod.mechanism import StewartMechanism
+from stewart_ros.core.hexapod.params import geometry_from_file
 from stewart_ros.core.pose import quaternion_to_matrix
+from stewart_ros.core.tracking import FKTracker
+from stewart_ros.sim.motion import demo_motion
 
 
 def _config(name):
-    from stewart_ros.bench import config_path
-    from stewart_ros.core.config import geometry_from_file
     return geometry_from_file(config_path(name))
 
 
@@ -170,7 +171,7 @@ def _tracker_per_update(geometry, repeat: int, count: int = 400) -> float:
     from the first pose (so every pass does the same work).
     """
     samples, lengths = _stream(geometry, count)
-    tracker = FKTracker(geometry)
+    tracker = FKTracker(StewartMechanism(geometry))
     best = float('inf')
     for _ in range(repeat):
         tracker.reset(samples[0].position, samples[0].quaternion)
@@ -193,7 +194,8 @@ def _newton_replay(geometry, repeat: int, count: int = 400):
     :returns: ``(seconds per solve, mean steps, mean factorisations)``.
     """
     samples, lengths = _stream(geometry, count)
-    tracker = FKTracker(geometry, initial_pose=(samples[0].position, samples[0].quaternion))
+    tracker = FKTracker(StewartMechanism(geometry),
+                        initial_pose=(samples[0].position, samples[0].quaternion))
     solver = tracker.backend._newton
     calls = []
     solve = solver.solve

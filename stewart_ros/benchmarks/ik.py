@@ -2,12 +2,18 @@
 # SPDX-License-Identifier: Apache-2.0
 """Inverse-kinematics benchmarks: one pose, a batch, and the IK node against a relay."""
 
+from geometry_msgs.msg import PoseStamped
 import numpy as np
 from scipy.spatial.transform import Rotation
+from sensor_msgs.msg import JointState
 
+from stewart_ros.benchmarks.latency import latency_rows, node_latency
 from stewart_ros.benchmarks.timing import Row, time_per_call
-from stewart_ros.core import ik
-from stewart_ros.core.config import geometry_from_file, load_params_file
+from stewart_ros.core.hexapod import ik
+from stewart_ros.core.hexapod.params import geometry_from_file
+from stewart_ros.core.params import load_params_file
+from stewart_ros.nodes.ik_node import IKNode
+from stewart_ros.parameters import parameter_overrides
 
 
 def _poses(geometry, n, seed=1):
@@ -59,13 +65,6 @@ def run(config, quick: bool = False) -> list:
 
 def node_rows(config, count: int) -> list:
     """Pose-to-lengths latency of ik_node next to a relay (same executor and messages)."""
-    from geometry_msgs.msg import PoseStamped
-    from sensor_msgs.msg import JointState
-
-    from stewart_ros.benchmarks.latency import latency_rows, node_latency
-    from stewart_ros.nodes.ik_node import IKNode
-    from stewart_ros.parameters import parameter_overrides
-
     geometry = geometry_from_file(config)
     params = load_params_file(config)
     P, Q = _poses(geometry, count + 100)

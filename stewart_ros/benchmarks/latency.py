@@ -17,6 +17,9 @@ import rclpy
 from rclpy.context import Context
 from rclpy.node import Node
 
+from stewart_ros.benchmarks.timing import Row
+from stewart_ros.nodes.spin import make_executor
+
 
 #: Time between the stamps of consecutive inputs, ns.
 STAMP_STEP_NS = 10_000_000
@@ -80,7 +83,6 @@ def node_latency(node_factory, in_type, in_topic, out_type, out_topic, make_inpu
     """
     context = Context()
     rclpy.init(context=context)
-    from stewart_ros.bringup import make_executor
     executor = make_executor(executor, context)
     probe = rclpy.create_node('latency_probe', context=context)
     node = node_factory(context)
@@ -106,7 +108,6 @@ def node_latency(node_factory, in_type, in_topic, out_type, out_topic, make_inpu
 
 def latency_rows(name, node_lat, relay_lat, *, target_ratio=None):
     """Median and p99 rows (µs) of a node next to the relay."""
-    from stewart_ros.benchmarks.timing import Row
     med, relay_med = statistics.median(node_lat) * 1e6, statistics.median(relay_lat) * 1e6
     p99, relay_p99 = np.percentile(node_lat, 99) * 1e6, np.percentile(relay_lat, 99) * 1e6
     return [Row(f'{name} latency median', med, 'us', None if target_ratio is None

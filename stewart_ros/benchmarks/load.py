@@ -40,9 +40,11 @@ from rclpy.qos import QoSProfile, ReliabilityPolicy
 from scipy.spatial.transform import Rotation
 from sensor_msgs.msg import JointState
 
-from stewart_ros.core import ik
-from stewart_ros.core.mechanism import mechanism_from_file
-from stewart_ros.core.motion import demo_motion
+from stewart_ros.core.hexapod import ik
+from stewart_ros.core.registry import mechanism_from_file
+from stewart_ros.nodes.spin import make_executor
+from stewart_ros.sim.motion import demo_motion
+
 from trajectory_msgs.msg import MultiDOFJointTrajectory, MultiDOFJointTrajectoryPoint
 
 #: Time between the stamps (and motion samples) of consecutive inputs, ns.
@@ -424,7 +426,6 @@ class Session:
     def __enter__(self):
         from rclpy.context import Context
 
-        from stewart_ros.bringup import make_executor
         self.context = Context()
         rclpy.init(context=self.context)
         self.executor = make_executor(self._kind, self.context)

@@ -3,10 +3,11 @@
 """
 Motion-layer benchmarks: the command cycle and the pre-check of a move.
 
-* One command cycle (:meth:`~stewart_ros.core.moves.MotionGenerator.step`: Ruckig sample,
+* One command cycle (:meth:`~stewart_ros.core.motion.moves.MotionGenerator.step`: Ruckig sample,
   frames, actuator lengths, rates and accelerations, every limit check) next to the
   single-pose inverse kinematics with rates that servo mode runs per target.
-* The pre-check of a 2 s move at 1 kHz (:meth:`~stewart_ros.core.moves.MotionGenerator.check`:
+* The pre-check of a 2 s move at 1 kHz
+  (:meth:`~stewart_ros.core.motion.moves.MotionGenerator.check`:
   plan, sample every cycle, batch kinematics with rates and accelerations, strokes, cones,
   Cartesian and actuator limits) next to the batch inverse kinematics (lengths and limits)
   of as many poses, and the vectorised sampling of a Ruckig trajectory next to ``at_time``
@@ -16,14 +17,15 @@ Motion-layer benchmarks: the command cycle and the pre-check of a move.
 import numpy as np
 import ruckig
 
-from stewart_ros.bench import config_path
 from stewart_ros.benchmarks.timing import Row, time_per_call
-from stewart_ros.core import ik, prs3
-from stewart_ros.core.frames import BASE
-from stewart_ros.core.mechanism import mechanism_from_file
-from stewart_ros.core.motion_params import motion_config_from_parameters
-from stewart_ros.core.moves import MotionGenerator, MOVING
-from stewart_ros.core.ruckig_sampling import sample_with_at_time, SampledTrajectory
+from stewart_ros.configs import config_path
+from stewart_ros.core import prs3
+from stewart_ros.core.hexapod import ik
+from stewart_ros.core.motion.frames import BASE
+from stewart_ros.core.motion.moves import MotionGenerator, MOVING
+from stewart_ros.core.motion.params import motion_config_from_parameters
+from stewart_ros.core.motion.ruckig_sampling import sample_with_at_time, SampledTrajectory
+from stewart_ros.core.registry import mechanism_from_file
 
 #: A target 0.07 m and 0.1 rad from home, for the hexapod; a height and tilts for the 3-PRS.
 HEXAPOD_TARGET = ((0.06, 0.04, 0.60), (0.0, 0.05, 0.0, float(np.sqrt(1.0 - 0.05 ** 2))))

@@ -12,11 +12,13 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from stewart_ros.benchmarks.latency import latency_rows, node_latency, STAMP_STEP_NS
-from stewart_ros.core import ik
-from stewart_ros.core.config import load_params_file
-from stewart_ros.core.mechanism import mechanism_from_file
-from stewart_ros.core.motion import demo_motion
+from stewart_ros.core.hexapod import ik
+from stewart_ros.core.params import load_params_file
+from stewart_ros.core.registry import mechanism_from_file
+from stewart_ros.nodes.dynamics_node import DynamicsNode
+from stewart_ros.nodes.fk_node import FKNode
 from stewart_ros.parameters import parameter_overrides
+from stewart_ros.sim.motion import demo_motion
 
 
 def _stream(geometry, count):
@@ -33,7 +35,6 @@ def fk_rows(config, label, count):
     from geometry_msgs.msg import PoseStamped
     from sensor_msgs.msg import JointState
 
-    from stewart_ros.nodes.fk_node import FKNode
     geometry = mechanism_from_file(config).geometry
     params = load_params_file(config)
     samples, lengths = _stream(geometry, count + 40)
@@ -61,7 +62,6 @@ def dynamics_rows(config, count):
     from sensor_msgs.msg import JointState
     from trajectory_msgs.msg import MultiDOFJointTrajectory, MultiDOFJointTrajectoryPoint
 
-    from stewart_ros.nodes.dynamics_node import DynamicsNode
     geometry = mechanism_from_file(config).geometry
     params = load_params_file(config)
     samples, _ = _stream(geometry, count + 40)

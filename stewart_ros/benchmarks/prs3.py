@@ -15,10 +15,10 @@ import numpy as np
 from scipy.optimize import fsolve
 
 from stewart_ros.benchmarks.timing import Row, time_per_call
+from stewart_ros.configs import config_path
 from stewart_ros.core.prs3 import (forward_kinematics_all, forward_kinematics_newton, FULL,
                                    inverse_dynamics, inverse_dynamics_trajectory,
-                                   prs3_geometry_from_file, SIMPLIFIED, slider_positions,
-                                   solve_ik)
+                                   prs3_geometry_from_file, SIMPLIFIED, slider_positions, solve_ik)
 from stewart_ros.core.prs3.fk_all import pair_coefficients
 from stewart_ros.core.prs3.orientation import euler_to_matrix
 
@@ -29,7 +29,6 @@ def _config_path() -> Path:
     source = Path(__file__).resolve().parents[2] / 'config' / CONFIG
     if source.exists():
         return source
-    from stewart_ros.bench import config_path
     return config_path(CONFIG)
 
 

@@ -53,10 +53,14 @@ from pathlib import Path
 import numpy as np
 import rclpy
 
-from stewart_ros.benchmarks.load import (max_rate, motion_stream, passes, PERIOD_SAMPLES,
-                                         rss_kb, Session)
+from stewart_ros.benchmarks.load import (max_rate, motion_stream, passes, PERIOD_SAMPLES, rss_kb,
+                                         Session)
 from stewart_ros.benchmarks.timing import Row
-from stewart_ros.core.config import load_params_file
+from stewart_ros.core.params import load_params_file
+from stewart_ros.nodes.dynamics_node import DynamicsNode
+from stewart_ros.nodes.fk_node import FKNode
+from stewart_ros.nodes.ik_node import IKNode
+from stewart_ros.nodes.spin import make_executor
 from stewart_ros.parameters import parameter_overrides
 
 #: Offered rate, Hz.
@@ -75,7 +79,6 @@ FK_RELIABLE = {'qos_overrides./joint_states.subscription.reliability': 'reliable
 
 def ik_factory(config, **extra):
     """``factory(context)`` of an ik_node configured by ``config`` (plus ``extra``)."""
-    from stewart_ros.nodes.ik_node import IKNode
     params = dict(load_params_file(config), **extra.pop('params', {}))
     return lambda ctx: IKNode(context=ctx, parameter_overrides=parameter_overrides(params),
                               **extra)
@@ -83,7 +86,6 @@ def ik_factory(config, **extra):
 
 def fk_factory(config, stream, **extra):
     """``factory(context)`` of an fk_node starting at the stream's first pose, reliable."""
-    from stewart_ros.nodes.fk_node import FKNode
     params = dict(load_params_file(config), fk_initial_pose=stream.initial_pose(0),
                   **FK_RELIABLE)
     params.update(extra.pop('params', {}))
@@ -93,7 +95,6 @@ def fk_factory(config, stream, **extra):
 
 def dynamics_factory(config, **extra):
     """``factory(context)`` of a dynamics_node configured by ``config``."""
-    from stewart_ros.nodes.dynamics_node import DynamicsNode
     params = dict(load_params_file(config), **extra.pop('params', {}))
     return lambda ctx: DynamicsNode(context=ctx,
                                     parameter_overrides=parameter_overrides(params), **extra)
@@ -198,7 +199,6 @@ def _serve_together(config: str, count: int, depth, ready, stop) -> None:
     """Run the three nodes of :func:`together_case` on one events executor until ``stop``."""
     from rclpy.context import Context
 
-    from stewart_ros.bringup import make_executor
     factories, _, _ = together_case(Path(config), count, depth)
     context = Context()
     rclpy.init(context=context)

@@ -11,8 +11,7 @@ file, or a node's view of it, would stop a node).
 """
 
 from stewart_ros.cli.common import fail
-from stewart_ros.core.config import ConfigError
-from stewart_ros.core.mechanism import STEWART
+from stewart_ros.core.params import ConfigError
 from stewart_ros.core.params_file import ALL_NODES, ParamsFileError, read_params_file
 from stewart_ros.nodes.gate import check_parameters, UNKNOWN_HINT
 
@@ -22,17 +21,6 @@ def register(subparsers) -> None:
     p = subparsers.add_parser('check-config', help='validate a params file as the nodes do')
     p.add_argument('file', help='params file (YAML)')
     p.set_defaults(func=run)
-
-
-def describe(mechanism) -> str:
-    """Summarise a mechanism in a few words."""
-    if mechanism.name != STEWART:
-        return f'{mechanism.name} mechanism, actuators ' + ', '.join(mechanism.actuator_names)
-    g = mechanism.geometry
-    if not g.is_6_3:
-        return 'general 6-6 geometry'
-    return '6-3 class, legs meeting at ' + ', '.join(
-        f'{g.leg_names[i]}/{g.leg_names[j]}' for i, j in g.pairs)
 
 
 def views(parsed) -> list:
@@ -87,5 +75,5 @@ def run(args) -> int:
     count = len(set().union(*parsed.sections.values()))
     sections = '' if list(parsed.sections) == [ALL_NODES] else \
         '; sections ' + ', '.join(parsed.sections)
-    print(f'{args.file}: OK ({describe(mechanism)}; {count} parameters{sections})')
+    print(f'{args.file}: OK ({mechanism.describe()}; {count} parameters{sections})')
     return 0

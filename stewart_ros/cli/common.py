@@ -8,7 +8,7 @@ import sys
 
 import numpy as np
 
-from stewart_ros.core.config import ConfigError, LENGTH_BOUND, load_params_file
+from stewart_ros.core.params import ConfigError, LENGTH_BOUND, load_params_file
 from stewart_ros.core.pose import PoseError, validate_pose
 from stewart_ros.nodes.gate import check_parameters, UNKNOWN_HINT
 

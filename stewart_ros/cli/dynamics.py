@@ -24,8 +24,9 @@ import sys
 import numpy as np
 
 from stewart_ros.cli.common import fail, load_checked
-from stewart_ros.core.dynamics_base import DynamicsError
-from stewart_ros.core.mechanism_dynamics import dynamics_from_parameters, MODEL_NAMES
+from stewart_ros.core.dynamics import dynamics_from_parameters
+from stewart_ros.core.registry import DYNAMICS_MODEL_NAMES
+from stewart_ros.core.trajectory import DynamicsError
 from stewart_ros.core.trajectory_csv import read_trajectory, TrajectoryFileError, write_csv
 
 
@@ -34,7 +35,7 @@ def register(subparsers) -> None:
     p = subparsers.add_parser('dynamics', help='actuator forces along a trajectory (CSV)')
     p.add_argument('--config', required=True, help='params file (YAML) with mass properties')
     p.add_argument('--trajectory', required=True, help='trajectory CSV file (SI, base frame)')
-    p.add_argument('--model', choices=MODEL_NAMES, default=None,
+    p.add_argument('--model', choices=DYNAMICS_MODEL_NAMES, default=None,
                    help='dynamics model (default: dynamics_model of the config, else '
                         'lagrange for a hexapod, full for a 3-PRS)')
     p.add_argument('--out', help='output CSV file (default: stdout)')
@@ -108,7 +109,7 @@ def run(args) -> int:
         writer = csv.writer(sys.stdout)
         writer.writerow(header(count))
         writer.writerows([repr(float(v)) for v in row] for row in rows)
-    limit_name = 'leg_force_limit' if dynamics.accepts_wrench else 'actuator_force_limit'
+    limit_name = dynamics.force_limit_parameter
     lines, over = _summary(out.names, table.t, out.forces, out.force_limit, limit_name)
     print(f'{dynamics.model}: {len(table)} samples; peak actuator forces:', file=sys.stderr)
     for line in lines:

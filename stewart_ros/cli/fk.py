@@ -19,14 +19,10 @@ hexapod solved by Newton) or ``unknown``; infinite distances are written as ``nu
 
 import math
 
-from stewart_ros.cli.common import (bounded_or_fail, fail, load_mechanism, pose_or_fail,
-                                    print_json)
-from stewart_ros.core.config import LENGTH_BOUND
-from stewart_ros.core.fk_backends import make_backend, NoCandidates
-from stewart_ros.core.fk_closed_form import ClosedFormFK, FKInputError
-from stewart_ros.core.fk_newton import NewtonFK
-from stewart_ros.core.fk_tracker import FKTracker
-from stewart_ros.core.mechanism import STEWART
+from stewart_ros.cli.common import bounded_or_fail, fail, load_mechanism, pose_or_fail, print_json
+from stewart_ros.core.candidates import FKInputError
+from stewart_ros.core.params import LENGTH_BOUND
+from stewart_ros.core.tracking import FKTracker
 
 
 def register(subparsers) -> None:
@@ -60,7 +56,7 @@ def run(args) -> int:
     geometry = mechanism.geometry
     if not bounded_or_fail(args.lengths, LENGTH_BOUND, '--lengths', 'm'):
         return 2
-    backend = make_backend(geometry)
+    backend = mechanism.fk_backend()
     try:
         lengths = backend.check(args.lengths)
     except FKInputError as err:
@@ -74,42 +70,24 @@ def run(args) -> int:
         return fail(f'--delta: {args.delta} m is not a finite positive distance')
     data = {'mechanism': mechanism.name, 'leg_names': list(geometry.leg_names),
             'lengths': [float(v) for v in lengths]}
-    ok = True
-    if mechanism.name != STEWART:
-        try:
-            modes, _ = backend.acquisition(lengths)
-        except NoCandidates as err:
-            data.update(method='all_modes', status='no_real_solution', num_modes=0,
-                        reason=err.reason, modes=[])
-            ok = False
-        else:
-            data.update(method='all_modes', status='ok', num_modes=len(modes.residuals))
-            if args.all or near is None:
-                data['modes'] = [_mode(p, q, r) for p, q, r in zip(
-                    modes.positions, modes.quaternions, modes.residuals)]
-    elif geometry.is_6_3:
-        result = ClosedFormFK(geometry).solve(lengths)
-        data.update(method='closed_form', status=result.status.value,
-                    num_modes=result.num_modes)
-        if result.reason:
-            data['reason'] = result.reason
-        if args.all or near is None:
-            data['modes'] = [_mode(p, q, r) for p, q, r in zip(
-                result.positions, result.quaternions, result.residuals)]
-        ok = result.num_modes > 0
+    seed = near if near is not None else (geometry.home_position, geometry.home_quaternion)
+    solved = backend.solve(lengths, *seed)
+    c = solved.candidates
+    data.update(method=solved.method, status=solved.status)
+    if solved.every_mode:
+        data['num_modes'] = len(c.residuals)
     else:
-        seed = near if near is not None else (geometry.home_position,
-                                              geometry.home_quaternion)
-        result = NewtonFK(geometry).solve(lengths, *seed)
-        data.update(method='newton', status=result.status.value,
-                    iterations=result.iterations)
-        data['modes'] = [_mode(result.position, result.quaternion, result.residual)] \
-            if result.converged else []
-        ok = result.converged
+        data['iterations'] = solved.iterations
+    if solved.reason:
+        data['reason'] = solved.reason
+    if args.all or near is None or not solved.every_mode or not c.residuals:
+        data['modes'] = [_mode(p, q, r) for p, q, r in zip(c.positions, c.quaternions,
+                                                           c.residuals)]
+    ok = bool(c.residuals)
     data['solver_status'] = data['status']
     if near is not None:
         # A fixed delta about the given pose: no actuator speed or motion bound applies.
-        tracker = FKTracker(geometry, delta_floor=args.delta, delta_margin=0.0,
+        tracker = FKTracker(mechanism, delta_floor=args.delta, delta_margin=0.0,
                             max_actuator_speed=math.inf, max_motion=math.inf,
                             initial_pose=near)
         chosen = tracker.update(lengths, 1e-3, every_mode=True)

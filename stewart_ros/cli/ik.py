@@ -5,9 +5,6 @@
 import numpy as np
 
 from stewart_ros.cli.common import bounded_or_fail, fail, mechanism_and_pose, print_json
-from stewart_ros.core import ik
-from stewart_ros.core.mechanism import STEWART
-from stewart_ros.core.pose import quaternion_to_matrix
 from stewart_ros.core.trajectory_csv import BOUNDS
 
 #: Largest |value| of --twist (m/s, rad/s), as in trajectory files.
@@ -51,9 +48,6 @@ def run(args) -> int:
     data['jacobian_condition_number'] = mechanism.condition_number(*reached)
     if answer.reached is not None:
         data['reached_pose'] = np.r_[answer.reached[0], answer.reached[1]].tolist()
-    if mechanism.name == STEWART:
-        solution = ik.solve(mechanism.geometry, position, quaternion_to_matrix(quaternion))
-        data['base_joint_angles'] = solution.base_joint_angles.tolist()
-        data['platform_joint_angles'] = solution.platform_joint_angles.tolist()
+    data.update(mechanism.joint_angles(position, quaternion))
     print_json(data)
     return 0 if not answer.violations else 1

@@ -7,7 +7,7 @@ from pathlib import Path
 import re
 
 from stewart_ros.cli.common import fail
-from stewart_ros.core.mechanism import parameter_specs, PRS3, STEWART
+from stewart_ros.core.registry import MECHANISMS
 from stewart_ros.nodes.specs import node_parameter_modules, SUITE_PARAMETERS
 
 
@@ -47,15 +47,13 @@ def table(specs) -> str:
 
 
 def reference() -> str:
-    """Return the geometry parameters' table, then each node's own."""
-    parts = ['#### Hexapod mechanism, `mechanism: stewart` (every node)\n',
-             table(parameter_specs(STEWART)),
-             '\n#### 3-PRS mechanism, `mechanism: 3prs` (every node)\n',
-             table(parameter_specs(PRS3)),
-             '\n#### Every node, either mechanism\n', table(SUITE_PARAMETERS)]
-    for node, module in node_parameter_modules().items():
-        parts += [f'\n#### `{node}`\n', table(module.PARAMETERS)]
-    return '\n'.join(parts)
+    """Return each mechanism's parameter table, the suite's, then each node's own."""
+    sections = [(f'{m.title} mechanism, `mechanism: {name}` (every node)', m.parameters)
+                for name, m in MECHANISMS.items()]
+    sections.append(('Every node, either mechanism', SUITE_PARAMETERS))
+    sections += [(f'`{node}`', module.PARAMETERS)
+                 for node, module in node_parameter_modules().items()]
+    return '\n\n'.join(f'#### {title}\n\n{table(specs)}' for title, specs in sections)
 
 
 README_BLOCK = re.compile(r'<!-- params:begin -->.*<!-- params:end -->', re.S)

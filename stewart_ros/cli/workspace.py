@@ -18,8 +18,8 @@ from pathlib import Path
 import numpy as np
 
 from stewart_ros.cli.common import fail, load_mechanism, print_json
-from stewart_ros.core.config import LENGTH_BOUND
-from stewart_ros.core.mechanism import mechanism_from_file
+from stewart_ros.core.params import LENGTH_BOUND
+from stewart_ros.core.registry import mechanism_from_file
 
 
 def register(subparsers) -> None:
@@ -68,12 +68,8 @@ def _argument_problem(args) -> str | None:
 
 def compute_slice(task):
     """Compute one slice in a worker process: ``task = (config, z, quaternion, grid)``."""
-    from stewart_ros.core.workspace import position_slice, tilt_slice
     config, z, quaternion, grid = task
-    mechanism = mechanism_from_file(config)
-    if mechanism.has_parasitic_motion:
-        return tilt_slice(mechanism.geometry, z, grid, grid)
-    return position_slice(mechanism.geometry, z, quaternion, grid, grid)
+    return mechanism_from_file(config).workspace_slice(z, quaternion, grid, grid)
 
 
 def _progress(iterable, total):
@@ -146,10 +142,7 @@ def run(args) -> int:
     home_z = float(g.home_position[2])
     half_stroke = 0.5 * float(np.mean(mechanism.actuator_max - mechanism.actuator_min))
     heights = args.z or list(home_z + np.linspace(-1.0, 1.0, 5) * half_stroke)
-    if mechanism.has_parasitic_motion:
-        extent = args.extent or 1.0
-    else:
-        extent = args.extent or 1.2 * float(np.linalg.norm(g.base_joints[:, :2], axis=1).max())
+    extent = args.extent or mechanism.workspace_extent()
     grid = np.linspace(-extent, extent, args.points)
     quaternion = g.home_quaternion
     if args.orientation is not None:
@@ -168,13 +161,11 @@ def run(args) -> int:
             slices = list(_progress(pool.map(compute_slice, tasks), len(tasks)))
     result = {'mechanism': mechanism.name, 'grid_points': args.points, 'extent': extent,
               'slices': [_summary(s) for s in slices]}
-    if len(slices) > 1 and not mechanism.has_parasitic_motion:
+    if len(slices) > 1 and slices[0].axes == ('x', 'y'):      # slices of positions
         dz = np.diff(sorted(heights)).mean()
         result['volume_estimate'] = float(sum(s.area for s in slices) * dz)
-    orientation = None
-    if not mechanism.has_parasitic_motion:
-        from stewart_ros.core.workspace import orientation_range
-        orientation = orientation_range(g, g.home_position)
+    orientation = mechanism.orientation_range(g.home_position)
+    if orientation is not None:
         result['orientation_range_at_home'] = {
             'max_tilt_min': float(orientation.max_tilt.min()),
             'max_tilt_max': float(orientation.max_tilt.max()),

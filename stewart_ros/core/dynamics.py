@@ -1,257 +1,320 @@
 # Copyright 2026 stewart_ros contributors
 # SPDX-License-Identifier: Apache-2.0
 """
-Inverse and forward dynamics of a Gough-Stewart platform with massive legs.
+Inverse dynamics of any mechanism behind one interface.
 
-The mechanism is the one of Geng et al. (1992), section 2: a rigid platform (mass M, centre
-of mass c anywhere in P, full inertia tensor I_c) and six slender legs, each a stationary
-cylinder (length 2d, mass mbar, uniform from the base joint) and a moving rod (length eta,
-mass m, uniform over the last eta of the leg). The equations are derived afresh rather
-than taken from the paper's Table 1.
+:func:`dynamics_from_parameters` builds a :class:`MechanismDynamics` from the flat parameters
+and a mechanism adapter (:mod:`stewart_ros.core.mechanism`); its
+:meth:`~MechanismDynamics.compute` takes N trajectory samples (poses, twists and
+accelerations of the platform origin in the base frame) and returns the actuator positions,
+rates, accelerations and forces, with the reachability of every sample, and
+:meth:`~MechanismDynamics.compute_one` does the same for one sample on Python floats (the
+control-rate path).
 
-Generalised coordinates. ``x = (p, theta)``: the platform origin p (in B) and the rotation
-vector theta of a local chart ``R = exp([theta]) R_0`` centred on the current orientation.
-At the chart origin ``xdot = xi = (v, w)`` and ``xddot = xidot = (a, wdot)``, so the
-canonical form (the structure of Geng's Table 1)::
+``dynamics_model`` chooses the model among the mechanism's ``dynamics_models``; ``auto``
+(the default) or empty takes the first. The mechanism builds the model
+(``mechanism.dynamics_model(name, values)``, see ``stewart_ros.core.hexapod.dynamics.models``
+and ``stewart_ros.core.prs3.models``); a model has:
 
-    M(x) xidot + C(x, xi) xi + G(x) = J^T f + Q_ext
-
-holds in these task coordinates, with f the six leg forces and
-``Q_ext = (F, r_N x F + M_ext)`` the external wrench moved to the origin.
-
-Leg model. With ``q = p + R a - b`` (length l, direction n) a leg is a 3-DOF system whose
-kinetic energy is ``T = 1/2 qdot^T m_L(q) qdot`` with
-``m_L = m n n^T + mu(l) (I - n n^T)``, ``mu = I_L / l^2`` and
-``I_L(l) = m (l^2 - l eta + eta^2 / 3) + 4/3 mbar d^2`` the leg's moment of inertia
-about its base joint; its potential energy is ``V = -(mbar d + m (l - eta / 2)) g . n``.
-Each leg adds ``A^T m_L A`` to M, with ``A = [I, -[r]]`` mapping xi to qdot, and the
-Christoffel-consistent ``C_L = mu'/2 ldot P + (m - mu)/l n qperp^T + mu'/2 (qperp n^T -
-n qperp^T)`` (P = I - n n^T, qperp = P qdot) so that ``Mdot - 2 C`` is skew-symmetric.
-The platform adds ``[[M I, -M [r_c]], [M [r_c], I_c - M [r_c]^2]]`` (r_c = R c) to M and,
-through Euler's equation, ``1/2 ([w] I_c - I_c [w] - [I_c w])`` to the rotational block of C.
-
-Inverse dynamics does not form M: ``tau`` is the platform's Newton-Euler wrench about the
-origin plus, per leg, ``A^T (m_L qddot + C_L qdot + dV/dq)``, minus Q_ext; then
-``f = J^{-T} tau``. The tests check both routes against a numerically differentiated
-Lagrangian (:mod:`stewart_ros.core.dynamics_reference`) and against the energy balance of
-every body computed from material points.
+* ``force_limit`` (one value per actuator, N, inf: none) and ``force_limit_parameter`` (the
+  parameter that sets it, for messages);
+* ``accepts_wrench``: whether it takes an external wrench at the tool point;
+* ``trajectory(traj, quaternions)``: positions, rates, accelerations and forces of N
+  samples (NaN where unreachable) and the reachability of each;
+* ``sample(position, R, twist, acceleration, wrench)``: the same for one regular, reachable
+  sample on Python floats, or None for anything it does not take (then :meth:`compute`
+  decides and names the limits).
 """
 
 from dataclasses import dataclass
+import math
+from typing import NamedTuple
 
 import numpy as np
 
-from stewart_ros.core.dynamics_base import (
-    CHUNK, cross, DynamicsError, external_generalized_force, in_chunks, leg_kinematics,
-    LegForces, single_sample, skew, solve_leg_forces, Trajectory, transpose_jacobians)
-from stewart_ros.core.dynamics_fast import FastForces
-from stewart_ros.core.geometry import StewartGeometry
-from stewart_ros.core.mass_properties import MassProperties
+from stewart_ros.core.params import ParamSpec, STRING
+from stewart_ros.core.pose import quaternion_to_matrix_tuple
 from stewart_ros.core.shapes import FloatArray
+from stewart_ros.core.trajectory import DynamicsError, make_trajectory
 
-_I3 = np.eye(3)
+#: ``dynamics_model`` values that take the mechanism's default model.
+AUTO_MODEL = ('', 'auto')
+
+DYNAMICS_MODEL_PARAMETER = ParamSpec(
+    'dynamics_model', STRING, 'Dynamics model; "auto" (or empty) takes the mechanism\'s '
+    'default. Hexapod: "lagrange" (default; massive legs, after Geng et al. 1992) or '
+    '"energy_balance" (rigid platform on massless rods, after Alyushin & Elenev 2010; leg '
+    'masses ignored). 3-PRS: "full" (default; Lagrange multipliers, Li & Xu 2005), '
+    '"full_virtual_work" (the same model by virtual work) or "simplified" (leg masses '
+    'lumped at the ends, leg rotational inertia neglected).', 'auto')
 
 
 @dataclass(frozen=True)
-class DynamicsTerms:
+class ActuatorDynamics:
     """
-    The canonical form at one state, all in task coordinates (see the module docstring).
+    Actuator motion and forces of N samples (k actuators: 6 legs or 3 sliders).
 
-    :ivar mass_matrix: M(x), symmetric positive definite, (6, 6).
-    :ivar coriolis_matrix: C(x, xi), (6, 6); ``Mdot - 2 C`` is skew-symmetric.
-    :ivar velocity_terms: C(x, xi) xi, (6,), N and N m.
-    :ivar gravity_terms: G(x), (6,), N and N m.
-    :ivar external: Q_ext, the external wrench about the origin, (6,).
-    :ivar jacobian: J with ldot = J xi, (6, 6).
-    """
-
-    mass_matrix: FloatArray
-    coriolis_matrix: FloatArray
-    velocity_terms: FloatArray
-    gravity_terms: FloatArray
-    external: FloatArray
-    jacobian: FloatArray
-
-
-class LagrangeDynamics:
-    """
-    The massive-leg model; one instance per mechanism (constants are precomputed).
-
-    :param geometry: the hexapod.
-    :param mass: its mass properties.
+    :ivar model: the model used.
+    :ivar names: actuator names, k.
+    :ivar positions: leg lengths or slider positions, shape (N, k), m (NaN where a 3-PRS
+        leg cannot reach).
+    :ivar rates: their rates, (N, k), m/s (NaN at unreachable samples).
+    :ivar accelerations: their accelerations, (N, k), m/s^2 (NaN at unreachable samples).
+    :ivar forces: actuator forces, (N, k), N (NaN at unreachable samples).
+    :ivar reachable: (N,) bool, every actuator and joint inside its limits.
+    :ivar violations: per sample, the tuple of violated limits (empty where reachable);
+        each has ``leg_name``, ``limit``, ``value``, ``bound`` and a readable ``str``.
+    :ivar force_limit: largest admissible |force| of each actuator, (k,), N (inf: none).
     """
 
-    name = 'lagrange'
+    model: str
+    names: tuple
+    positions: FloatArray
+    rates: FloatArray
+    accelerations: FloatArray
+    forces: FloatArray
+    reachable: FloatArray
+    violations: tuple
+    force_limit: FloatArray
 
-    def __init__(self, geometry: StewartGeometry, mass: MassProperties):
-        self.geometry = geometry
-        self.mass = mass
-        self._b = np.array(geometry.base_joints)
-        self._a = np.array(geometry.platform_joints)
-        self._m = np.array(mass.leg_rod_mass)
-        self._eta = np.array(mass.leg_rod_length)
-        half = 0.5 * np.asarray(mass.leg_cylinder_length)
-        # I_L(l) = m l (l - eta) + inertia_0; first mass moment about the base: kappa + m l.
-        self._inertia_0 = (self._m * self._eta ** 2 / 3.0
-                           + 4.0 / 3.0 * mass.leg_cylinder_mass * half ** 2)
-        self._kappa = mass.leg_cylinder_mass * half - 0.5 * self._m * self._eta
-        self._g = np.array(mass.gravity)
-        self._fast = FastForces(geometry, mass, legs=True)
+    def __len__(self) -> int:
+        """Return the number of samples N."""
+        return self.forces.shape[0]
 
-    def _leg_mass(self, lengths):
-        """Return mu = I_L / l^2 and its derivative d mu / dl for every leg, (N, 6) each."""
-        m, eta = self._m, self._eta
-        inertia = m * lengths * (lengths - eta) + self._inertia_0
-        mu = inertia / lengths ** 2
-        dmu = (m * (2.0 * lengths - eta) - 2.0 * mu * lengths) / lengths ** 2
-        return mu, dmu
+    @property
+    def first_unreachable(self) -> int | None:
+        """Index of the first unreachable sample, or None."""
+        bad = np.flatnonzero(~self.reachable)
+        return int(bad[0]) if bad.size else None
 
-    def _tau(self, traj: Trajectory, kin) -> FloatArray:
-        """Generalised force J^T f needed by the motion, (N, 6)."""
-        mp = self.mass
-        R = traj.rotations
-        g = self._g
-        # Legs: h = m_L qddot + C_L qdot + dV/dq, written with per-leg scalars.
-        n, lengths, ldot = kin.directions, kin.lengths, kin.rates
-        qd, qdd = kin.tip_velocities, kin.tip_accelerations
-        mu, dmu = self._leg_mass(lengths)
-        m = self._m
-        perp2 = np.einsum('nij,nij->ni', qd, qd) - ldot * ldot
-        scalar = ((m - mu) * np.einsum('nij,nij->ni', n, qdd)
-                  + ((m - mu) / lengths - 0.5 * dmu) * perp2
-                  + self._kappa * (n @ g) / lengths - dmu * ldot * ldot)
-        h = (mu[..., None] * qdd + (dmu * ldot)[..., None] * qd
-             - (self._kappa / lengths)[..., None] * g - m[:, None] * g
-             + scalar[..., None] * n)
-        # Platform: Newton-Euler about the origin.
-        w, alpha = traj.twists[:, 3:], traj.accelerations[:, 3:]
-        r_c = R @ mp.platform_com
-        a_c = traj.accelerations[:, :3] + cross(alpha, r_c) + cross(w, cross(w, r_c))
-        force = mp.platform_mass * (a_c - g)
-        I_c = R @ mp.platform_inertia @ np.swapaxes(R, 1, 2)
-        moment = (cross(r_c, force) + (I_c @ alpha[..., None])[..., 0]
-                  + cross(w, (I_c @ w[..., None])[..., 0]))
-        tau = np.concatenate((force + h.sum(axis=1),
-                              moment + cross(kin.arms, h).sum(axis=1)), axis=1)
-        return tau - external_generalized_force(R, mp.tool_point, traj.wrenches)
+    @property
+    def over_limit(self) -> FloatArray:
+        """Bool (N, k): where a force exceeds its actuator's limit."""
+        with np.errstate(invalid='ignore'):
+            return np.abs(self.forces) > self.force_limit
 
-    def trajectory_forces(self, traj: Trajectory, *, chunk: int = CHUNK) -> LegForces:
+    @property
+    def power(self) -> FloatArray:
+        """Actuator power ``sum_i f_i rate_i`` of each sample, W."""
+        return np.einsum('ni,ni->n', self.forces, self.rates)
+
+
+class ActuatorSample(NamedTuple):
+    """
+    Actuator motion and forces of one sample (k actuators), as Python lists.
+
+    The single-sample counterpart of :class:`ActuatorDynamics` (its row 0), from
+    :meth:`MechanismDynamics.compute_one`.
+
+    :ivar positions: leg lengths or slider positions, k values, m.
+    :ivar rates: their rates, m/s (NaN when unreachable).
+    :ivar accelerations: their accelerations, m/s^2 (NaN when unreachable).
+    :ivar forces: actuator forces, N (NaN when unreachable).
+    :ivar reachable: every actuator and joint inside its limits.
+    :ivar violations: the violated limits (empty when reachable).
+    """
+
+    positions: list
+    rates: list
+    accelerations: list
+    forces: list
+    reachable: bool
+    violations: tuple
+
+
+def resolve_model(mechanism, name) -> str:
+    """
+    Return the model ``dynamics_model`` names for a mechanism (its default when empty/auto).
+
+    :param mechanism: a mechanism adapter or its class (``dynamics_models``, ``name``).
+    :raises DynamicsError: naming ``dynamics_model`` and the accepted values.
+    """
+    models = mechanism.dynamics_models
+    if name is None or name in AUTO_MODEL:
+        return models[0]
+    if name not in models:
+        raise DynamicsError(f'dynamics_model: unknown model {name!r} for mechanism '
+                            f'{mechanism.name!r}; expected one of {", ".join(models)} (or '
+                            'auto for the default)')
+    return name
+
+
+def force_limits(values, count: int) -> FloatArray:
+    """
+    Per-actuator force limits from ``actuator_force_limit`` (1 or ``count`` values, 0: none).
+
+    :raises DynamicsError: naming ``actuator_force_limit``.
+    """
+    try:
+        a = np.asarray(values, dtype=float).reshape(-1)
+    except (TypeError, ValueError) as err:
+        raise DynamicsError(f'actuator_force_limit: expected numbers, got {values!r}') from err
+    if a.size not in (1, count):
+        raise DynamicsError(f'actuator_force_limit: expected 1 or {count} values, got '
+                            f'{a.size}')
+    if not np.all(np.isfinite(a)) or np.any(a < 0.0):
+        raise DynamicsError(f'actuator_force_limit: {a.tolist()} N: every value must be '
+                            'finite and >= 0 (0: no limit)')
+    a = np.where(a == 0.0, math.inf, a)
+    return np.broadcast_to(a, (count,)).copy()
+
+
+class MechanismDynamics:
+    """
+    Inverse dynamics of one mechanism with one model; build with :func:`dynamics_from_parameters`.
+
+    :param mechanism: a :mod:`stewart_ros.core.mechanism` adapter.
+    :param model: a model name of the mechanism (its ``dynamics_models``) or auto/empty.
+    :param values: checked parameter values the model reads (its ``dynamics_parameters``;
+        defaults where absent).
+    :raises ValueError: (a ``DynamicsError`` or the mechanism's own) naming the parameter.
+    """
+
+    def __init__(self, mechanism, model: str = 'auto', values=None):
+        self.mechanism = mechanism
+        self.geometry = mechanism.geometry
+        self.model = resolve_model(mechanism, model)
+        self.actuator_names = tuple(mechanism.actuator_names)
+        self._impl = mechanism.dynamics_model(self.model, {} if values is None else values)
+        k = len(self.actuator_names)
+        self.force_limit = np.broadcast_to(np.asarray(self._impl.force_limit, dtype=float),
+                                           (k,)).copy()
+        #: The parameter that sets :attr:`force_limit`, for messages.
+        self.force_limit_parameter = self._impl.force_limit_parameter
+        #: Mass properties of the model, where it has them (hexapod), else None.
+        self.mass = getattr(self._impl, 'mass', None)
+
+    @property
+    def accepts_wrench(self) -> bool:
+        """Tell whether the model takes an external wrench (the hexapod's do)."""
+        return self._impl.accepts_wrench
+
+    def compute(self, positions, quaternions, twists=None, accelerations=None,
+                wrenches=None) -> ActuatorDynamics:
         """
-        Leg forces of every sample in one vectorised call; arrays of shape (N, 6).
+        Actuator motion and forces of N samples.
 
-        :param chunk: samples per vectorised pass (memory and cache use).
-        :raises DynamicsError: when the Jacobian is singular at a sample.
+        :param positions: platform origin in B, shape (N, 3) or (3,), m.
+        :param quaternions: x, y, z, w, (N, 4) or (4,); normalised here (norm within 1e-3).
+        :param twists: ``(v, w)`` of the platform origin in B, (N, 6), m/s and rad/s, or None
+            (zero).
+        :param accelerations: ``(a, w_dot)``, (N, 6), m/s^2 and rad/s^2, or None (zero).
+        :param wrenches: external ``(F, M)`` on the platform at the tool point in B, (N, 6),
+            N and N m, or None (only for a model that :attr:`accepts_wrench`).
+        :raises DynamicsError: for bad shapes or values, a wrench given to a model without
+            one, or forces that are not determined at a reachable sample (singular pose).
         """
-        return in_chunks(self._forces, traj, chunk)
+        traj = make_trajectory(positions, quaternions, twists, accelerations, wrenches)
+        q = np.asarray(quaternions, dtype=float).reshape(-1, 4)
+        q = q / np.linalg.norm(q, axis=1)[:, None]
+        if not self._impl.accepts_wrench and wrenches is not None and np.any(traj.wrenches):
+            raise DynamicsError(f'wrenches: the {self.mechanism.name} models take no external '
+                                'wrench')
+        positions, rates, accel, forces, reachable = self._impl.trajectory(traj, q)
+        return ActuatorDynamics(self.model, self.actuator_names, positions, rates, accel,
+                                forces, reachable,
+                                self._violations(traj.positions, q, reachable),
+                                self.force_limit)
 
-    def _forces(self, traj: Trajectory) -> LegForces:
-        kin = leg_kinematics(self._b, self._a, traj)
-        forces = solve_leg_forces(transpose_jacobians(kin), self._tau(traj, kin))
-        return LegForces(forces, kin.lengths, kin.rates, kin.accelerations)
-
-    def forces(self, position, R, twist=None, acceleration=None, wrench=None) -> LegForces:
+    def compute_one(self, position, quaternion, twist=None, acceleration=None,
+                    wrench=None) -> ActuatorSample:
         """
-        Leg forces of one sample; arrays of shape (6,).
+        Actuator motion and forces of one sample, in pure Python (the control-rate path).
 
-        :param position: platform origin in B, m.
-        :param R: rotation matrix R_BP.
-        :param twist: (v, w) of the origin in B, m/s and rad/s (None: at rest).
-        :param acceleration: (a, wdot), m/s^2 and rad/s^2 (None: zero).
-        :param wrench: external (F, M) at the tool point, in B, N and N m (None: zero).
+        Equal to row 0 of :meth:`compute` on the same sample (the tests compare them): a
+        reachable, regular sample is evaluated on Python floats without numpy or scipy
+        (apart from one small LAPACK solve); any other (unreachable, singular, not finite,
+        an arithmetic exception) is handed to :meth:`compute`, which decides and names the
+        violated limits.
+
+        :param position: platform origin in B, 3 floats, m.
+        :param quaternion: x, y, z, w, 4 floats; normalised here (norm within 1e-3, as in
+            :meth:`compute`).
+        :param twist: 6 floats or None (zero); :param acceleration: 6 floats or None.
+        :param wrench: hexapod only: external ``(F, M)`` at the tool point in B, 6 floats,
+            or None.
+        :raises DynamicsError: as :meth:`compute`.
         """
-        return self._fast.leg_forces(position, R, twist, acceleration, wrench)
+        ok = len(position) == 3 and len(quaternion) == 4
+        values = tuple(position) + tuple(quaternion)
+        for extra, width in ((twist, 6), (acceleration, 6), (wrench, 6)):
+            if extra is not None:
+                ok = ok and len(extra) == width
+                values += tuple(extra)
+        out = None
+        if ok and all(math.isfinite(v) for v in values):
+            qx, qy, qz, qw = quaternion
+            norm = math.sqrt(qx * qx + qy * qy + qz * qz + qw * qw)
+            if abs(norm - 1.0) <= 1e-3:
+                R = quaternion_to_matrix_tuple(qx / norm, qy / norm, qz / norm, qw / norm)
+                out = self._one(position, R, twist, acceleration, wrench)
+        if out is not None:
+            return out
+        row = self.compute(*(None if a is None else np.asarray(a, dtype=float)[None, :]
+                             for a in (position, quaternion, twist, acceleration, wrench)))
+        return ActuatorSample(row.positions[0].tolist(), row.rates[0].tolist(),
+                              row.accelerations[0].tolist(), row.forces[0].tolist(),
+                              bool(row.reachable[0]), row.violations[0])
 
-    def sample(self, position, R, twist=None, acceleration=None, wrench=None):
-        """
-        Leg forces of one sample inside the limits, on Python floats (the control-rate path).
-
-        :param position: 3 floats; :param R: the nine entries of R_BP, row-major;
-            :param twist, acceleration, wrench: 6 floats each or None (zero).
-        :returns: ``(forces array, lengths, rates, accelerations lists)``, or
-            ``(None, lengths, None, None)`` when a stroke or joint-angle limit is violated.
-        :raises DynamicsError: when the Jacobian is singular.
-        """
-        return self._fast.sample(position, R, twist, acceleration, wrench)
-
-    def terms(self, position, R, twist=None, wrench=None) -> DynamicsTerms:
-        """M, C, G, Q_ext and J at one state (the canonical form, for analysis and control)."""
-        traj = single_sample(position, R, twist, None, wrench)
-        kin = leg_kinematics(self._b, self._a, traj)
-        mp = self.mass
-        R = traj.rotations[0]
-        w = traj.twists[0, 3:]
-        big_m = mp.platform_mass
-        r_c = R @ mp.platform_com
-        S_c = skew(r_c)
-        I_c = R @ mp.platform_inertia @ R.T
-        M = np.zeros((6, 6))
-        M[:3, :3] = big_m * _I3
-        M[:3, 3:] = -big_m * S_c
-        M[3:, :3] = big_m * S_c
-        M[3:, 3:] = I_c - big_m * S_c @ S_c
-        C = np.zeros((6, 6))
-        C[:3, 3:] = -big_m * skew(np.cross(w, r_c))
-        C[3:, 3:] = (-big_m * S_c @ skew(np.cross(w, r_c))
-                     + 0.5 * (skew(w) @ I_c - I_c @ skew(w) - skew(I_c @ w)))
-        G = np.zeros(6)
-        G[:3] = -big_m * self._g
-        G[3:] = -big_m * np.cross(r_c, self._g)
-        mu, dmu = (x[0] for x in self._leg_mass(kin.lengths))
-        for i in range(6):
-            n, length, ldot = kin.directions[0, i], kin.lengths[0, i], kin.rates[0, i]
-            r, qd = kin.arms[0, i], kin.tip_velocities[0, i]
-            m = self._m[i]
-            nn = np.outer(n, n)
-            perp = _I3 - nn
-            qp = qd - ldot * n
-            m_leg = mu[i] * _I3 + (m - mu[i]) * nn
-            c_leg = (0.5 * dmu[i] * ldot * perp + (m - mu[i]) / length * np.outer(n, qp)
-                     + 0.5 * dmu[i] * (np.outer(qp, n) - np.outer(n, qp)))
-            A = np.hstack((_I3, -skew(r)))
-            A_dot = np.hstack((np.zeros((3, 3)), -skew(np.cross(w, r))))
-            M += A.T @ m_leg @ A
-            C += A.T @ (m_leg @ A_dot + c_leg @ A)
-            dv = -m * self._g - self._kappa[i] / length * (perp @ self._g)
-            G += A.T @ dv
-        xi = traj.twists[0]
-        Q = external_generalized_force(traj.rotations, mp.tool_point, traj.wrenches)[0]
-        J = transpose_jacobians(kin)[0].T
-        return DynamicsTerms(M, C, C @ xi, G, Q, J)
-
-    def forward_acceleration(self, position, R, twist, forces, wrench=None) -> FloatArray:
-        """
-        Acceleration (a, wdot) of the origin produced by leg forces at a state, (6,).
-
-        :param forces: the six leg forces, N.
-        :raises DynamicsError: when M is not positive definite (massless mechanism).
-        """
-        t = self.terms(position, R, twist, wrench)
-        rhs = t.jacobian.T @ np.asarray(forces, dtype=float) + t.external
-        rhs = rhs - t.velocity_terms - t.gravity_terms
+    def _one(self, position, R, twist, acceleration, wrench) -> ActuatorSample | None:
+        """Pure-Python evaluation of a regular, reachable sample, else None."""
         try:
-            factor = np.linalg.cholesky(t.mass_matrix)
-        except np.linalg.LinAlgError as err:
-            raise DynamicsError('the mass matrix is not positive definite: forward dynamics '
-                                'needs a platform or legs with mass') from err
-        y = np.linalg.solve(factor, rhs)
-        return np.linalg.solve(factor.T, y)
+            got = self._impl.sample(position, R, twist, acceleration, wrench)
+        except (ArithmeticError, ValueError):        # DynamicsError: singular
+            return None
+        if got is None:
+            return None
+        lengths, rates, accelerations, forces = got
+        for values in (lengths, rates, accelerations, forces):
+            for v in values:
+                if not math.isfinite(v):
+                    return None
+        return ActuatorSample(lengths, rates, accelerations, forces, True, ())
+
+    def _violations(self, positions, quaternions, reachable) -> tuple:
+        out = []
+        for k, ok in enumerate(reachable):
+            if ok:
+                out.append(())
+                continue
+            try:
+                found = tuple(self.mechanism.ik(*positions[k].tolist(),
+                                                *quaternions[k].tolist()).violations)
+            except ArithmeticError:      # no per-pose answer at all (a 3-PRS turned over)
+                found = ()
+            out.append(found or (_Unreachable(),))
+        return tuple(out)
 
 
-#: Names accepted by :func:`make_dynamics_model` (the ``dynamics_model`` parameter).
-MODEL_NAMES = ('lagrange', 'energy_balance')
+@dataclass(frozen=True)
+class _Unreachable:
+    """Stand-in violation when a sample fails a limit the per-pose check did not name."""
+
+    leg_name: str = ''
+    limit: str = 'unreachable'
+    value: float = math.nan
+    bound: float = math.nan
+
+    def __str__(self) -> str:
+        return 'outside the limits'
+
+    def as_dict(self) -> dict:
+        """Plain-data form for JSON output and diagnostics."""
+        return {'leg': self.leg_name, 'limit': self.limit}
 
 
-def make_dynamics_model(name: str, geometry: StewartGeometry, mass: MassProperties):
+def dynamics_from_parameters(params: dict, mechanism) -> MechanismDynamics:
     """
-    Build the dynamics model called ``name`` (one of :data:`MODEL_NAMES`) for a mechanism.
+    Build the inverse dynamics of a mechanism from flat parameters (ROS or YAML).
 
-    :raises DynamicsError: for an unknown name.
+    Reads ``dynamics_model`` and the parameters of the mechanism's dynamics (hexapod: the
+    mass properties; 3-PRS: ``actuator_force_limit``, its masses being part of its
+    geometry), defaults where absent.
+
+    :param params: parameter names to values.
+    :param mechanism: the adapter built from the same parameters.
+    :raises ValueError: (a ``DynamicsError`` or the mechanism's own error) naming the
+        parameter.
     """
-    # Imported here to keep the two models independent modules.
-    from stewart_ros.core.energy_balance import EnergyBalanceDynamics
-    if name == 'lagrange':
-        return LagrangeDynamics(geometry, mass)
-    if name == 'energy_balance':
-        return EnergyBalanceDynamics(geometry, mass)
-    raise DynamicsError(f'dynamics_model: unknown model {name!r}; expected one of '
-                        f'{", ".join(MODEL_NAMES)}')
+    name = params.get('dynamics_model', DYNAMICS_MODEL_PARAMETER.default)
+    return MechanismDynamics(mechanism, name, params)

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from stewart_ros.core.config import FORCE_BOUND, LENGTH_BOUND
+from stewart_ros.core.params import FORCE_BOUND, LENGTH_BOUND
 
 POSE = ('t', 'px', 'py', 'pz', 'qx', 'qy', 'qz', 'qw')
 TWIST = ('vx', 'vy', 'vz', 'wx', 'wy', 'wz')

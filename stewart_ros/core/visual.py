@@ -11,8 +11,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from stewart_ros.core.pose import quaternion_to_matrix
-
 
 @dataclass(frozen=True)
 class Scene:
@@ -58,23 +56,9 @@ def _unique(points):
 
 def scene(mechanism, position, quaternion) -> Scene:
     """Build the scene of a mechanism adapter at a pose (unit quaternion)."""
-    position = np.asarray(position, dtype=float)
-    R = quaternion_to_matrix(np.asarray(quaternion, dtype=float))
-    g = mechanism.geometry
-    if mechanism.has_parasitic_motion:
-        from stewart_ros.core.prs3 import coordinates_from_pose, solve_ik
-        sliders = solve_ik(g, *coordinates_from_pose(position, quaternion)).sliders
-        upper = position + g.platform_points @ R.T
-        lower = g.rail_points + sliders[:, None] * g.rail_directions
-        rails = np.stack((g.rail_points + g.slider_min[:, None] * g.rail_directions,
-                          g.rail_points + g.slider_max[:, None] * g.rail_directions), axis=1)
-        q, base = sliders, g.rail_points
-    else:
-        upper = position + g.platform_joints @ R.T
-        lower = np.array(g.base_joints)
-        rails = np.zeros((0, 2, 3))
-        q = np.linalg.norm(upper - lower, axis=1)
-        base = g.base_joints
-    usage = (q - mechanism.actuator_min) / (mechanism.actuator_max - mechanism.actuator_min)
-    return Scene(_closed_by_angle(_unique(base)), _closed_by_angle(_unique(upper)),
-                 np.stack((lower, upper), axis=1), rails, usage)
+    parts = mechanism.scene_parts(position, quaternion)
+    usage = ((parts.actuators - mechanism.actuator_min)
+             / (mechanism.actuator_max - mechanism.actuator_min))
+    return Scene(_closed_by_angle(_unique(parts.base_points)),
+                 _closed_by_angle(_unique(parts.upper)),
+                 np.stack((parts.lower, parts.upper), axis=1), parts.rails, usage)

@@ -6,7 +6,7 @@ Plumbing shared by the nodes: parameters from ParamSpecs, diagnostics, QoS, main
 Conventions every node follows:
 
 * Node-specific parameters are a tuple ``PARAMETERS`` of
-  :class:`stewart_ros.core.config.ParamSpec` in a pure module ``stewart_ros.nodes.<x>_params``
+  :class:`stewart_ros.core.params.ParamSpec` in a pure module ``stewart_ros.nodes.<x>_params``
   (no rclpy import), so that ``stewart check-config`` and the README know them without ROS.
   The node declares them with :func:`declare_parameters`.
 * Mechanism-defining parameters are read-only. At start-up :func:`declare_mechanism` runs
@@ -35,10 +35,10 @@ from rclpy.qos import qos_profile_sensor_data, QoSProfile, ReliabilityPolicy
 from rclpy.qos_overriding_options import QoSOverridingOptions
 from rclpy.signals import SignalHandlerOptions
 
-from stewart_ros.core.config import (BOOL, coerce, DOUBLE, DOUBLE_ARRAY, INTEGER,
+from stewart_ros.core.params import (BOOL, coerce, DOUBLE, DOUBLE_ARRAY, INTEGER,
                                      MECHANISM_PARAMETER, STRING, STRING_ARRAY)
-from stewart_ros.core.mechanism import parameter_specs
 from stewart_ros.core.params_file import ParamsFileError, read_params_file
+from stewart_ros.core.registry import parameter_specs
 from stewart_ros.nodes.gate import check_parameters, summary
 from stewart_ros.nodes.specs import SUITE_PARAMETERS, usage
 from stewart_ros.nodes.spin import spin_until_stopped

@@ -5,7 +5,7 @@
 
 One node for both mechanisms; ``mechanism`` chooses the parameter set and
 ``dynamics_model`` the model (empty: the mechanism's default; see
-:mod:`stewart_ros.core.mechanism_dynamics`).
+:mod:`stewart_ros.core.dynamics`).
 
 Subscribes ``desired_trajectory`` (trajectory_msgs/MultiDOFJointTrajectory, header frame
 empty or the base frame). In each point ``transforms[0]`` is the platform pose in the base
@@ -32,7 +32,7 @@ nothing; forces above the limit (``leg_force_limit`` of the hexapod,
 ``/diagnostics`` with the actuator and the time of the point.
 
 A one-point trajectory (a setpoint stream) takes a path on Python floats
-(:meth:`~stewart_ros.core.mechanism_dynamics.MechanismDynamics.compute_one`, prebuilt
+(:meth:`~stewart_ros.core.dynamics.MechanismDynamics.compute_one`, prebuilt
 output messages) that accepts exactly what the general path accepts and publishes the same;
 whatever it would not accept goes to the general path, which refuses it and diagnoses why.
 """
@@ -47,15 +47,14 @@ from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 
-from stewart_ros.core.dynamics_base import DynamicsError
-from stewart_ros.core.mechanism_dynamics import dynamics_from_parameters
+from stewart_ros.core.dynamics import dynamics_from_parameters
 from stewart_ros.core.pose import quaternion_to_matrix, quaternion_to_matrix_tuple
+from stewart_ros.core.trajectory import DynamicsError
 from stewart_ros.nodes import dynamics_params
 from stewart_ros.nodes.common import (command_qos, declare_mechanism, declare_parameters,
                                       DiagnosticsReporter, exit_with, OK, overridable, run,
                                       StartupError, WARN)
-from stewart_ros.nodes.conversions import (MessageError, point_values, quoted,
-                                           trajectory_arrays)
+from stewart_ros.nodes.conversions import MessageError, point_values, quoted, trajectory_arrays
 from stewart_ros.nodes.throttle import ThrottledWarnings
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint, MultiDOFJointTrajectory
 

@@ -4,16 +4,14 @@
 Parameters of ``dynamics_node`` beyond the shared geometry (pure data, no ROS import).
 
 :data:`PARAMETERS` lists every one (for the README and ``stewart check-config``); the node
-declares only those of its mechanism (:func:`node_parameters`): the hexapod's mass
-properties, or the 3-PRS's ``actuator_force_limit`` (whose masses, inertia and gravity are
-mechanism parameters).
+declares only those of its mechanism (:func:`node_parameters`): the parameters its
+dynamics read (the hexapod's mass properties, the 3-PRS's ``actuator_force_limit``, whose
+masses, inertia and gravity are mechanism parameters).
 """
 
-from stewart_ros.core.config import DOUBLE, INTEGER, ParamSpec
-from stewart_ros.core.mass_properties import MASS_PARAMETERS
-from stewart_ros.core.mechanism import STEWART
-from stewart_ros.core.mechanism_dynamics import (DYNAMICS_MODEL_PARAMETER,
-                                                 PRS3_DYNAMICS_PARAMETERS)
+from stewart_ros.core.dynamics import dynamics_from_parameters, DYNAMICS_MODEL_PARAMETER
+from stewart_ros.core.params import DOUBLE, INTEGER, ParamSpec
+from stewart_ros.core.registry import mechanism_class, MECHANISMS
 
 COMMON_PARAMETERS = (
     ParamSpec('quaternion_tolerance', DOUBLE, 'Largest accepted | |q| - 1 | of a trajectory '
@@ -29,14 +27,15 @@ COMMON_PARAMETERS = (
               low=1, high=10000, read_only=True),
 )
 
-PARAMETERS = ((DYNAMICS_MODEL_PARAMETER,) + MASS_PARAMETERS + PRS3_DYNAMICS_PARAMETERS
+PARAMETERS = ((DYNAMICS_MODEL_PARAMETER,)
+              + tuple(s for m in MECHANISMS.values() for s in m.dynamics_parameters)
               + COMMON_PARAMETERS)
 
 
 def node_parameters(mechanism: str) -> tuple:
-    """Return the specs the node declares for a mechanism (``stewart`` or ``3prs``)."""
-    own = MASS_PARAMETERS if mechanism == STEWART else PRS3_DYNAMICS_PARAMETERS
-    return (DYNAMICS_MODEL_PARAMETER,) + own + COMMON_PARAMETERS
+    """Return the specs the node declares for a mechanism (its ``dynamics_parameters``)."""
+    return ((DYNAMICS_MODEL_PARAMETER,) + mechanism_class(mechanism).dynamics_parameters
+            + COMMON_PARAMETERS)
 
 
 def check(values: dict, mechanism) -> list:
@@ -49,7 +48,6 @@ def check(values: dict, mechanism) -> list:
     :param values: every parameter, coerced, defaults filled in.
     :param mechanism: the validated :mod:`stewart_ros.core.mechanism` adapter.
     """
-    from stewart_ros.core.mechanism_dynamics import dynamics_from_parameters
     own = {s.name for s in node_parameters(mechanism.name)}
     try:
         dynamics_from_parameters({k: v for k, v in values.items() if k in own}, mechanism)

@@ -12,7 +12,7 @@ time, bounded by the arrival times (:class:`stewart_ros.core.stamps.MeasurementC
 stamp that is not later than the last used one, or that jumps ahead of the arrivals by more
 than ``fk_stamp_tolerance``, is refused; an unstamped stream (zero stamps) is timed by its
 arrivals. Each measurement goes
-through :class:`stewart_ros.core.fk_tracker.FKTracker` (closed form with every real mode
+through :class:`stewart_ros.core.tracking.FKTracker` (closed form with every real mode
 for a 6-3 platform, Newton from the predicted pose otherwise; for a 3-PRS, Newton in its
 three coordinates with every mode at start-up), which accepts only a solution inside the
 delta-neighbourhood of the previous pose. For a 3-PRS the positions are slider positions and
@@ -39,13 +39,13 @@ from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
 
-from stewart_ros.core.fk_tracker import CLOSED_FORM, FKTracker, TrackStatus
 from stewart_ros.core.pose import PoseError
 from stewart_ros.core.stamps import MeasurementClock, REFUSE, RESTART
+from stewart_ros.core.tracking import CLOSED_FORM, FKTracker, TrackStatus
 from stewart_ros.nodes import fk_params
 from stewart_ros.nodes.common import (command_qos, declare_mechanism, declare_parameters,
-                                      DiagnosticsReporter, ERROR, exit_with, OK, overridable,
-                                      run, sensor_data_qos, STALE, StartupError, WARN)
+                                      DiagnosticsReporter, ERROR, exit_with, OK, overridable, run,
+                                      sensor_data_qos, STALE, StartupError, WARN)
 from stewart_ros.nodes.conversions import MessageError
 from stewart_ros.nodes.throttle import ThrottledWarnings
 
@@ -128,7 +128,7 @@ class FKNode(Node):
     def _make_tracker(self, p) -> FKTracker:
         # The options the start-up gate has checked (fk_params.check builds the same).
         try:
-            return FKTracker(self.geometry, **fk_params.tracker_options(p))
+            return FKTracker(self.mechanism, **fk_params.tracker_options(p))
         except (ValueError, PoseError) as err:
             raise StartupError(str(err)) from err
 

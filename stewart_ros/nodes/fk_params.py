@@ -4,8 +4,9 @@
 
 import math
 
-from stewart_ros.core.config import (DOUBLE, DOUBLE_ARRAY, INTEGER, LENGTH_BOUND, ParamSpec,
-                                     STRING)
+from stewart_ros.core.params import DOUBLE, DOUBLE_ARRAY, INTEGER, LENGTH_BOUND, ParamSpec, STRING
+from stewart_ros.core.pose import PoseError
+from stewart_ros.core.tracking import FKTracker
 
 PARAMETERS = (
     ParamSpec('fk_method', STRING, 'Forward kinematics: "auto" (closed form for a 6-3 '
@@ -66,7 +67,7 @@ _TRACKER_OPTIONS = ('delta_floor', 'delta_margin', 'track_timeout', 'acquisition
 
 def tracker_options(values: dict) -> dict:
     """
-    Keyword arguments of :class:`~stewart_ros.core.fk_tracker.FKTracker` from the parameters.
+    Keyword arguments of :class:`~stewart_ros.core.tracking.FKTracker` from the parameters.
 
     :param values: every parameter of :data:`PARAMETERS` (coerced, defaults filled in).
     :raises ValueError: naming ``fk_method`` or ``fk_initial_pose``.
@@ -94,10 +95,8 @@ def check(values: dict, mechanism) -> list:
     :param values: every parameter, coerced, defaults filled in.
     :param mechanism: the validated :mod:`stewart_ros.core.mechanism` adapter.
     """
-    from stewart_ros.core.fk_tracker import FKTracker
-    from stewart_ros.core.pose import PoseError
     try:
-        FKTracker(mechanism.geometry, **tracker_options(values))
+        FKTracker(mechanism, **tracker_options(values))
     except PoseError as err:
         return [f'fk_initial_pose: {err}']
     except ValueError as err:

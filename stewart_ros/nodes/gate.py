@@ -25,12 +25,13 @@ parameter, the ``stewart`` commands on the file they read.
 
 from dataclasses import dataclass, field
 
-from stewart_ros.core.config import (ALLOW_UNKNOWN_PARAMETER, coerce, ConfigError,
+from stewart_ros.core.params import (ALLOW_UNKNOWN_PARAMETER, coerce, ConfigError,
                                      qos_override_problems, QOS_OVERRIDES, ROS_PARAMETERS,
                                      unknown_parameters)
-from stewart_ros.core.mechanism import mechanism_from_parameters, MECHANISMS, parameter_specs
-from stewart_ros.nodes.specs import (node_parameter_modules, node_specs,
-                                     other_mechanism_specs, SUITE_PARAMETERS, suite_specs)
+from stewart_ros.core.registry import (DEFAULT_MECHANISM, mechanism_from_parameters, MECHANISMS,
+                                       parameter_specs)
+from stewart_ros.nodes.specs import (node_parameter_modules, node_specs, other_mechanism_specs,
+                                     SUITE_PARAMETERS, suite_specs)
 
 #: Appended once to a start-up refusal that names unknown parameters.
 UNKNOWN_HINT = ('allow_unknown_parameters: true accepts parameters that no node of the suite '
@@ -63,7 +64,7 @@ class Checked:
 
 
 def _mechanism_name(params: dict):
-    name = params.get('mechanism', MECHANISMS[0])
+    name = params.get('mechanism', DEFAULT_MECHANISM)
     if isinstance(name, str) and name in MECHANISMS:
         return name, None
     return None, (f'mechanism: {name!r} is not a mechanism of the suite (expected one of '
@@ -75,7 +76,7 @@ def check_parameters(params: dict, node: str | None = None) -> Checked:
     Validate a flat parameter dict as the nodes of the suite do at start-up.
 
     :param params: parameter names to values (bool, int, float, str or lists of them), as
-        a params file gives them (:func:`stewart_ros.core.config.load_params_file`) or as a
+        a params file gives them (:func:`stewart_ros.core.params.load_params_file`) or as a
         node's overrides hold them.
     :param node: the node that starts (``ik_node``...): its own parameters and checks and
         the mechanism's; the parameters of the other nodes are known (not unknown) but

@@ -28,8 +28,7 @@ from stewart_ros.core.pose import PoseError, unit_quaternion_or_none, validate_p
 from stewart_ros.core.reachability import check_poses
 from stewart_ros.nodes import ik_params
 from stewart_ros.nodes.common import (command_qos, declare_mechanism, declare_parameters,
-                                      DiagnosticsReporter, exit_with, OK, overridable, run,
-                                      WARN)
+                                      DiagnosticsReporter, exit_with, OK, overridable, run, WARN)
 from stewart_ros.nodes.conversions import (MessageError, pose_arrays, pose_stamped, quoted,
                                            trajectory_arrays)
 from stewart_ros.nodes.throttle import ThrottledWarnings

@@ -2,7 +2,7 @@
 # SPDX-License-Identifier: Apache-2.0
 """Parameters of ``ik_node`` beyond the shared geometry (pure data, no ROS import)."""
 
-from stewart_ros.core.config import DOUBLE, INTEGER, ParamSpec
+from stewart_ros.core.params import DOUBLE, INTEGER, ParamSpec
 
 PARAMETERS = (
     ParamSpec('quaternion_tolerance', DOUBLE, 'Largest accepted | |q| - 1 | of a target '

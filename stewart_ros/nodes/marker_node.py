@@ -22,8 +22,8 @@ from std_msgs.msg import ColorRGBA
 
 from stewart_ros.core.visual import scene, usage_colour
 from stewart_ros.nodes import marker_params
-from stewart_ros.nodes.common import (declare_mechanism, declare_parameters,
-                                      DiagnosticsReporter, exit_with, OK, run, WARN)
+from stewart_ros.nodes.common import (declare_mechanism, declare_parameters, DiagnosticsReporter,
+                                      exit_with, OK, run, WARN)
 from stewart_ros.nodes.conversions import quoted
 from stewart_ros.nodes.throttle import ThrottledWarnings
 from visualization_msgs.msg import Marker, MarkerArray

@@ -2,7 +2,7 @@
 # SPDX-License-Identifier: Apache-2.0
 """Parameters of ``marker_node`` beyond the shared mechanism (pure data, no ROS import)."""
 
-from stewart_ros.core.config import DOUBLE, ParamSpec
+from stewart_ros.core.params import DOUBLE, ParamSpec
 
 PARAMETERS = (
     ParamSpec('marker_rate', DOUBLE, 'Largest rate of the markers, Hz (poses arriving faster '

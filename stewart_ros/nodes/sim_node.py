@@ -5,7 +5,7 @@
 
 Subscribes ``leg_length_commands`` (std_msgs/Float64MultiArray in leg order, as published by
 ``ik_node``). Each actuator follows its command with a first-order lag, a rate limit and hard
-stops at its stroke (:mod:`stewart_ros.core.actuators`), starting at the home pose.
+stops at its stroke (:mod:`stewart_ros.sim.actuators`), starting at the home pose.
 Publishes ``joint_states`` (sensor_msgs/JointState: leg names, measured positions with
 optional noise, velocities) every ``1 / sim_rate`` seconds, and its own status on
 ``/diagnostics`` every second: WARN when an actuator ran at its rate limit or sat at a hard
@@ -21,12 +21,11 @@ from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 
-from stewart_ros.core.actuators import ActuatorBank, ActuatorParams
 from stewart_ros.nodes import sim_params
 from stewart_ros.nodes.common import (command_qos, declare_mechanism, declare_parameters,
-                                      DiagnosticsReporter, exit_with, OK, overridable, run,
-                                      WARN)
+                                      DiagnosticsReporter, exit_with, OK, overridable, run, WARN)
 from stewart_ros.nodes.throttle import ThrottledWarnings
+from stewart_ros.sim.actuators import ActuatorBank, ActuatorParams
 
 
 def _shown(values, count: int = 8) -> str:

@@ -2,7 +2,7 @@
 # SPDX-License-Identifier: Apache-2.0
 """Parameters of ``sim_node`` beyond the shared mechanism (pure data, no ROS import)."""
 
-from stewart_ros.core.config import DOUBLE, INTEGER, ParamSpec
+from stewart_ros.core.params import DOUBLE, INTEGER, ParamSpec
 
 PARAMETERS = (
     ParamSpec('sim_rate', DOUBLE, 'Rate of the simulation step and of joint_states, Hz.',

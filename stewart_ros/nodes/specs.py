@@ -4,7 +4,7 @@
 Every public parameter of the suite, collected without importing ROS.
 
 Node parameter modules are the modules ``stewart_ros.nodes.*_params``; each has a tuple
-``PARAMETERS`` of :class:`stewart_ros.core.config.ParamSpec` (every parameter it may
+``PARAMETERS`` of :class:`stewart_ros.core.params.ParamSpec` (every parameter it may
 declare), optionally ``node_parameters(mechanism)`` (those it declares for one mechanism)
 and ``check(values, mechanism)`` (what the node refuses beyond the schema).
 """
@@ -13,8 +13,9 @@ import importlib
 import pkgutil
 import textwrap
 
-from stewart_ros.core.config import ALLOW_UNKNOWN_PARAMETER
-from stewart_ros.core.mechanism import MECHANISMS, parameter_specs, STEWART
+from stewart_ros.core.params import ALLOW_UNKNOWN_PARAMETER
+from stewart_ros.core.registry import DEFAULT_MECHANISM, MECHANISMS, parameter_specs
+import stewart_ros.nodes as nodes_package
 
 #: Parameters every node declares whatever its mechanism.
 SUITE_PARAMETERS = (ALLOW_UNKNOWN_PARAMETER,)
@@ -22,12 +23,11 @@ SUITE_PARAMETERS = (ALLOW_UNKNOWN_PARAMETER,)
 
 def node_parameter_modules() -> dict:
     """Node name -> its parameter module, for every ``*_params`` module of this package."""
-    import stewart_ros.nodes as package
     out = {}
-    for info in sorted(pkgutil.iter_modules(package.__path__), key=lambda m: m.name):
+    for info in sorted(pkgutil.iter_modules(nodes_package.__path__), key=lambda m: m.name):
         if info.name.endswith('_params'):
             node = info.name[:-len('_params')] + '_node'
-            out[node] = importlib.import_module(f'{package.__name__}.{info.name}')
+            out[node] = importlib.import_module(f'{nodes_package.__name__}.{info.name}')
     return out
 
 
@@ -38,7 +38,7 @@ def node_specs(module, mechanism: str) -> tuple:
     return module.PARAMETERS
 
 
-def all_parameter_specs(mechanism: str = STEWART) -> tuple:
+def all_parameter_specs(mechanism: str = DEFAULT_MECHANISM) -> tuple:
     """Return the mechanism's specs, then each node's (first occurrence of a name wins)."""
     seen, out = set(), []
     for spec in parameter_specs(mechanism) + tuple(

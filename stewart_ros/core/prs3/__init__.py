@@ -15,8 +15,8 @@ translation ``p_x``, ``p_y`` are parasitic (:mod:`.orientation`). Module map:
 * :mod:`.dynamics`, :mod:`.energy`: inverse dynamics (two models) and energies.
 """
 
-from stewart_ros.core.prs3.config import (prs3_geometry_from_file,
-                                          prs3_geometry_from_parameters, PRS3_PARAMETERS)
+from stewart_ros.core.prs3.config import (prs3_geometry_from_file, prs3_geometry_from_parameters,
+                                          PRS3_PARAMETERS)
 from stewart_ros.core.prs3.dynamics import (FULL, FULL_VIRTUAL_WORK, inverse_dynamics,
                                             inverse_dynamics_from_motion,
                                             inverse_dynamics_trajectory, Prs3DynamicsError,
@@ -28,9 +28,9 @@ from stewart_ros.core.prs3.geometry import make_prs3_geometry, Prs3Geometry
 from stewart_ros.core.prs3.kinematics import (batch_solve, condition_number, jacobian,
                                               Prs3IKSolution, slider_positions, solve_ik)
 from stewart_ros.core.prs3.motion import platform_motion, ROOT_LOWER, ROOT_UPPER
-from stewart_ros.core.prs3.poses import (constrained_pose, constrained_poses,
-                                         constraint_residuals, coordinates_from_motion,
-                                         coordinates_from_pose, pose_distance)
+from stewart_ros.core.prs3.poses import (constrained_pose, constrained_poses, constraint_residuals,
+                                         coordinates_from_motion, coordinates_from_pose,
+                                         pose_distance)
 
 __all__ = [
     'FULL', 'FULL_VIRTUAL_WORK', 'SIMPLIFIED', 'inverse_dynamics',

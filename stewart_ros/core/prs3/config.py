@@ -4,17 +4,18 @@
 Public parameter schema of a 3-PRS mechanism and building its geometry from parameters.
 
 The parameters are flat, ROS-style (``/**: ros__parameters:``, see
-``config/prs3_li_xu2005.yaml``); the schema reuses :class:`~stewart_ros.core.config.ParamSpec`
+``config/prs3_li_xu2005.yaml``); the schema reuses :class:`~stewart_ros.core.params.ParamSpec`
 so nodes can declare them with descriptors and ``stewart check-config`` can type-check them.
 """
 
 import math
 
-from stewart_ros.core.config import (ConfigError, DOUBLE, DOUBLE_ARRAY, factory_arguments,
-                                     GRAVITY_BOUND, INERTIA_BOUND, LENGTH_BOUND, ParamSpec,
-                                     STRING, STRING_ARRAY)
-from stewart_ros.core.geometry import GeometryError
+from stewart_ros.core.params import (check_values, ConfigError, DOUBLE, DOUBLE_ARRAY,
+                                     factory_arguments, GRAVITY_BOUND, INERTIA_BOUND, LENGTH_BOUND,
+                                     load_params_file, MECHANISM_PARAMETER, ParamSpec, STRING,
+                                     STRING_ARRAY)
 from stewart_ros.core.prs3.geometry import make_prs3_geometry, Prs3Geometry
+from stewart_ros.core.validation import GeometryError
 
 MECHANISM = '3prs'
 
@@ -76,8 +77,14 @@ def prs3_geometry_from_file(path) -> Prs3Geometry:
     :raises ConfigError: with the file name and every reason (also when the file describes
         another mechanism).
     """
-    from stewart_ros.core.mechanism import mechanism_from_file
-    mechanism = mechanism_from_file(path)
-    if mechanism.name != MECHANISM:
-        raise ConfigError(f'{path}: mechanism: expected {MECHANISM!r}, got {mechanism.name!r}')
-    return mechanism.geometry
+    params = load_params_file(path)
+    mechanism = params.get('mechanism', MECHANISM_PARAMETER.default)
+    if mechanism != MECHANISM:
+        raise ConfigError(f'{path}: mechanism: expected {MECHANISM!r}, got {mechanism!r}')
+    values, problems = check_values(params, PRS3_PARAMETERS)
+    if problems:
+        raise ConfigError(f'{path}: ' + '; '.join(problems))
+    try:
+        return prs3_geometry_from_parameters(values)
+    except GeometryError as err:
+        raise ConfigError(f'{path}: {err}') from err

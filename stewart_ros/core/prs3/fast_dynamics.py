@@ -7,7 +7,7 @@ The same equations as :mod:`stewart_ros.core.prs3.dynamics` (its vectorised func
 the reference the tests compare with), evaluated on Python floats: one sample through the
 vectorised path costs a few hundred microseconds of numpy call overhead, far more than its
 arithmetic. The input is a full platform motion as in a MultiDOFJointTrajectory point; as
-in :func:`stewart_ros.core.mechanism_dynamics.prs3_coordinates`, only the height, the tilts
+in :func:`stewart_ros.core.dynamics.prs3_coordinates`, only the height, the tilts
 and their derivatives are taken from it. The linear systems (9x9 for the Lagrange
 multipliers, 3x3 for virtual work) go to LAPACK's ``dgesv`` directly.
 
@@ -22,11 +22,11 @@ import math
 import numpy as np
 from scipy.linalg import lapack
 
-from stewart_ros.core.dynamics_base import euler_torque
 from stewart_ros.core.prs3.dynamics import (FULL, FULL_VIRTUAL_WORK, lumped_platform_inertia,
                                             MODELS, Prs3DynamicsError, SIMPLIFIED)
 from stewart_ros.core.prs3.motion import DEFAULT_ROOTS
 from stewart_ros.core.prs3.orientation import yaw_partials
+from stewart_ros.core.rigid_body import euler_torque
 
 
 def _body_wrench(R, mass, inertia, g, acc, omega, omega_dot):

@@ -17,9 +17,10 @@ with ``e1 = l^2``, ``e2 = -2 l^2``, ``e3 = -(2 k_i + k_j) l``, ``e4 = 2 (m_i - m
 Geometrically, ``B_i`` moves on the circle of radius ``l`` about the slider ``C_i`` in the
 limb plane, ``B_i = C_i + cos(phi_i) (-l e_i) + sin(phi_i) (l e_z)``, and the three joints
 keep the distance ``sqrt(3) b``: the problem of three points on three circles that the 6-3
-closed form solves too. The same code solves it (:mod:`stewart_ros.core.fk_polynomial`,
-:mod:`stewart_ros.core.fk_roots`, :mod:`stewart_ros.core.fk_modes`,
-:mod:`stewart_ros.core.fk_search`): the degree-16 eliminant in ``t_1 = tan(phi_1 / 2)`` from
+closed form solves too. The same code solves it (:mod:`stewart_ros.core.three_circles.polynomial`,
+:mod:`stewart_ros.core.three_circles.roots`, :mod:`stewart_ros.core.three_circles.modes`,
+:mod:`stewart_ros.core.three_circles.search`): the degree-16 eliminant in
+``t_1 = tan(phi_1 / 2)`` from
 17 sampled angles, its eigenvalues read as complex angles, every eigenvalue near the real
 circle and the mean of every group of close ones back-substituted on every branch, Newton
 in the three leg angles with a Newton-Kantorovich certificate per mode, modes merged only
@@ -37,12 +38,12 @@ import math
 
 import numpy as np
 
-from stewart_ros.core.fk_modes import ThreeCircles
-from stewart_ros.core.fk_polynomial import eliminant, side_form
-from stewart_ros.core.fk_roots import root_groups
-from stewart_ros.core.fk_search import solve_modes
 from stewart_ros.core.prs3.fk_result import (CONVERGED, mode_from_leg_angles, NO_SOLUTION,
                                              Prs3FKResult)
+from stewart_ros.core.three_circles.modes import ThreeCircles
+from stewart_ros.core.three_circles.polynomial import eliminant, side_form
+from stewart_ros.core.three_circles.roots import root_groups
+from stewart_ros.core.three_circles.search import solve_modes
 
 _PAIRS = ((0, 1), (1, 2), (2, 0))
 #: Sides of the eliminant (01, 12, 02), as pairs of limbs.

@@ -19,8 +19,8 @@ from stewart_ros.core.pose import matrix_to_quaternion
 
 from stewart_ros.core.prs3.fast import fast_kinematics, solve3
 from stewart_ros.core.prs3.fk_all import forward_kinematics_all
-from stewart_ros.core.prs3.fk_result import (CONVERGED, MAX_ITERATIONS, Prs3FKMode,
-                                             Prs3FKResult, select_mode, SINGULAR, UNREACHABLE)
+from stewart_ros.core.prs3.fk_result import (CONVERGED, MAX_ITERATIONS, Prs3FKMode, Prs3FKResult,
+                                             select_mode, SINGULAR, UNREACHABLE)
 from stewart_ros.core.prs3.motion import DEFAULT_ROOTS, platform_motion
 from stewart_ros.core.prs3.poses import pose_distance
 

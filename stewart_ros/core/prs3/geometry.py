@@ -9,18 +9,19 @@ point ``A_i = a e_i`` in the base plane and a rail of unit direction
 eq. 13). The slider sits at ``C_i = A_i + d_i d0_i``; a revolute joint with axis normal to the
 limb's vertical plane carries a leg of length ``l`` to the spherical joint
 ``B_i = p + R b e_i`` on the platform. Build one with :func:`make_prs3_geometry`; it
-raises :class:`~stewart_ros.core.geometry.GeometryError` naming the offending parameter.
+raises :class:`~stewart_ros.core.hexapod.geometry.GeometryError` naming the offending parameter.
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 import math
 
 import numpy as np
 
-from stewart_ros.core.geometry import GeometryError
 from stewart_ros.core.pose import PoseError, validate_pose
+from stewart_ros.core.prs3.kinematics import condition_number, jacobian, solve_ik
+from stewart_ros.core.prs3.poses import constrained_pose, coordinates_from_pose, pose_distance
 from stewart_ros.core.shapes import FloatArray, Quaternion, Vector3
-from stewart_ros.core.validation import checked_array, frozen
+from stewart_ros.core.validation import checked_array, frozen, GeometryError
 
 #: Largest accepted distance (m, with rotations scaled by the platform radius) between the
 #: configured home pose and the constrained pose with the same height and tilts.
@@ -85,13 +86,11 @@ class Prs3Geometry:
     @property
     def home_position(self) -> Vector3:
         """Home position of P in B (parasitic x, y included), m."""
-        from stewart_ros.core.prs3.poses import constrained_pose
         return constrained_pose(self, *self.home)[0]
 
     @property
     def home_quaternion(self) -> Quaternion:
         """Home orientation, quaternion x, y, z, w."""
-        from stewart_ros.core.prs3.poses import constrained_pose
         return constrained_pose(self, *self.home)[1]
 
 
@@ -192,12 +191,6 @@ def make_prs3_geometry(*, base_radius, platform_radius, leg_length, rail_angle, 
 
 
 def _with_checked_home(geometry, position, quaternion, tolerance) -> Prs3Geometry:
-    # Imported here: the kinematics modules depend on this one.
-    from dataclasses import replace
-
-    from stewart_ros.core.prs3.kinematics import condition_number, jacobian, solve_ik
-    from stewart_ros.core.prs3.poses import (constrained_pose, coordinates_from_pose,
-                                             pose_distance)
     z, psi, theta = coordinates_from_pose(position, quaternion)
     p, q = constrained_pose(geometry, z, psi, theta)
     gap = pose_distance(position, quaternion, p, q, geometry.platform_radius)

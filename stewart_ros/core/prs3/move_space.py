@@ -1,0 +1,165 @@
+# Copyright 2026 stewart_ros contributors
+# SPDX-License-Identifier: Apache-2.0
+"""
+The coordinates a 3-PRS move is planned in: its own ``(z, psi, theta)`` (three DOF).
+
+See :meth:`Prs3Space.target` for what a tool-frame target means for a 3-PRS. One sample in
+pure Python (:meth:`Prs3Space.setpoint`, the command cycle) and N samples with numpy
+(:meth:`Prs3Space.evaluate`, the pre-check), as :mod:`stewart_ros.core.motion.spaces`
+describes.
+"""
+
+import math
+
+import numpy as np
+
+from stewart_ros.core.limits import LimitViolation, REACH, SLIDER_MAX, SLIDER_MIN
+from stewart_ros.core.motion.frames import BASE, pose_error
+from stewart_ros.core.motion.spaces import Samples, Target
+from stewart_ros.core.prs3.fast import fast_kinematics
+from stewart_ros.core.prs3.fast_motion import fast_motion
+from stewart_ros.core.prs3.orientation import euler_to_matrix, parasitic_yaw
+from stewart_ros.core.prs3.poses import constrained_pose, coordinates_from_pose
+from stewart_ros.core.rotation_vectors import columns, rotate, rows
+
+
+class Prs3Space:
+    """
+    The 3-PRS coordinates ``(z, psi, theta)`` of the platform (three DOF).
+
+    :param mechanism: a :class:`~stewart_ros.core.mechanism.Prs3Mechanism`.
+    :param config: a :class:`~stewart_ros.core.motion.params.MotionConfig`.
+    :raises ValueError: naming ``work_frame_pose`` when the work z axis is horizontal (no
+        tool height can be commanded along it).
+    """
+
+    dofs = 3
+
+    def __init__(self, mechanism, config):
+        self.mechanism = mechanism
+        self.geometry = g = mechanism.geometry
+        self.frames = f = config.frames
+        k = config.kinematic
+        self.groups = (((0,), k.linear), ((1, 2), k.angular))
+        self._fast = fast_motion(g)
+        self._pose = fast_kinematics(g).pose
+        self._names = g.leg_names
+        self._min, self._max = tuple(g.slider_min.tolist()), tuple(g.slider_max.tolist())
+        self._work_z = rotate(f.work_quaternion, (0.0, 0.0, 1.0))
+        if abs(self._work_z[2]) < 1e-6:
+            raise ValueError('work_frame_pose: the work z axis is horizontal; a 3-PRS moves '
+                             'its tool along the base z axis only')
+        self._tool_z = rotate(f.tool_quaternion, (0.0, 0.0, 1.0))
+
+    def rest(self, position, quaternion) -> tuple:
+        """Coordinates of the platform pose ``X_BP`` (its height and tilts) at rest."""
+        x = coordinates_from_pose(position, quaternion)
+        return (tuple(x), (0.0,) * 3, (0.0,) * 3), None
+
+    def reanchor(self, coords, anchor) -> tuple:
+        """Return the state unchanged: the coordinates need no anchor."""
+        return coords, anchor
+
+    def settled(self, coords, anchor, setpoint) -> tuple:
+        """Return the state at the end of a move: its coordinates, at rest."""
+        return coords, anchor
+
+    def target(self, kind, position, quaternion, current_tool_pose, anchor) -> Target:
+        """
+        Express a target in the 3-PRS coordinates (it has three of the six DOF).
+
+        A platform target (:data:`~stewart_ros.core.motion.frames.BASE`) gives its height and
+        tilts,
+        as in servo mode. A tool target (W, or relative to the tool) gives the direction of
+        the tool z axis (two tilts) and the height of the tool origin along the work z
+        axis: ``(psi, theta)`` solve ``R_BP(psi, theta) z_T^P = R_BW z_T^W`` (closed form
+        when the tool z axis is the platform's, else Newton from there), then ``z`` follows
+        linearly. The tool origin's other two coordinates and the yaw are what the
+        constraints give; ``error`` is how far the reached tool pose is from the requested.
+        """
+        f = self.frames
+        if kind == BASE:
+            x = coordinates_from_pose(position, quaternion)
+            requested = f.tool_pose(tuple(position), tuple(quaternion))
+        else:
+            requested = f.resolve_target(kind, position, quaternion, current_tool_pose)
+            x = self._tool_coordinates(*requested)
+        p, q = constrained_pose(self.geometry, *x)
+        reached = f.tool_pose(tuple(p.tolist()), tuple(q.tolist()))
+        return Target(tuple(float(v) for v in x), None, requested, reached,
+                      pose_error(*requested, *reached))
+
+    def _tool_coordinates(self, p_WT, q_WT) -> tuple:
+        f = self.frames
+        n = np.array(rotate(f.work_quaternion, rotate(q_WT, (0.0, 0.0, 1.0))))
+        u = np.array(self._tool_z)
+        x = np.array([-math.asin(max(-1.0, min(1.0, n[1]))), math.atan2(n[0], n[2])])
+
+        def residual(angles):
+            R = euler_to_matrix(parasitic_yaw(*angles), *angles)
+            return (R @ u - n)[:2], R
+
+        for _ in range(30):
+            F, R = residual(x)
+            if np.max(np.abs(F)) < 1e-14:
+                break
+            h = 1e-7
+            J = np.column_stack([(residual(x + h * e)[0] - F) / h for e in np.eye(2)])
+            x = x - np.linalg.solve(J, F)
+        F, R = residual(x)
+        if not (np.max(np.abs(F)) < 1e-12 and (R @ u) @ n > 0.0):
+            raise ValueError(f'the 3-PRS cannot point its tool z axis along {n.tolist()} '
+                             '(base frame)')
+        psi, theta = float(x[0]), float(x[1])
+        b = self.geometry.platform_radius
+        px, py = 0.5 * b * (R[0, 0] - R[1, 1]), -b * R[1, 0]          # parasitic, eqs. 21-22
+        e = self._work_z
+        offset = R @ np.array(f.tool_position) - np.array(f.work_position)
+        # height of the tool origin along the work z axis: e . (p_BP + R p_PT - p_BW)
+        z = (p_WT[2] - e[0] * px - e[1] * py - float(np.dot(e, offset))) / e[2]
+        return z, psi, theta
+
+    def setpoint(self, c, cd, cdd, anchor=None, tool_quaternion=None) -> tuple:
+        """Everything one sample commands, in pure Python (as :meth:`HexapodSpace.setpoint`)."""
+        out = self._fast.evaluate(c, cd, cdd)
+        if out is None:
+            return self._unreachable(c)
+        p_BP, q_BP, twist, acc, sliders, rates, accelerations = out
+        violations = self._strokes(sliders)
+        p_WT, q_WT, tool_twist, tool_acc = self.frames.tool_motion(p_BP, q_BP, twist, acc)
+        return (p_BP, q_BP, twist, acc, list(sliders), list(rates), list(accelerations), p_WT,
+                q_WT, tool_twist, tool_acc, violations)
+
+    def _strokes(self, sliders) -> tuple:
+        """Stroke violations of slider positions, and ``reach`` for a leg that cannot."""
+        out = ()
+        for i, d in enumerate(sliders):
+            if not math.isfinite(d):
+                out += (LimitViolation(i, self._names[i], REACH, math.nan,
+                                       self.geometry.leg_length),)
+            elif d < self._min[i]:
+                out += (LimitViolation(i, self._names[i], SLIDER_MIN, d, self._min[i]),)
+            elif d > self._max[i]:
+                out += (LimitViolation(i, self._names[i], SLIDER_MAX, d, self._max[i]),)
+        return out
+
+    def _unreachable(self, c) -> tuple:
+        """Refuse a sample without second-order motion (a leg cannot reach, or turned over)."""
+        p_BP, q_BP, _, _, sliders, _, _ = self._pose(*c)
+        violations = self._strokes(sliders)
+        if not violations:      # turned over, or a leg square to its rail: singular
+            violations = tuple(LimitViolation(i, self._names[i], REACH, math.nan,
+                                              self.geometry.leg_length) for i in range(3))
+        p_WT, q_WT = self.frames.tool_pose(p_BP, q_BP)
+        nan3 = [math.nan] * 3
+        return (p_BP, q_BP, (0.0,) * 6, (0.0,) * 6, list(sliders), nan3, nan3, p_WT, q_WT,
+                (0.0,) * 6, (0.0,) * 6, violations)
+
+    def evaluate(self, C, CD, CDD, anchor=None, *, margin: float) -> Samples:
+        """Evaluate N coordinate states (arrays (N, 3)) for the pre-check."""
+        (p, q, twist, acc, sliders, rates, accs), within = self._fast.evaluate_arrays(
+            columns(C), columns(CD), columns(CDD))
+        for d, lo, hi in zip(sliders, self._min, self._max):
+            within &= (d >= lo + margin) & (d <= hi - margin)
+        tool = self.frames.tool_motion(p, q, twist, acc)
+        return Samples(within, *(rows(x) for x in tool), rows(rates), rows(accs))
