@@ -38,8 +38,9 @@ def views(parsed) -> list:
     return out
 
 
-def _line(parsed, section: str, problem: str):
-    name = problem.split(':', 1)[0].split('[', 1)[0]
+def _line(parsed, section: str, problem):
+    """Return the line of the parameter a problem concerns, in the section or in ``/**``."""
+    name = problem.parameter
     return parsed.lines.get((section, name), parsed.lines.get((ALL_NODES, name)))
 
 

@@ -133,9 +133,9 @@ def resolve_model(mechanism, name) -> str:
     if name is None or name in AUTO_MODEL:
         return models[0]
     if name not in models:
-        raise DynamicsError(f'dynamics_model: unknown model {name!r} for mechanism '
-                            f'{mechanism.name!r}; expected one of {", ".join(models)} (or '
-                            'auto for the default)')
+        reason = (f'unknown model {name!r} for mechanism {mechanism.name!r}; expected one of '
+                  f'{", ".join(models)} (or auto for the default)')
+        raise DynamicsError(f'dynamics_model: {reason}', field='dynamics_model', reason=reason)
     return name
 
 
@@ -145,16 +145,18 @@ def force_limits(values, count: int) -> FloatArray:
 
     :raises DynamicsError: naming ``actuator_force_limit``.
     """
+    def refused(reason):
+        return DynamicsError(f'actuator_force_limit: {reason}', field='actuator_force_limit',
+                             reason=reason)
+
     try:
         a = np.asarray(values, dtype=float).reshape(-1)
     except (TypeError, ValueError) as err:
-        raise DynamicsError(f'actuator_force_limit: expected numbers, got {values!r}') from err
+        raise refused(f'expected numbers, got {values!r}') from err
     if a.size not in (1, count):
-        raise DynamicsError(f'actuator_force_limit: expected 1 or {count} values, got '
-                            f'{a.size}')
+        raise refused(f'expected 1 or {count} values, got {a.size}')
     if not np.all(np.isfinite(a)) or np.any(a < 0.0):
-        raise DynamicsError(f'actuator_force_limit: {a.tolist()} N: every value must be '
-                            'finite and >= 0 (0: no limit)')
+        raise refused(f'{a.tolist()} N: every value must be finite and >= 0 (0: no limit)')
     a = np.where(a == 0.0, math.inf, a)
     return np.broadcast_to(a, (count,)).copy()
 

@@ -113,7 +113,11 @@ class Mechanism(Protocol):
         """Named joint angles at a pose (rad) where the mechanism limits them, else empty."""
 
     def fk_backend(self, **options):
-        """Return the candidate solver of :class:`~stewart_ros.core.tracking.FKTracker`."""
+        """
+        Return the candidate solver of :class:`~stewart_ros.core.tracking.FKTracker`.
+
+        :raises ValueError: naming ``fk_method`` for a method the mechanism does not have.
+        """
 
     def dynamics_model(self, model: str, values: dict):
         """Return the inverse-dynamics model ``model`` built from checked parameters."""

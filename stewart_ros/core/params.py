@@ -9,7 +9,8 @@ default, read-only); the mechanisms (``stewart_ros.core.<mechanism>.params``) an
 (``stewart_ros.nodes.*_params``) list theirs, and the same specs drive the nodes'
 declarations, the CLI, which reads the file directly (:mod:`stewart_ros.core.params_file`),
 and ``stewart check-config``: :func:`check_values` coerces and checks a flat dict against
-specs, :func:`unknown_parameters` finds what no spec knows.
+specs, :func:`unknown_parameters` finds what no spec knows. Each problem found is a
+:class:`Problem`: its text, and the parameter it concerns.
 """
 
 from dataclasses import dataclass
@@ -67,7 +68,48 @@ MECHANISM_PARAMETER = ParamSpec(
 
 
 class ConfigError(ValueError):
-    """A params file or parameter set that cannot be used; the message says why."""
+    """
+    A params file or parameter set that cannot be used; the message says why.
+
+    :ivar parameter: the parameter at fault, when there is one.
+    :ivar reason: why, without the parameter's name (the message when none is named).
+    """
+
+    def __init__(self, message: str, *, parameter: str | None = None,
+                 reason: str | None = None):
+        super().__init__(message)
+        self.parameter = parameter
+        self.reason = message if reason is None else reason
+
+
+class Problem(str):
+    """
+    One problem of a parameter set: its text (this string), and the parameter it concerns.
+
+    :ivar parameter: the parameter's name (as in the params file), or None when the
+        problem is not about one parameter.
+    """
+
+    def __new__(cls, text: str, parameter: str | None = None):
+        """Make the problem ``text`` about ``parameter``."""
+        problem = super().__new__(cls, text)
+        problem.parameter = parameter
+        return problem
+
+    @classmethod
+    def of(cls, err: Exception, prefix: str = ''):
+        """
+        Return the problem an exception describes, with the parameter it names.
+
+        The parameter is the exception's ``parameter`` (GeometryError, ConfigError) or
+        ``field`` (DynamicsError, PoseError), when it has one.
+        """
+        parameter = getattr(err, 'parameter', None) or getattr(err, 'field', None)
+        return cls(f'{prefix}{err}', parameter)
+
+    def prefixed(self, prefix: str):
+        """Return the same problem with ``prefix`` in front of its text."""
+        return Problem(prefix + self, self.parameter)
 
 
 #: Every node of the suite declares this; true lets a params file hold parameters that no
@@ -188,6 +230,11 @@ def coerce(spec, value):
     too), so that a params file, ``-p name:=1`` and a runtime change may write either;
     a float where an integer is required is refused, and so is a boolean for a number.
     """
+    value, problem = _coerce(spec, value)
+    return value, None if problem is None else Problem(problem, spec.name)
+
+
+def _coerce(spec, value):
     name = spec.name
     if spec.kind in (DOUBLE_ARRAY, STRING_ARRAY):
         if not isinstance(value, (list, tuple)):
@@ -272,15 +319,17 @@ def qos_override_problems(params: dict) -> tuple:
         if not entity.startswith(('publisher', 'subscription')) or policy not in QOS_POLICIES:
             close = difflib.get_close_matches(policy, list(QOS_POLICIES), n=1)
             hint = f' (did you mean {close[0]}?)' if close else ''
-            unknown.append(f'{name}: not a QoS override the nodes accept: expected '
-                           f'qos_overrides.<topic>.<publisher|subscription>.<history|depth|'
-                           f'reliability>{hint}')
+            unknown.append(Problem(f'{name}: not a QoS override the nodes accept: expected '
+                                   f'qos_overrides.<topic>.<publisher|subscription>.<history|'
+                                   f'depth|reliability>{hint}', name))
         elif policy == 'depth':
             if isinstance(value, bool) or not isinstance(value, int) or value < 0:
-                problems.append(f'{name}: expected an integer >= 0, got {_show(value)}')
+                problems.append(Problem(f'{name}: expected an integer >= 0, got '
+                                        f'{_show(value)}', name))
         elif not isinstance(value, str) or value.lower() not in QOS_POLICIES[policy]:
-            problems.append(f'{name}: expected one of {", ".join(QOS_POLICIES[policy])}, got '
-                            f'{_show(value)}')
+            problems.append(Problem(f'{name}: expected one of '
+                                    f'{", ".join(QOS_POLICIES[policy])}, got {_show(value)}',
+                                    name))
     return problems, unknown
 
 
@@ -300,8 +349,8 @@ def unknown_parameters(params: dict, specs, other_specs=()) -> list:
         if key in known or key.startswith(QOS_OVERRIDES):
             continue
         if key in other:
-            out.append(f'{key}: not a parameter of this mechanism (set "mechanism" for it, '
-                       'or leave it out)')
+            out.append(Problem(f'{key}: not a parameter of this mechanism (set "mechanism" '
+                               'for it, or leave it out)', key))
             continue
         close = difflib.get_close_matches(key, sorted(known | other), n=1)
         hint = ''
@@ -309,7 +358,7 @@ def unknown_parameters(params: dict, specs, other_specs=()) -> list:
             hint = f' (did you mean {close[0]}?' + (
                 ' a parameter of the other mechanism)' if close[0] in other else ')')
         name = key if len(key) <= 80 else key[:70] + ' ... ' + key[-5:]
-        out.append(f'{name}: unknown parameter{hint}')
+        out.append(Problem(f'{name}: unknown parameter{hint}', key))
     return out
 
 

@@ -22,18 +22,27 @@ QUATERNION_NORM_TOLERANCE = 1e-3
 
 
 class PoseError(ValueError):
-    """A pose that cannot be used: non-finite values or a quaternion far from unit norm."""
+    """
+    A pose that cannot be used: non-finite values or a quaternion far from unit norm.
 
-    def __init__(self, message: str, field: str):
+    :ivar field: which part of the pose is wrong: ``'position'`` or ``'orientation'`` (or
+        the parameter that holds the pose).
+    :ivar reason: why, as a sentence of its own (the message, unless a caller put the
+        parameter's name in front of it).
+    """
+
+    def __init__(self, message: str, field: str, reason: str | None = None):
         super().__init__(message)
-        #: Which part of the pose is wrong: ``'position'`` or ``'orientation'``.
         self.field = field
+        self.reason = message if reason is None else reason
 
 
 def validate_pose(position, quaternion, *,
                   norm_tolerance: float = QUATERNION_NORM_TOLERANCE):
     """
     Check a pose and return it as float arrays with the quaternion normalised.
+
+    The checks are those of :func:`checked_pose`, after the sizes.
 
     :param position: platform origin in the base frame, 3 values, m.
     :param quaternion: orientation, 4 values x, y, z, w.
@@ -48,15 +57,34 @@ def validate_pose(position, quaternion, *,
         raise PoseError(f'position needs 3 values, got {p.size}', 'position')
     if q.shape != (4,):
         raise PoseError(f'quaternion needs 4 values (x, y, z, w), got {q.size}', 'orientation')
-    if not np.all(np.isfinite(p)):
-        raise PoseError(f'position has non-finite values: {p.tolist()}', 'position')
-    if not np.all(np.isfinite(q)):
-        raise PoseError(f'quaternion has non-finite values: {q.tolist()}', 'orientation')
-    norm = math.hypot(*q.tolist())      # no overflow warning for 1e308
+    pose = checked_pose(*p.tolist(), *q.tolist(), norm_tolerance=norm_tolerance)
+    return np.array(pose[:3]), np.array(pose[3:])
+
+
+def checked_pose(x: float, y: float, z: float, qx: float, qy: float, qz: float, qw: float,
+                 *, norm_tolerance: float = QUATERNION_NORM_TOLERANCE) -> tuple:
+    """
+    Check one pose given as seven floats and return it with the quaternion normalised.
+
+    Pure Python: the single-pose check of every input path (the nodes' hot paths too).
+
+    :param norm_tolerance: largest accepted deviation of the quaternion norm from 1.
+    :returns: ``(x, y, z, qx, qy, qz, qw)``, the quaternion of unit norm.
+    :raises PoseError: ``field`` ``'position'`` for a non-finite coordinate,
+        ``'orientation'`` for a non-finite component or a norm off by more than
+        ``norm_tolerance``.
+    """
+    isfinite = math.isfinite
+    if not (isfinite(x) and isfinite(y) and isfinite(z)):
+        raise PoseError(f'position has non-finite values: {[x, y, z]}', 'position')
+    if not (isfinite(qx) and isfinite(qy) and isfinite(qz) and isfinite(qw)):
+        raise PoseError(f'quaternion has non-finite values: {[qx, qy, qz, qw]}',
+                        'orientation')
+    norm = math.hypot(qx, qy, qz, qw)       # no overflow for 1e308
     if abs(norm - 1.0) > norm_tolerance:
         raise PoseError(f'quaternion norm {norm:.6g} is not within {norm_tolerance:g} of 1',
                         'orientation')
-    return p, q / norm
+    return x, y, z, qx / norm, qy / norm, qz / norm, qw / norm
 
 
 def quaternion_to_matrix(quaternion: Quaternion) -> Rotation3:
@@ -152,18 +180,6 @@ def rotation_vector_between(q_from, q_to) -> tuple:
     else:
         k = 2.0 * math.atan2(s, w) / s
     return k * x, k * y, k * z
-
-
-def unit_quaternion_or_none(qx: float, qy: float, qz: float, qw: float, *,
-                            norm_tolerance: float = QUATERNION_NORM_TOLERANCE):
-    """Normalised (qx, qy, qz, qw) in pure Python, or None when not finite or far from unit."""
-    n2 = qx * qx + qy * qy + qz * qz + qw * qw
-    if not math.isfinite(n2):
-        return None
-    n = math.sqrt(n2)
-    if abs(n - 1.0) > norm_tolerance:
-        return None
-    return qx / n, qy / n, qz / n, qw / n
 
 
 def pose_distance_rows(p_a, R_a, p_b, R_b, length_scale: float) -> float:

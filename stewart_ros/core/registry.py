@@ -33,8 +33,9 @@ def mechanism_class(name: str):
     try:
         return MECHANISMS[name]
     except (KeyError, TypeError):
-        raise ConfigError(f'mechanism: unknown mechanism {name!r} (expected one of '
-                          f'{", ".join(MECHANISMS)})') from None
+        reason = f'unknown mechanism {name!r} (expected one of {", ".join(MECHANISMS)})'
+        raise ConfigError(f'mechanism: {reason}', parameter='mechanism', reason=reason) \
+            from None
 
 
 def parameter_specs(mechanism: str) -> tuple:

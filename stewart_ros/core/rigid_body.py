@@ -1,9 +1,12 @@
 # Copyright 2026 stewart_ros contributors
 # SPDX-License-Identifier: Apache-2.0
-"""Rigid-body helpers shared by every mechanism's dynamics: cross products, Euler's equation."""
+"""Rigid-body helpers shared by every mechanism: cross products, Euler's equation, wrenches."""
+
+from dataclasses import dataclass
 
 import numpy as np
 
+from stewart_ros.core.pose import quaternion_to_matrix, quaternion_to_matrix_tuple
 from stewart_ros.core.shapes import FloatArray
 
 
@@ -47,3 +50,39 @@ def euler_torque(R, inertia, omega, omega_dot) -> tuple:
     tz = i6 * ex + i7 * ey + i8 * ez + ox * hy - oy * hx
     return (r0 * tx + r1 * ty + r2 * tz, r3 * tx + r4 * ty + r5 * tz,
             r6 * tx + r7 * ty + r8 * tz)
+
+
+@dataclass(frozen=True)
+class Wrench:
+    """
+    An external wrench on the platform at the tool point, expressed in B or in P.
+
+    :ivar values: force and moment ``(fx, fy, fz, mx, my, mz)``, N and N m.
+    :ivar in_platform: True when expressed in the platform frame P (it turns with the
+        platform), False in the base frame B.
+    """
+
+    values: tuple
+    in_platform: bool = False
+
+    def in_base(self, quaternion) -> tuple:
+        """
+        Return the wrench in B, 6 floats, for the platform at a unit quaternion (x, y, z, w).
+
+        Pure Python (the one-sample path): ``(R_BP F, R_BP M)`` in P, as given in B.
+        """
+        if not self.in_platform:
+            return self.values
+        r0, r1, r2, r3, r4, r5, r6, r7, r8 = quaternion_to_matrix_tuple(*quaternion)
+        fx, fy, fz, mx, my, mz = self.values
+        return (r0 * fx + r1 * fy + r2 * fz, r3 * fx + r4 * fy + r5 * fz,
+                r6 * fx + r7 * fy + r8 * fz, r0 * mx + r1 * my + r2 * mz,
+                r3 * mx + r4 * my + r5 * mz, r6 * mx + r7 * my + r8 * mz)
+
+    def in_base_batch(self, quaternions) -> FloatArray:
+        """Return the wrench in B for N unit quaternions (N, 4): shape (N, 6)."""
+        values = np.asarray(self.values, dtype=float)
+        if not self.in_platform:
+            return np.tile(values, (len(quaternions), 1))
+        R = quaternion_to_matrix(quaternions)
+        return np.concatenate((R @ values[:3], R @ values[3:]), axis=1)

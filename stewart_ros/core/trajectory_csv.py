@@ -7,7 +7,9 @@ Columns ``t,px,py,pz,qx,qy,qz,qw`` are required; ``vx,vy,vz,wx,wy,wz`` (twist of
 platform origin), ``ax,ay,az,dwx,dwy,dwz`` (its derivative) and ``fx,fy,fz,mx,my,mz``
 (external wrench at the tool point) are optional groups: all or none of a group. Every
 value must be finite and inside :data:`BOUNDS` (far beyond any real motion: a value of
-1e308 is finite and absurd, and would make the models overflow).
+1e308 is finite and absurd, and would make the models overflow), the times must increase
+and the quaternions be of unit norm within the tolerance: the checks of
+:mod:`stewart_ros.core.trajectory`, reported by line (or row) and column.
 """
 
 import csv
@@ -16,6 +18,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from stewart_ros.core.params import FORCE_BOUND, LENGTH_BOUND
+from stewart_ros.core.trajectory import (check_bounds, check_finite, check_increasing,
+                                         check_unit_quaternions, QUATERNION_NORM_TOLERANCE,
+                                         SampleError)
 
 POSE = ('t', 'px', 'py', 'pz', 'qx', 'qy', 'qz', 'qw')
 TWIST = ('vx', 'vy', 'vz', 'wx', 'wy', 'wz')
@@ -34,7 +39,24 @@ _GROUP_OF = {name: group[0] for group in _GROUPS for name in group}
 
 
 class TrajectoryFileError(ValueError):
-    """A trajectory file that cannot be used; the message names the row or column."""
+    """
+    A trajectory file that cannot be used.
+
+    :ivar path: the file.
+    :ivar line: the line of the file at fault (comments counted), or None.
+    :ivar row: the row at fault (the header is row 1, comments not counted), or None.
+    :ivar column: the column's name, or None.
+    :ivar reason: why, without the file and the place.
+    """
+
+    def __init__(self, path, reason: str, *, line: int | None = None, row: int | None = None,
+                 column: str | None = None):
+        where = ', '.join(part for part in (
+            line is not None and f'line {line}', row is not None and f'row {row}',
+            column is not None and f'column {column}') if part)
+        super().__init__(f'{path}: {where}: {reason}' if where else f'{path}: {reason}')
+        self.path, self.line, self.row, self.column = path, line, row, column
+        self.reason = reason
 
 
 @dataclass(frozen=True)
@@ -66,16 +88,17 @@ def _group(header, rows, names, path, required=False):
     present = [n in header for n in names]
     if not any(present):
         if required:
-            raise TrajectoryFileError(f'{path}: missing columns {", ".join(names)}')
+            raise TrajectoryFileError(path, f'missing columns {", ".join(names)}')
         return None
     if not all(present):
         missing = [n for n, p in zip(names, present) if not p]
-        raise TrajectoryFileError(f'{path}: column group {",".join(names)} is incomplete '
+        raise TrajectoryFileError(path, f'column group {",".join(names)} is incomplete '
                                   f'(missing {", ".join(missing)})')
     return rows[:, [header.index(n) for n in names]]
 
 
-def read_trajectory(path, *, quaternion_tolerance: float = 1e-3) -> TrajectoryTable:
+def read_trajectory(path, *,
+                    quaternion_tolerance: float = QUATERNION_NORM_TOLERANCE) -> TrajectoryTable:
     """
     Read and validate a trajectory CSV file.
 
@@ -89,53 +112,53 @@ def read_trajectory(path, *, quaternion_tolerance: float = 1e-3) -> TrajectoryTa
                 if row and not row[0].startswith('#'):
                     table.append((reader.line_num, row))
     except OSError as err:
-        raise TrajectoryFileError(f'{path}: cannot read: {err.strerror or err}') from err
+        raise TrajectoryFileError(path, f'cannot read: {err.strerror or err}') from err
     except UnicodeDecodeError as err:
-        raise TrajectoryFileError(f'{path}: not UTF-8 text (byte {err.start})') from err
+        raise TrajectoryFileError(path, f'not UTF-8 text (byte {err.start})') from err
     except csv.Error as err:
-        raise TrajectoryFileError(f'{path}: not a CSV file: {err}') from err
+        raise TrajectoryFileError(path, f'not a CSV file: {err}') from err
     if not table:
-        raise TrajectoryFileError(f'{path}: empty file')
+        raise TrajectoryFileError(path, 'empty file')
     header = [h.strip() for h in table[0][1]]
     if len(table) < 2:
-        raise TrajectoryFileError(f'{path}: no samples after the header')
+        raise TrajectoryFileError(path, 'no samples after the header')
     for line, row in table[1:]:
         if len(row) != len(header):
-            raise TrajectoryFileError(f'{path}: line {line}: {len(row)} values, the header '
-                                      f'has {len(header)}')
+            raise TrajectoryFileError(path, f'{len(row)} values, the header has {len(header)}',
+                                      line=line)
     try:
         rows = np.array([[float(v) for v in row] for _, row in table[1:]])
     except ValueError as err:
-        raise TrajectoryFileError(f'{path}: not a number: {err}') from err
-    bad = np.argwhere(~np.isfinite(rows))
-    if bad.size:
-        r, c = bad[0]
-        raise TrajectoryFileError(f'{path}: line {table[r + 1][0]}, column {header[c]}: '
-                                  'not finite')
+        raise TrajectoryFileError(path, f'not a number: {err}') from err
+    try:
+        check_finite('rows', rows)
+    except SampleError as err:
+        raise TrajectoryFileError(path, 'not finite', line=table[err.index + 1][0],
+                                  column=header[err.component]) from err
     for c, name in enumerate(header):
         bound, unit = BOUNDS.get(_GROUP_OF.get(name), (None, ''))
-        if bound is not None and np.any(np.abs(rows[:, c]) > bound):
-            r = int(np.flatnonzero(np.abs(rows[:, c]) > bound)[0])
-            unit = f' {unit}' if unit else ''
-            raise TrajectoryFileError(f'{path}: line {table[r + 1][0]}, column {name}: '
-                                      f'{rows[r, c]:g}{unit} is outside [-{bound:g}, '
-                                      f'{bound:g}]{unit}')
+        if bound is None:
+            continue
+        try:
+            check_bounds(name, rows[:, c], bound, unit)
+        except SampleError as err:
+            raise TrajectoryFileError(path, err.reason, line=table[err.index + 1][0],
+                                      column=name) from err
     pose = _group(header, rows, POSE, path, required=True)
-    t = pose[:, 0]
-    if np.any(np.diff(t) <= 0.0):
-        r = int(np.flatnonzero(np.diff(t) <= 0.0)[0]) + 3
-        raise TrajectoryFileError(f'{path}: row {r}, column t: times must increase')
-    q = pose[:, 4:8]
-    norms = np.linalg.norm(q, axis=1)
-    off = np.flatnonzero(np.abs(norms - 1.0) > quaternion_tolerance)
-    if off.size:
-        raise TrajectoryFileError(f'{path}: row {off[0] + 2}: quaternion norm '
-                                  f'{norms[off[0]]:.6g} is not within '
-                                  f'{quaternion_tolerance:g} of 1')
+    t, q = pose[:, 0], pose[:, 4:8]
+    try:
+        check_increasing(t)
+    except SampleError as err:
+        raise TrajectoryFileError(path, 'times must increase', row=err.index + 2,
+                                  column='t') from err
+    try:
+        norms = check_unit_quaternions(q, norm_tolerance=quaternion_tolerance)
+    except SampleError as err:
+        raise TrajectoryFileError(path, err.reason, row=err.index + 2) from err
     twists = _group(header, rows, TWIST, path)
     accelerations = _group(header, rows, ACCELERATION, path)
     if accelerations is not None and twists is None:
-        raise TrajectoryFileError(f'{path}: accelerations given without velocities')
+        raise TrajectoryFileError(path, 'accelerations given without velocities')
     return TrajectoryTable(t, pose[:, 1:4], q / norms[:, None], twists, accelerations,
                            _group(header, rows, WRENCH, path))
 

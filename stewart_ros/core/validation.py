@@ -8,11 +8,17 @@ from stewart_ros.core.shapes import FloatArray
 
 
 class GeometryError(ValueError):
-    """An invalid mechanism description; ``parameter`` names the offending parameter."""
+    """
+    An invalid mechanism description.
+
+    :ivar parameter: the offending parameter (also as ``field``, as in the other input errors).
+    :ivar reason: why, without the parameter's name.
+    """
 
     def __init__(self, parameter: str, message: str):
         super().__init__(f'{parameter}: {message}')
-        self.parameter = parameter
+        self.parameter = self.field = parameter
+        self.reason = message
 
 
 def frozen(a) -> FloatArray:

@@ -36,11 +36,17 @@ def quoted(text: str) -> str:
 
 
 class MessageError(ValueError):
-    """A message that cannot be converted; ``field`` names the offending field."""
+    """
+    A message that cannot be used.
+
+    :ivar field: the offending field (``desired_trajectory.points[2].transforms``).
+    :ivar reason: why, without the field.
+    """
 
     def __init__(self, field: str, message: str):
         super().__init__(f'{field}: {message}')
         self.field = field
+        self.reason = message
 
 
 @dataclass(frozen=True)

@@ -273,7 +273,7 @@ class DynamicsNode(Node):
         try:
             arrays = trajectory_arrays(msg.points, 'desired_trajectory.points')
         except MessageError as err:
-            self._reject(err.field, str(err).split(': ', 1)[1])
+            self._reject(err.field, err.reason)
             return
         P, Q, XI, XID = (arrays.positions, arrays.quaternions, arrays.twists,
                          arrays.accelerations)

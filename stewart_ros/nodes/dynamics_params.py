@@ -10,7 +10,7 @@ masses, inertia and gravity are mechanism parameters).
 """
 
 from stewart_ros.core.dynamics import dynamics_from_parameters, DYNAMICS_MODEL_PARAMETER
-from stewart_ros.core.params import DOUBLE, INTEGER, ParamSpec
+from stewart_ros.core.params import DOUBLE, INTEGER, ParamSpec, Problem
 from stewart_ros.core.registry import mechanism_class, MECHANISMS
 
 COMMON_PARAMETERS = (
@@ -47,10 +47,11 @@ def check(values: dict, mechanism) -> list:
 
     :param values: every parameter, coerced, defaults filled in.
     :param mechanism: the validated :mod:`stewart_ros.core.mechanism` adapter.
+    :returns: :class:`~stewart_ros.core.params.Problem` list.
     """
     own = {s.name for s in node_parameters(mechanism.name)}
     try:
         dynamics_from_parameters({k: v for k, v in values.items() if k in own}, mechanism)
     except ValueError as err:
-        return [str(err)]
+        return [Problem.of(err)]
     return []

@@ -4,7 +4,8 @@
 
 import math
 
-from stewart_ros.core.params import DOUBLE, DOUBLE_ARRAY, INTEGER, LENGTH_BOUND, ParamSpec, STRING
+from stewart_ros.core.params import (ConfigError, DOUBLE, DOUBLE_ARRAY, INTEGER, LENGTH_BOUND,
+                                     ParamSpec, Problem, STRING)
 from stewart_ros.core.pose import PoseError
 from stewart_ros.core.tracking import FKTracker
 
@@ -70,20 +71,45 @@ def tracker_options(values: dict) -> dict:
     Keyword arguments of :class:`~stewart_ros.core.tracking.FKTracker` from the parameters.
 
     :param values: every parameter of :data:`PARAMETERS` (coerced, defaults filled in).
-    :raises ValueError: naming ``fk_method`` or ``fk_initial_pose``.
+    :raises ConfigError: naming ``fk_method`` or ``fk_initial_pose``.
     """
-    if values['fk_method'] not in FK_METHODS:
-        raise ValueError(f'fk_method: {values["fk_method"]!r} is not one of '
-                         f'{", ".join(FK_METHODS)}')
-    initial = values['fk_initial_pose']
+    method = values['fk_method']
+    if method not in FK_METHODS:
+        raise ConfigError(f'fk_method: {method!r} is not one of {", ".join(FK_METHODS)}',
+                          parameter='fk_method')
+    initial = list(values['fk_initial_pose'])
     if initial and len(initial) != 7:
-        raise ValueError(f'fk_initial_pose: expected 7 values (x, y, z, qx, qy, qz, qw) or '
-                         f'none, got {len(initial)}')
-    options = {'method': values['fk_method'], 'max_actuator_speed': values['leg_max_speed'],
+        raise ConfigError(f'fk_initial_pose: expected 7 values (x, y, z, qx, qy, qz, qw) or '
+                          f'none, got {len(initial)}', parameter='fk_initial_pose')
+    options = {'method': method, 'max_actuator_speed': list(values['leg_max_speed']),
                'initial_pose': (initial[:3], initial[3:]) if initial else None}
     for option in _TRACKER_OPTIONS:
         options[option] = values[f'fk_{option}']
     return options
+
+
+def make_tracker(values: dict, mechanism) -> FKTracker:
+    """
+    Build the tracker the parameters describe, as ``fk_node`` does.
+
+    :raises ConfigError: naming the parameter (``fk_method``, ``fk_initial_pose``) or, for
+        the tracker's own checks, with no parameter named.
+    """
+    options = tracker_options(values)
+    try:
+        # The mechanism refuses a method it does not have (ValueError naming fk_method).
+        mechanism.fk_backend(method=options['method'],
+                             newton_tolerance=options['newton_tolerance'],
+                             newton_max_iterations=options['newton_max_iterations'])
+    except ValueError as err:
+        raise ConfigError(str(err), parameter='fk_method') from err
+    try:
+        return FKTracker(mechanism, **options)
+    except PoseError as err:
+        raise ConfigError(f'fk_initial_pose: {err}', parameter='fk_initial_pose',
+                          reason=str(err)) from err
+    except ValueError as err:
+        raise ConfigError(str(err)) from err
 
 
 def check(values: dict, mechanism) -> list:
@@ -94,11 +120,10 @@ def check(values: dict, mechanism) -> list:
 
     :param values: every parameter, coerced, defaults filled in.
     :param mechanism: the validated :mod:`stewart_ros.core.mechanism` adapter.
+    :returns: :class:`~stewart_ros.core.params.Problem` list.
     """
     try:
-        FKTracker(mechanism, **tracker_options(values))
-    except PoseError as err:
-        return [f'fk_initial_pose: {err}']
-    except ValueError as err:
-        return [str(err)]
+        make_tracker(values, mechanism)
+    except ConfigError as err:
+        return [Problem.of(err)]
     return []

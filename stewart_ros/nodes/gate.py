@@ -19,13 +19,17 @@ node that refuses):
 5. each node's own start-up checks (``check`` of its ``*_params`` module: the FK tracker's
    settings, the dynamics model and mass properties...), once the mechanism is valid.
 
+Each problem is a :class:`~stewart_ros.core.params.Problem`: its text, and the parameter
+it concerns (``stewart check-config`` gives that parameter's line in the file).
+
 It is pure (no ROS): the nodes call it on their parameter overrides before declaring a
-parameter, the ``stewart`` commands on the file they read.
+parameter and on every runtime change (:mod:`stewart_ros.nodes.snapshot`), the
+``stewart`` commands on the file they read.
 """
 
 from dataclasses import dataclass, field
 
-from stewart_ros.core.params import (ALLOW_UNKNOWN_PARAMETER, coerce, ConfigError,
+from stewart_ros.core.params import (ALLOW_UNKNOWN_PARAMETER, coerce, ConfigError, Problem,
                                      qos_override_problems, QOS_OVERRIDES, ROS_PARAMETERS,
                                      unknown_parameters)
 from stewart_ros.core.registry import (DEFAULT_MECHANISM, mechanism_from_parameters, MECHANISMS,
@@ -43,7 +47,8 @@ class Checked:
     """
     Result of :func:`check_parameters`.
 
-    :ivar problems: every problem, in file order then by stage; empty when all is well.
+    :ivar problems: every problem (:class:`~stewart_ros.core.params.Problem`), in file
+        order then by stage; empty when all is well.
     :ivar unknown: those of ``problems`` that name a parameter no node declares.
     :ivar values: every parameter of the mechanism and the nodes, coerced (integers given
         for floats are floats), defaults filled in; only meaningful without problems.
@@ -67,8 +72,8 @@ def _mechanism_name(params: dict):
     name = params.get('mechanism', DEFAULT_MECHANISM)
     if isinstance(name, str) and name in MECHANISMS:
         return name, None
-    return None, (f'mechanism: {name!r} is not a mechanism of the suite (expected one of '
-                  f'{", ".join(MECHANISMS)})')
+    return None, Problem(f'mechanism: {name!r} is not a mechanism of the suite (expected one '
+                         f'of {", ".join(MECHANISMS)})', 'mechanism')
 
 
 def check_parameters(params: dict, node: str | None = None) -> Checked:
@@ -114,7 +119,8 @@ def check_parameters(params: dict, node: str | None = None) -> Checked:
     for spec in specs.values():
         if spec.name not in params:
             if spec.default is None:
-                problems.append(f'{spec.name}: required parameter is missing')
+                problems.append(Problem(f'{spec.name}: required parameter is missing',
+                                        spec.name))
                 invalid.add(spec.name)
             else:
                 values[spec.name] = spec.default
@@ -125,7 +131,7 @@ def check_parameters(params: dict, node: str | None = None) -> Checked:
         try:
             mechanism = mechanism_from_parameters(values)
         except (ConfigError, ValueError) as err:
-            problems.append(str(err))
+            problems.append(Problem.of(err))
             skipped.append('the node settings that depend on the geometry (FK tracker, '
                            'dynamics model and mass properties)')
     if mechanism is not None:
@@ -137,7 +143,7 @@ def check_parameters(params: dict, node: str | None = None) -> Checked:
                 skipped.append(f'the {module_node} settings that depend on the invalid ones')
                 continue
             prefix = '' if node is not None else f'{module_node}: '
-            problems += [prefix + p for p in check(values, mechanism)]
+            problems += [p.prefixed(prefix) for p in check(values, mechanism)]
     return Checked(tuple(problems), tuple(unknown), values, mechanism, tuple(skipped))
 
 

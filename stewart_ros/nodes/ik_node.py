@@ -24,7 +24,7 @@ from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 
-from stewart_ros.core.pose import PoseError, unit_quaternion_or_none, validate_pose
+from stewart_ros.core.pose import checked_pose, PoseError, validate_pose
 from stewart_ros.core.reachability import check_poses
 from stewart_ros.nodes import ik_params
 from stewart_ros.nodes.common import (command_qos, declare_mechanism, declare_parameters,
@@ -121,17 +121,13 @@ class IKNode(Node):
                          f'the base frame "{self._base_frame}"')
             return
         pos, ori = msg.pose.position, msg.pose.orientation
-        x, y, z = pos.x, pos.y, pos.z
-        if not (math.isfinite(x) and math.isfinite(y) and math.isfinite(z)):
-            self._reject('target_pose.pose.position', f'non-finite position ({x}, {y}, {z})')
+        try:
+            x, y, z, *q = checked_pose(pos.x, pos.y, pos.z, ori.x, ori.y, ori.z, ori.w,
+                                       norm_tolerance=self._quaternion_tolerance)
+        except PoseError as err:
+            self._reject(f'target_pose.pose.{err.field}', err.reason)
             return
-        q = unit_quaternion_or_none(ori.x, ori.y, ori.z, ori.w,
-                                    norm_tolerance=self._quaternion_tolerance)
-        if q is None:
-            self._reject('target_pose.pose.orientation', 'quaternion '
-                         f'({ori.x}, {ori.y}, {ori.z}, {ori.w}) is not finite or not within '
-                         f'{self._quaternion_tolerance:g} of unit norm')
-            return
+        q = tuple(q)
         twist = self._twist
         if twist is not None and (self.get_clock().now().nanoseconds - self._twist_time_ns
                                   > self._twist_timeout_ns):

@@ -27,6 +27,7 @@ import math
 import numpy as np
 
 from stewart_ros.core.limits import LimitViolation
+from stewart_ros.core.params import ConfigError
 from stewart_ros.core.shapes import FloatArray
 
 #: ``leg_name`` of every Cartesian violation (diagnostics read ``violation.cartesian.tilt``).
@@ -163,8 +164,9 @@ def cartesian_limits(x_range=(-math.inf, math.inf), y_range=(-math.inf, math.inf
 
     :param names: parameter name of each argument for the messages (default: the argument
         names).
-    :raises ValueError: ``'<name>: <reason>'`` for a NaN, a reversed range, a negative
-        radius or tilt, or a yaw outside [-pi, pi].
+    :raises ConfigError: (a ValueError) ``'<name>: <reason>'``, with ``parameter`` and
+        ``reason``, for a NaN, a reversed range, a negative radius or tilt, or a yaw outside
+        [-pi, pi].
     """
     names = names or {}
 
@@ -176,23 +178,27 @@ def cartesian_limits(x_range=(-math.inf, math.inf), y_range=(-math.inf, math.inf
                        ('yaw_range', yaw_range)):
         lo, hi = _pair(name(key), value)
         if key == 'yaw_range' and not (-math.pi <= lo and hi <= math.pi):
-            raise ValueError(f'{name(key)}: [{lo}, {hi}] is not within [-pi, pi]')
+            raise _refused(name(key), f'[{lo}, {hi}] is not within [-pi, pi]')
         ranges[key] = (lo, hi)
     for key, value, top in (('max_radius', max_radius, math.inf),
                             ('max_tilt', max_tilt, math.pi)):
         if not (isinstance(value, (int, float)) and 0.0 <= value <= top):
-            raise ValueError(f'{name(key)}: {value!r} is not in [0, {top}]')
+            raise _refused(name(key), f'{value!r} is not in [0, {top}]')
     return CartesianLimits(ranges['x_range'], ranges['y_range'], ranges['z_range'],
                            float(max_radius), float(max_tilt), ranges['yaw_range'])
+
+
+def _refused(name: str, reason: str) -> ConfigError:
+    return ConfigError(f'{name}: {reason}', parameter=name, reason=reason)
 
 
 def _pair(name: str, value) -> tuple:
     try:
         lo, hi = (float(v) for v in value)
     except (TypeError, ValueError) as err:
-        raise ValueError(f'{name}: expected two numbers [min, max], got {value!r}') from err
+        raise _refused(name, f'expected two numbers [min, max], got {value!r}') from err
     if math.isnan(lo) or math.isnan(hi):
-        raise ValueError(f'{name}: NaN in [{lo}, {hi}]')
+        raise _refused(name, f'NaN in [{lo}, {hi}]')
     if lo > hi:
-        raise ValueError(f'{name}: min {lo} is above max {hi}')
+        raise _refused(name, f'min {lo} is above max {hi}')
     return lo, hi

@@ -49,17 +49,19 @@ def pose_from_values(name: str, values, *, norm_tolerance: float) -> tuple:
     :raises PoseError: naming ``name`` when the values are not 7 finite numbers or the
         quaternion is further than ``norm_tolerance`` from unit norm.
     """
+    def refused(reason):
+        return PoseError(f'{name}: {reason}', name, reason)
+
     try:
         v = np.asarray(values, dtype=float).reshape(-1)
     except (TypeError, ValueError) as err:
-        raise PoseError(f'{name}: expected 7 numbers, got {values!r}', name) from err
+        raise refused(f'expected 7 numbers, got {values!r}') from err
     if v.shape != (7,):
-        raise PoseError(f'{name}: expected 7 values (x, y, z, qx, qy, qz, qw), got {v.size}',
-                        name)
+        raise refused(f'expected 7 values (x, y, z, qx, qy, qz, qw), got {v.size}')
     try:
         p, q = validate_pose(v[:3], v[3:], norm_tolerance=norm_tolerance)
     except PoseError as err:
-        raise PoseError(f'{name}: {err}', name) from err
+        raise refused(err.reason) from err
     return tuple(p.tolist()), tuple(q.tolist())
 
 

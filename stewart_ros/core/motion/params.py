@@ -17,7 +17,7 @@ import numpy as np
 from stewart_ros.core.motion.cartesian_limits import cartesian_limits, CartesianLimits
 from stewart_ros.core.motion.frames import (BASE, Frames, frames_from_values, IDENTITY_POSE, TOOL,
                                             WORK)
-from stewart_ros.core.params import DOUBLE, DOUBLE_ARRAY, ParamSpec, STRING
+from stewart_ros.core.params import ConfigError, DOUBLE, DOUBLE_ARRAY, ParamSpec, STRING
 from stewart_ros.core.pose import PoseError
 
 SERVO = 'servo'
@@ -91,11 +91,12 @@ MOTION_PARAMETERS = (
 
 
 class MotionParameterError(ValueError):
-    """An invalid motion parameter; ``parameter`` names it, the message says why."""
+    """An invalid motion parameter; ``parameter`` names it, ``reason`` says why."""
 
     def __init__(self, parameter: str, message: str):
         super().__init__(f'{parameter}: {message}')
-        self.parameter = parameter
+        self.parameter = self.field = parameter
+        self.reason = message
 
 
 @dataclass(frozen=True)
@@ -229,7 +230,7 @@ def motion_config_from_parameters(params: dict, actuator_count: int) -> MotionCo
         frames = frames_from_values(value['work_frame_pose'], value['tool_frame_pose'],
                                     norm_tolerance=FRAME_QUATERNION_TOLERANCE)
     except PoseError as err:
-        raise MotionParameterError(err.field, str(err).split(': ', 1)[1]) from err
+        raise MotionParameterError(err.field, err.reason) from err
     for name in ('work_frame', 'tool_frame'):
         if not isinstance(value[name], str) or not value[name]:
             raise MotionParameterError(name, f'expected a non-empty frame id, got '
@@ -242,9 +243,8 @@ def motion_config_from_parameters(params: dict, actuator_count: int) -> MotionCo
              'max_tilt': 'cartesian_max_tilt', 'yaw_range': 'cartesian_yaw_range'}
     try:
         limits = cartesian_limits(**{k: value[v] for k, v in names.items()}, names=names)
-    except ValueError as err:
-        parameter, message = str(err).split(': ', 1)
-        raise MotionParameterError(parameter, message) from err
+    except ConfigError as err:
+        raise MotionParameterError(err.parameter, err.reason) from err
     kinematic = KinematicLimits(
         tuple(_positive(f'max_linear_{k}', value[f'max_linear_{k}'])
               for k in ('velocity', 'acceleration', 'jerk')),

@@ -36,8 +36,8 @@ def make_dynamics_model(name: str, geometry: StewartGeometry, mass: MassProperti
         return LagrangeDynamics(geometry, mass)
     if name == 'energy_balance':
         return EnergyBalanceDynamics(geometry, mass)
-    raise DynamicsError(f'dynamics_model: unknown model {name!r}; expected one of '
-                        f'{", ".join(DYNAMICS_MODELS)}')
+    reason = f'unknown model {name!r}; expected one of {", ".join(DYNAMICS_MODELS)}'
+    raise DynamicsError(f'dynamics_model: {reason}', field='dynamics_model', reason=reason)
 
 
 class HexapodDynamicsModel:
