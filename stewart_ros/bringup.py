@@ -20,7 +20,7 @@ import rclpy
 from rclpy.executors import ExternalShutdownException
 from rclpy.signals import SignalHandlerOptions
 
-from stewart_ros.nodes.common import StartupError
+from stewart_ros.nodes.declare import StartupError
 # make_executor lives with the spin now; it stays importable from here (benchmarks, tests).
 from stewart_ros.nodes.spin import make_executor, spin_until_stopped  # noqa: F401
 

@@ -20,7 +20,7 @@ from stewart_ros.core.hexapod.mass_properties import mass_properties_from_parame
 from stewart_ros.core.hexapod.params import geometry_from_file
 from stewart_ros.core.params import load_params_file
 from stewart_ros.core.trajectory import make_trajectory
-from stewart_ros.nodes.common import StartupError
+from stewart_ros.nodes.declare import StartupError
 from stewart_ros.nodes.dynamics_node import DynamicsNode
 from support.mechanisms import CONFIG_DIR
 from support.messages import trajectory_msg

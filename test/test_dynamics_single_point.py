@@ -74,14 +74,14 @@ def random_points(node, n, seed):
 def outcome(node, out, run, msg):
     """Publish-by-publish snapshot (values copied) and the diagnostics state after ``run``."""
     out.clear()
-    node._last_rejection, node._last_excess, node._defaulted = None, {}, []
+    node.report.last_rejection, node._last_excess, node._defaulted = None, {}, []
     run(msg)
     published = [(topic.rsplit('/', 1)[1], tuple(getattr(m, 'data', ())),
                   tuple(getattr(m, 'position', ())), tuple(getattr(m, 'velocity', ())),
                   tuple(getattr(m, 'effort', ())),
                   (m.header.stamp.sec, m.header.stamp.nanosec) if hasattr(m, 'header') else None)
                  for topic, m in out if not topic.endswith('diagnostics')]
-    return published, node._last_rejection, dict(node._last_excess), list(node._defaulted)
+    return published, node.report.last_rejection, dict(node._last_excess), list(node._defaulted)
 
 
 def one_point_path_only(node, monkeypatch):

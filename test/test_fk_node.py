@@ -15,7 +15,7 @@ from std_srvs.srv import Trigger
 
 from stewart_ros.core.hexapod import ik
 from stewart_ros.core.hexapod.params import geometry_from_file
-from stewart_ros.nodes.common import StartupError
+from stewart_ros.nodes.declare import StartupError
 from stewart_ros.nodes.fk_node import FKNode
 from stewart_ros.nodes.ik_node import IKNode
 from support.mechanisms import CONFIG_DIR

@@ -287,7 +287,7 @@ def judge_trajectory(pl, msg, wrench=None, cache=None):
     rejected = call_counted(node, out, node._on_trajectory, msg, assert_dynamics_outputs_safe)
     answers = messages(out, 'leg_forces')
     if answers:
-        assert node._rejected == rejected, 'answered and counted as refused'
+        assert node.report.rejected == rejected, 'answered and counted as refused'
         assert msg.header.frame_id in ('', pl.mechanism.geometry.base_frame)
         P, Q, V, A = _arrays(msg)
         assert np.all(np.isfinite(np.c_[P, Q, V, A])), 'non-finite trajectory answered'
@@ -305,8 +305,8 @@ def judge_trajectory(pl, msg, wrench=None, cache=None):
             legs = messages(out, 'leg_trajectory')[0]
             assert_allclose([p.effort for p in legs.points], expected, rtol=1e-9, atol=1e-9)
         return True
-    assert node._rejected == rejected + 1, 'nothing published and no refusal counted'
-    field, reason = node._last_rejection
+    assert node.report.rejected == rejected + 1, 'nothing published and no refusal counted'
+    field, reason = node.report.last_rejection
     assert field.startswith('desired_trajectory') or field in ('limits', 'dynamics'), field
     assert reason and len(reason) < 2000, len(reason)
     assert_refusal_diagnosed(node, out, field, 'trajectories_rejected')
@@ -348,15 +348,15 @@ def assert_true(value):
 def judge_wrench(pl, msg):
     """Check that a wrench is applied (reference forces) or refused and diagnosed."""
     node = pl.node
-    rejected = node._rejected
+    rejected = node.report.rejected
     node._on_wrench(msg)
     f, m = msg.wrench.force, msg.wrench.torque
     values6 = [f.x, f.y, f.z, m.x, m.y, m.z]
-    if node._rejected == rejected + 1:
-        assert len(node._last_rejection[1]) < 2000
+    if node.report.rejected == rejected + 1:
+        assert len(node.report.last_rejection[1]) < 2000
         node._wrench = None
         return
-    assert node._rejected == rejected and msg.header.frame_id in ('', 'base')
+    assert node.report.rejected == rejected and msg.header.frame_id in ('', 'base')
     assert np.all(np.isfinite(values6))
     try:
         judge_trajectory(pl, _good_trajectory(pl), np.array(values6))
@@ -390,7 +390,7 @@ def test_burst_of_random_good_and_bad_trajectories(platforms, kind):
     pool += [msg for _, msg in header_variants(_good_trajectory(pl, points=1))]
     good = [_good_trajectory(pl, k, points=1 + 2 * (k % 10 == 0)) for k in range(40)]
     matrix, cache = Matrix(), {}
-    received = node._received
+    received = node.report.received
     pl.out.copying = False          # each output is judged before the next input
     try:
         for k in range(10_000):
@@ -404,9 +404,9 @@ def test_burst_of_random_good_and_bad_trajectories(platforms, kind):
     finally:
         pl.out.copying = True
     matrix.assert_clean()
-    assert node._received - received == 10_000
+    assert node.report.received - received == 10_000
     node._publish_diagnostics()
-    assert int(values(statuses(pl.out)[-1])['trajectories_rejected']) == node._rejected
+    assert int(values(statuses(pl.out)[-1])['trajectories_rejected']) == node.report.rejected
 
 
 @pytest.mark.parametrize('kind', sorted(CONFIGS))
@@ -435,9 +435,9 @@ def test_trajectory_of_10_5_points_is_answered_and_with_a_bad_last_point_refused
     last.transforms[0].translation.z = 5.0
     msg.points = msg.points[:-1] + [last]
     out.clear()
-    rejected = node._rejected
+    rejected = node.report.rejected
     node._on_trajectory(msg)
-    assert not messages(out, 'leg_forces') and node._rejected == rejected + 1
-    assert node._last_rejection[0] == 'limits'
-    assert f'point {n - 1} ' in node._last_rejection[1]
+    assert not messages(out, 'leg_forces') and node.report.rejected == rejected + 1
+    assert node.report.last_rejection[0] == 'limits'
+    assert f'point {n - 1} ' in node.report.last_rejection[1]
     pl.expect_alive()

@@ -221,7 +221,7 @@ def test_tracking_into_a_singular_pose_publishes_no_wrong_twist(kind):
         twists = messages(fk_out, 'estimated_twist')
         assert 40 <= len(twists) < 46
         assert_allclose([t.twist.angular.z for t in twists], rate, atol=1e-6)
-        assert fk._last_rejection[0] == 'estimated_twist'
+        assert fk.report.last_rejection[0] == 'estimated_twist'
         fk._publish_diagnostics()
         last = statuses(fk_out)[-1]
         assert last.level == DiagnosticStatus.WARN
@@ -317,7 +317,7 @@ def judge_measurement(pl, msg, previous=None, *, tol=1e-9):
     poses = messages(out, 'estimated_pose')
     index = {name: k for k, name in enumerate(msg.name)}
     if poses:
-        assert node._rejected == rejected, 'a pose published and the measurement refused'
+        assert node.report.rejected == rejected, 'a pose published and the measurement refused'
         assert len(poses) == 1 and sorted(set(msg.name) & set(pl.names)) == sorted(pl.names)
         assert len(msg.position) == len(msg.name)
         lengths = [msg.position[index[n]] for n in pl.names]
@@ -336,8 +336,8 @@ def judge_measurement(pl, msg, previous=None, *, tol=1e-9):
             assert finite(rates)
         return np.array([p.x, p.y, p.z])
     assert not messages(out, 'estimated_twist')
-    assert node._rejected == rejected + 1, 'no pose and no refusal counted'
-    field, reason = node._last_rejection
+    assert node.report.rejected == rejected + 1, 'no pose and no refusal counted'
+    field, reason = node.report.last_rejection
     assert reason and len(reason) < 2000, len(reason)
     assert_refusal_diagnosed(node, out, field, 'measurements_rejected')
     return None
@@ -461,7 +461,7 @@ def test_burst_of_random_good_and_bad_measurements(platforms, kind):
     matrix.assert_clean()
     node._publish_diagnostics()
     status = statuses(pl.out)[-1]
-    assert int(values(status)['measurements_rejected']) == node._rejected
+    assert int(values(status)['measurements_rejected']) == node.report.rejected
     assert good > count // 3
 
 

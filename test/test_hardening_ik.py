@@ -270,7 +270,7 @@ def judge_target(platform, msg):
     rejected = call_counted(node, out, node._on_target, msg, assert_ik_outputs_safe)
     answers = messages(out, 'leg_lengths')
     if answers:
-        assert node._rejected == rejected, 'answered and counted as rejected'
+        assert node.report.rejected == rejected, 'answered and counted as rejected'
         p, o = msg.pose.position, msg.pose.orientation
         assert finite((p.x, p.y, p.z, o.x, o.y, o.z, o.w)), 'non-finite target answered'
         answer = answers[0]
@@ -290,8 +290,8 @@ def judge_target(platform, msg):
             residual = actuator_residuals(m, answer.position, [p.x, p.y, p.z], q)
         assert np.abs(residual).max() < 1e-9, residual
         return True
-    assert node._rejected == rejected + 1, 'refused but not counted'
-    field, reason = node._last_rejection
+    assert node.report.rejected == rejected + 1, 'refused but not counted'
+    field, reason = node.report.last_rejection
     assert field.startswith(('target_pose', 'target_twist')) or field == 'limits', field
     assert reason and len(reason) < REASON_CHARS, len(reason)
     assert_refusal_diagnosed(node, out, field, 'targets_rejected')
@@ -301,16 +301,16 @@ def judge_target(platform, msg):
 def judge_twist(platform, msg):
     """Check that a twist is stored or refused and diagnosed, and a good target answered."""
     node = platform.node
-    rejected = node._rejected
+    rejected = node.report.rejected
     node._on_twist(msg)
     t = msg.twist
     values6 = (t.linear.x, t.linear.y, t.linear.z, t.angular.x, t.angular.y, t.angular.z)
     frame_ok = msg.header.frame_id in ('', node.geometry.base_frame)
     if frame_ok and finite(values6):
-        assert node._rejected == rejected
+        assert node.report.rejected == rejected
     else:
-        assert node._rejected == rejected + 1
-        assert len(node._last_rejection[1]) < REASON_CHARS
+        assert node.report.rejected == rejected + 1
+        assert len(node.report.last_rejection[1]) < REASON_CHARS
         if frame_ok:
             assert node._twist is None          # a non-finite twist is forgotten
     judge_target(platform, _good_target(platform.mechanism))
@@ -379,7 +379,7 @@ def test_burst_of_random_good_and_bad_targets(platforms, kind):
     matrix = Matrix()
     node._twist = None
     answered = 0
-    received, rejected = node._received, node._rejected
+    received, rejected = node.report.received, node.report.rejected
     platform.out.copying = False        # each output is judged before the next input
     try:
         for k in range(10_000):
@@ -396,11 +396,11 @@ def test_burst_of_random_good_and_bad_targets(platforms, kind):
     matrix.assert_clean()
     node._twist = None
     assert judge_target(platform, _good_target(m))
-    assert node._received - received == matrix.cases + 1
-    assert node._accepted >= answered
+    assert node.report.received - received == matrix.cases + 1
+    assert node.report.accepted >= answered
     node._publish_diagnostics()
     status = statuses(platform.out)[-1]
-    assert int(values(status)['targets_rejected']) == node._rejected > rejected
+    assert int(values(status)['targets_rejected']) == node.report.rejected > rejected
 
 
 @pytest.mark.parametrize('kind', sorted(CONFIGS))

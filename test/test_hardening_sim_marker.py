@@ -55,7 +55,7 @@ def _diagnosed(node, out, counter):
     node._publish_diagnostics()
     status = statuses(out)[-1]
     assert status.level == DiagnosticStatus.WARN
-    assert int(values(status)[counter]) == node._rejected
+    assert int(values(status)[counter]) == node.report.rejected
     return values(status)
 
 
@@ -66,15 +66,15 @@ def judge_command(node, out, msg):
     """Check that a command is taken (finite, one per actuator) or refused; state physical."""
     m = node.mechanism
     n = len(m.actuator_names)
-    rejected = node._rejected
+    rejected = node.report.rejected
     before = node.bank.command.copy()
     node._on_command(msg)
     data = list(msg.data)
     if len(data) == n and finite(data):
-        assert node._rejected == rejected
+        assert node.report.rejected == rejected
         assert list(node.bank.command) == data
     else:
-        assert node._rejected == rejected + 1
+        assert node.report.rejected == rejected + 1
         assert np.array_equal(node.bank.command, before)
         _diagnosed(node, out, 'commands_rejected')
     out.clear()
@@ -147,13 +147,13 @@ def judge_pose(node, out, msg):
     m = node.mechanism
     out.clear()
     node._last_ns = None            # every input drawn, not one per millisecond
-    rejected = node._rejected
+    rejected = node.report.rejected
     node._on_pose(msg)
     drawn = messages(out, 'markers')
     p, o = msg.pose.position, msg.pose.orientation
     values7 = (p.x, p.y, p.z, o.x, o.y, o.z, o.w)
     if drawn:
-        assert node._rejected == rejected
+        assert node.report.rejected == rejected
         assert msg.header.frame_id in ('', m.geometry.base_frame)
         assert finite(values7) and abs(math.hypot(*values7[3:]) - 1.0) <= 1e-3
         markers = {mk.ns: mk for mk in drawn[0].markers}
@@ -171,8 +171,8 @@ def judge_pose(node, out, msg):
         for end in ends:        # each leg drawn ends at a platform joint
             assert np.min(np.linalg.norm(joints - end, axis=1)) < 1e-9
         return
-    assert node._rejected == rejected + 1, 'not drawn and no refusal counted'
-    assert len(node._last_rejection) < 2000
+    assert node.report.rejected == rejected + 1, 'not drawn and no refusal counted'
+    assert len(': '.join(node.report.last_rejection)) < 2000
     assert _diagnosed(node, out, 'poses_rejected')['last_rejection']
 
 
@@ -207,7 +207,7 @@ def test_burst_of_random_good_and_bad_poses(nodes, kind):
     pool += [msg for _, msg in header_variants(_good_pose(m))]
     good = [_good_pose(m, k) for k in range(50)]
     matrix = Matrix()
-    drawn = node._drawn
+    drawn = node.report.accepted
     out.copying = False             # each output is judged before the next input
     try:
         for k in range(10_000):
@@ -216,4 +216,4 @@ def test_burst_of_random_good_and_bad_poses(nodes, kind):
     finally:
         out.copying = True
     matrix.assert_clean()
-    assert node._drawn - drawn > 4000
+    assert node.report.accepted - drawn > 4000

@@ -16,7 +16,7 @@ from std_msgs.msg import Float64MultiArray
 
 from stewart_ros.core.hexapod import ik
 from stewart_ros.core.hexapod.params import geometry_from_file
-from stewart_ros.nodes.common import StartupError
+from stewart_ros.nodes.declare import StartupError
 from stewart_ros.nodes.ik_node import IKNode
 from support.mechanisms import CONFIG_DIR, DATA_DIR
 from support.ros_harness import RosHarness

@@ -25,10 +25,11 @@ from rclpy.parameter_client import AsyncParameterClient
 from stewart_ros.cli import main as stewart
 from stewart_ros.core.params import (BOOL, DOUBLE, DOUBLE_ARRAY, INTEGER, load_params_file, STRING,
                                      STRING_ARRAY)
-from stewart_ros.nodes.common import run, StartupError
+from stewart_ros.nodes.declare import StartupError
 from stewart_ros.nodes.dynamics_node import DynamicsNode
 from stewart_ros.nodes.fk_node import FKNode
 from stewart_ros.nodes.ik_node import IKNode
+from stewart_ros.nodes.main import run
 from stewart_ros.nodes.marker_node import MarkerNode
 from stewart_ros.nodes.sim_node import SimNode
 from stewart_ros.nodes.specs import node_parameter_modules, node_specs, suite_specs

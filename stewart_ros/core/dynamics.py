@@ -88,6 +88,14 @@ class ActuatorDynamics:
         return int(bad[0]) if bad.size else None
 
     @property
+    def first_not_finite(self) -> int | None:
+        """Index of the first sample whose actuator values are not all finite, or None."""
+        finite = np.all(np.isfinite(np.c_[self.positions, self.rates, self.accelerations,
+                                          self.forces]), axis=1)
+        bad = np.flatnonzero(~finite)
+        return int(bad[0]) if bad.size else None
+
+    @property
     def over_limit(self) -> FloatArray:
         """Bool (N, k): where a force exceeds its actuator's limit."""
         with np.errstate(invalid='ignore'):
@@ -120,6 +128,38 @@ class ActuatorSample(NamedTuple):
     forces: list
     reachable: bool
     violations: tuple
+
+    def finite(self) -> bool:
+        """Tell whether each actuator value (positions, rates, forces...) is finite."""
+        isfinite = math.isfinite
+        for values in (self.positions, self.rates, self.accelerations, self.forces):
+            for v in values:
+                if not isfinite(v):
+                    return False
+        return True
+
+
+def force_excess(forces, force_limit) -> dict:
+    """
+    Where forces exceed the actuator limits: the largest excess of each actuator.
+
+    :param forces: (N, k), N (NaN where unknown: not an excess).
+    :param force_limit: (k,), N (inf: none).
+    :returns: actuator index -> sample index of its largest |force| above the limit, for
+        each actuator that exceeds its limit (empty: none does).
+    """
+    forces = np.asarray(forces, dtype=float)
+    with np.errstate(invalid='ignore'):
+        excess = np.abs(forces) > force_limit
+    return {int(i): int(np.argmax(np.abs(forces[:, i]) * excess[:, i]))
+            for i in np.flatnonzero(excess.any(axis=0))}
+
+
+def peak_force(forces) -> tuple:
+    """Return ``(actuator index, |force|)`` of the largest |force| of N samples (N, k), N."""
+    peak = np.abs(np.asarray(forces, dtype=float)).max(axis=0)
+    leg = int(np.argmax(peak))
+    return leg, float(peak[leg])
 
 
 def resolve_model(mechanism, name) -> str:

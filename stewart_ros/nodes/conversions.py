@@ -1,11 +1,15 @@
 # Copyright 2026 stewart_ros contributors
 # SPDX-License-Identifier: Apache-2.0
-"""Conversions between standard messages and the core's arrays (no maths here)."""
+"""Conversions between standard messages and the core's arrays and results (no maths here)."""
 
 from dataclasses import dataclass
+import math
 
+from diagnostic_msgs.msg import DiagnosticStatus, KeyValue
 from geometry_msgs.msg import Pose, PoseStamped
 import numpy as np
+from sensor_msgs.msg import JointState
+from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
 
 #: Longest part of a text from a message (a frame id, a name) quoted in a log or diagnostic.
@@ -72,6 +76,13 @@ class TrajectoryArrays:
     missing_accelerations: tuple
 
 
+#: The field of a MultiDOFJointTrajectory point that holds each array of the core's samples
+#: (:mod:`stewart_ros.core.trajectory`), for messages naming a point's field.
+POINT_FIELDS = {'positions': 'transforms[0].translation', 'quaternions': 'transforms[0].rotation',
+                'twists': 'velocities[0]', 'accelerations': 'accelerations[0]',
+                'times': 'time_from_start'}
+
+
 def trajectory_arrays(points, field: str = 'points') -> TrajectoryArrays:
     """
     Convert MultiDOFJointTrajectory points (platform pose, twist, acceleration each).
@@ -79,26 +90,27 @@ def trajectory_arrays(points, field: str = 'points') -> TrajectoryArrays:
     :raises MessageError: when a point has no transforms.
     """
     n = len(points)
-    P, Q = np.empty((n, 3)), np.empty((n, 4))
-    XI, XID = np.zeros((n, 6)), np.zeros((n, 6))
+    positions, quaternions = np.empty((n, 3)), np.empty((n, 4))
+    twists, accelerations = np.zeros((n, 6)), np.zeros((n, 6))
     times = np.empty(n)
-    no_vel, no_acc = [], []
+    no_twist, no_acceleration = [], []
     for k, pt in enumerate(points):
         if not pt.transforms:
             raise MessageError(f'{field}[{k}].transforms', 'missing transforms[0] (the '
                                'platform pose)')
         tr, rot = pt.transforms[0].translation, pt.transforms[0].rotation
-        P[k] = tr.x, tr.y, tr.z
-        Q[k] = rot.x, rot.y, rot.z, rot.w
-        for target, values, missing in ((XI, pt.velocities, no_vel),
-                                        (XID, pt.accelerations, no_acc)):
+        positions[k] = tr.x, tr.y, tr.z
+        quaternions[k] = rot.x, rot.y, rot.z, rot.w
+        for target, values, missing in ((twists, pt.velocities, no_twist),
+                                        (accelerations, pt.accelerations, no_acceleration)):
             if values:
                 lin, ang = values[0].linear, values[0].angular
                 target[k] = lin.x, lin.y, lin.z, ang.x, ang.y, ang.z
             else:
                 missing.append(k)
         times[k] = pt.time_from_start.sec + 1e-9 * pt.time_from_start.nanosec
-    return TrajectoryArrays(times, P, Q, XI, XID, tuple(no_vel), tuple(no_acc))
+    return TrajectoryArrays(times, positions, quaternions, twists, accelerations,
+                            tuple(no_twist), tuple(no_acceleration))
 
 
 def point_values(point):
@@ -146,3 +158,145 @@ def pose_stamped(position, quaternion, stamp, frame_id: str) -> PoseStamped:
     msg.header.stamp = stamp
     msg.header.frame_id = frame_id
     return msg
+
+
+def write_pose(pose: Pose, position, quaternion) -> None:
+    """Write a position (m) and a quaternion (x, y, z, w), floats, into a Pose in place."""
+    p, o = pose.position, pose.orientation
+    p.x, p.y, p.z = position
+    o.x, o.y, o.z, o.w = quaternion
+
+
+def write_poses(pool: list, positions, quaternions) -> list:
+    """
+    Write N poses into Pose messages kept for reuse, and return the first N of them.
+
+    :param pool: Pose messages, extended when shorter than N.
+    :param positions: N positions (m), :param quaternions: N quaternions (x, y, z, w).
+    """
+    while len(pool) < len(positions):
+        pool.append(Pose())
+    for pose, position, quaternion in zip(pool, positions, quaternions):
+        write_pose(pose, position, quaternion)
+    return pool[:len(positions)]
+
+
+def track_values(result) -> dict:
+    """Return the diagnostic values of an FK cycle (a ``core.tracking.TrackResult``)."""
+    r = result
+    return {'status': r.status.value, 'num_modes': r.num_modes, 'chosen_index': r.chosen,
+            'every_mode': r.every_mode, 'certified_unique': r.certified,
+            'distance': r.distance, 'next_mode_distance': r.next_distance,
+            'next_mode_distance_kind': r.next_distance_kind, 'delta': r.delta,
+            'residual': r.residual, 'iterations': r.iterations}
+
+
+def leg_values(msg, names, index: dict):
+    """
+    Return the actuator positions and rates of a JointState in leg order.
+
+    Legs are picked by name in any order, other joints ignored; the usual message (the
+    legs alone, in leg order) takes a fast path.
+
+    :param names: the actuator names in leg order (a list, compared with ``msg.name``).
+    :param index: actuator name -> leg index.
+    :returns: ``(lengths, rates, rates_problem)``; rates are None when the message has
+        no usable velocities, and ``rates_problem`` then says why (None: none given).
+    :raises MessageError: naming the field of a message that gives no lengths.
+    """
+    n = len(names)
+    given = msg.name
+    if given == names:
+        order = range(n)            # the legs alone, in leg order (the usual message)
+    else:
+        found = {}
+        for k, name in enumerate(given):
+            i = index.get(name)
+            if i is not None:
+                if i in found:
+                    raise MessageError('joint_states.name', f'joint_states: leg {name} '
+                                       'named more than once')
+                found[i] = k
+        missing = [names[i] for i in range(n) if i not in found]
+        if missing:
+            raise MessageError('joint_states.name', f'joint_states: missing leg(s) '
+                               f'{", ".join(missing)}')
+        order = [found[i] for i in range(n)]
+    positions = msg.position
+    if len(positions) != len(given):
+        raise MessageError('joint_states.position', f'joint_states: {len(given)} '
+                           f'names but {len(positions)} positions')
+    lengths = [positions[k] for k in order]
+    bad = [names[i] for i in range(n) if not math.isfinite(lengths[i])]
+    if bad:
+        raise MessageError('joint_states.position', f'joint_states: non-finite length '
+                           f'of {", ".join(bad)}')
+    velocities = msg.velocity
+    if not velocities:
+        return lengths, None, None
+    if len(velocities) != len(given):
+        return lengths, None, (f'joint_states: {len(given)} names but '
+                               f'{len(velocities)} velocities; no twist')
+    rates = [velocities[k] for k in order]
+    bad = [names[i] for i in range(n) if not math.isfinite(rates[i])]
+    if bad:
+        return lengths, None, (f'joint_states: non-finite velocity of {", ".join(bad)}; '
+                               'no twist')
+    return lengths, rates, None
+
+
+def reachability_status(answer, name: str, hardware_id: str) -> DiagnosticStatus:
+    """
+    Return the answer to a reachability query as a DiagnosticStatus.
+
+    :param answer: a :class:`stewart_ros.core.reachability.Reachability`.
+    """
+    data = answer.as_dict()
+    status = DiagnosticStatus(name=name, hardware_id=hardware_id)
+    status.level = DiagnosticStatus.OK if answer.reachable else DiagnosticStatus.ERROR
+    status.message = 'reachable' if answer.reachable else (
+        f'unreachable from point {answer.first_failure}: '
+        + '; '.join(str(v) for v in answer.violations))
+    status.values = [KeyValue(key=k, value=str(data[k])) for k in (
+        'reachable', 'poses', 'unreachable_poses', 'first_failure_index',
+        'first_failure_time')] + [
+        KeyValue(key=f'violation.{v.leg_name}.{v.limit}', value=f'{v.value:.6g}')
+        for v in answer.violations]
+    return status
+
+
+def invalid_query_status(err: MessageError, name: str, hardware_id: str) -> DiagnosticStatus:
+    """Return the answer to a query that cannot be checked: ERROR, naming the field."""
+    return DiagnosticStatus(level=DiagnosticStatus.ERROR, name=name, hardware_id=hardware_id,
+                            message=f'invalid query: {err}',
+                            values=[KeyValue(key='invalid_field', value=err.field)])
+
+
+def joint_state(stamp, names, positions, velocities, efforts) -> JointState:
+    """Build a JointState of the actuators (arrays or lists of floats, actuator order)."""
+    msg = JointState(name=names, position=np.asarray(positions, dtype=float).tolist(),
+                     velocity=np.asarray(velocities, dtype=float).tolist(),
+                     effort=np.asarray(efforts, dtype=float).tolist())
+    msg.header.stamp = stamp
+    return msg
+
+
+def joint_trajectory(msg, names, out, frame_id: str) -> JointTrajectory:
+    """
+    Build the actuator trajectory answering a MultiDOFJointTrajectory, point by point.
+
+    :param msg: the trajectory answered (stamp and times of its points).
+    :param names: the actuator names.
+    :param out: its :class:`~stewart_ros.core.dynamics.ActuatorDynamics`.
+    :param frame_id: the frame of the answer (the base frame).
+    """
+    traj = JointTrajectory(joint_names=names)
+    traj.header.stamp = msg.header.stamp
+    traj.header.frame_id = frame_id
+    traj.points = [JointTrajectoryPoint(positions=out.positions[k].tolist(),
+                                        velocities=out.rates[k].tolist(),
+                                        accelerations=out.accelerations[k].tolist(),
+                                        effort=out.forces[k].tolist(),
+                                        time_from_start=point.time_from_start)
+                   for k, point in enumerate(msg.points)]
+    return traj

@@ -42,25 +42,24 @@ import math
 
 from geometry_msgs.msg import WrenchStamped
 import numpy as np
-from rcl_interfaces.msg import SetParametersResult
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 
-from stewart_ros.core.dynamics import dynamics_from_parameters
-from stewart_ros.core.pose import quaternion_to_matrix, quaternion_to_matrix_tuple
-from stewart_ros.core.trajectory import DynamicsError
+from stewart_ros.core.dynamics import force_excess, peak_force
+from stewart_ros.core.rigid_body import Wrench
 from stewart_ros.nodes import dynamics_params
-from stewart_ros.nodes.common import (command_qos, declare_mechanism, declare_parameters,
-                                      DiagnosticsReporter, exit_with, OK, overridable, run,
-                                      StartupError, WARN)
-from stewart_ros.nodes.conversions import MessageError, point_values, quoted, trajectory_arrays
-from stewart_ros.nodes.throttle import ThrottledWarnings
-from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint, MultiDOFJointTrajectory
+from stewart_ros.nodes.conversions import joint_state, joint_trajectory, MessageError, quoted
+from stewart_ros.nodes.dynamics_answers import setpoint_forces, trajectory_forces
+from stewart_ros.nodes.main import exit_with, run
+from stewart_ros.nodes.qos import command_qos, data_publisher, data_subscription
+from stewart_ros.nodes.reporting import OK, Reporter, WARN
+from stewart_ros.nodes.snapshot import declare_node, values_of
+from trajectory_msgs.msg import JointTrajectory, MultiDOFJointTrajectory
 
-_COMMON = {s.name for s in dynamics_params.COMMON_PARAMETERS}
-_ZERO_FILLED = ('desired_trajectory.points[0].velocities',
-                'desired_trajectory.points[0].accelerations')
+#: Counters on /diagnostics; a warning is a trajectory over the force limit.
+_COUNTERS = {'received': 'trajectories_received', 'accepted': 'trajectories_accepted',
+             'rejected': 'trajectories_rejected', 'warned': 'trajectories_over_force_limit'}
 
 
 class DynamicsNode(Node):
@@ -68,354 +67,160 @@ class DynamicsNode(Node):
 
     def __init__(self, **kwargs):
         super().__init__('dynamics_node', **kwargs)
-        self.mechanism = declare_mechanism(self)
+        self.mechanism, self.parameters = declare_node(self, dynamics_params)
         self.geometry = self.mechanism.geometry
-        specs = dynamics_params.node_parameters(self.mechanism.name)
-        p = declare_parameters(self, specs)
-        self._model_parameters = {s.name for s in specs} - _COMMON
-        self._model_values = {k: v for k, v in p.items() if k in self._model_parameters}
-        try:
-            self.dynamics = dynamics_from_parameters(self._model_values, self.mechanism)
-        except ValueError as err:
-            raise StartupError(f'invalid parameter {err}') from err
-        self._force_limit = tuple(self.dynamics.force_limit.tolist())
-        self._quaternion_tolerance = p['quaternion_tolerance']
-        self._wrench_timeout_ns = int(p['wrench_timeout'] * 1e9)
-        self._throttle = p['warn_throttle_period']
-        self.add_on_set_parameters_callback(self._on_set_parameters)
+        self.dynamics = dynamics_params.make_dynamics(values_of(self.params), self.mechanism)
         self._names = list(self.dynamics.actuator_names)
         self._base_frame = self.geometry.base_frame
-        self._platform_frame = self.geometry.platform_frame
-        depth = p['qos_depth']
-        qos = command_qos(depth)
+        self._wrench = None             # the last external_wrench (a Wrench), and when it came
+        self._wrench_ns = 0
+        self._peak_forces = None
+        self._last_excess = {}
+        self._defaulted = []
+        self.create_interfaces()
+
+    def apply_parameters(self, old, new) -> None:
+        """Rebuild the dynamics model when one of its parameters changed (validated)."""
+        model = dynamics_params.model_values
+        if model(values_of(new), self.mechanism.name) != model(values_of(old),
+                                                               self.mechanism.name):
+            self.dynamics = dynamics_params.make_dynamics(values_of(new), self.mechanism)
+
+    def create_interfaces(self) -> None:
+        """Create the publishers, subscriptions and timers (all of them: here)."""
+        qos = command_qos(self.params.qos_depth)
         # Prebuilt outputs of the one-point path (publishing serialises them at once).
         self._state = JointState(name=self._names)
         self._command = Float64MultiArray()
-        self._forces_pub = self.create_publisher(JointState, 'leg_forces', qos,
-                                                 qos_overriding_options=overridable())
-        self._commands_pub = self.create_publisher(Float64MultiArray, 'leg_force_commands', qos,
-                                                   qos_overriding_options=overridable())
-        self._trajectory_pub = self.create_publisher(JointTrajectory, 'leg_trajectory', qos,
-                                                     qos_overriding_options=overridable())
-        self.create_subscription(MultiDOFJointTrajectory, 'desired_trajectory',
-                                 self._on_trajectory, qos, qos_overriding_options=overridable())
+        self._forces_pub = data_publisher(self, JointState, 'leg_forces', qos)
+        self._commands_pub = data_publisher(self, Float64MultiArray, 'leg_force_commands', qos)
+        self._trajectory_pub = data_publisher(self, JointTrajectory, 'leg_trajectory', qos)
+        data_subscription(self, MultiDOFJointTrajectory, 'desired_trajectory',
+                          self._on_trajectory, qos)
         if self.dynamics.accepts_wrench:
-            self.create_subscription(WrenchStamped, 'external_wrench', self._on_wrench, qos,
-                                     qos_overriding_options=overridable())
-        self._diagnostics = DiagnosticsReporter(self, f'{self.get_name()}: inverse dynamics',
-                                                self.geometry.platform_frame)
-        self._wrench = None
-        self._received = self._accepted = self._rejected = self._over_limit = 0
-        self._reported = (0, 0)
-        self._last_rejection = None
-        self._last_excess = {}
-        self._peak_forces = None
-        self._defaulted = []
-        self._last_immediate_ns = None
-        self._warnings = ThrottledWarnings(self.get_logger())
-        self._diag_timer = self.create_timer(p['diagnostics_period'],
-                                             self._publish_diagnostics)
-
-    def _on_set_parameters(self, params):
-        values = dict(self._model_values)
-        for param in params:
-            if param.name in self._model_parameters:
-                value = param.value
-                values[param.name] = list(value) if not isinstance(value, str) and hasattr(
-                    value, '__len__') else value
-        if values != self._model_values:
-            try:
-                dynamics = dynamics_from_parameters(values, self.mechanism)
-            except ValueError as err:
-                return SetParametersResult(successful=False, reason=str(err))
-            self.dynamics = dynamics
-            self._force_limit = tuple(dynamics.force_limit.tolist())
-            self._model_values = values
-        for param in params:
-            if param.name == 'quaternion_tolerance':
-                self._quaternion_tolerance = param.value
-            elif param.name == 'wrench_timeout':
-                self._wrench_timeout_ns = int(param.value * 1e9)
-            elif param.name == 'warn_throttle_period':
-                self._throttle = param.value
-            elif param.name == 'diagnostics_period':
-                self._diag_timer.timer_period_ns = int(param.value * 1e9)
-        return SetParametersResult(successful=True)
+            data_subscription(self, WrenchStamped, 'external_wrench', self._on_wrench, qos)
+        self.report = Reporter(self, 'inverse dynamics', status=self._publish_diagnostics,
+                               suffix='; nothing published', counters=_COUNTERS)
+        self.parameters.timer('diagnostics_period', self._publish_diagnostics)
 
     def _on_wrench(self, msg: WrenchStamped) -> None:
-        frame = msg.header.frame_id
-        if frame and frame not in (self._base_frame, self._platform_frame):
-            self._reject('external_wrench.header.frame_id', f'wrench frame {quoted(frame)} is '
-                         f'neither "{self._base_frame}" nor "{self._platform_frame}"')
+        frame, platform = msg.header.frame_id, self.geometry.platform_frame
+        if frame and frame not in (self._base_frame, platform):
+            self.report.reject('external_wrench.header.frame_id', f'wrench frame '
+                               f'{quoted(frame)} is neither "{self._base_frame}" nor '
+                               f'"{platform}"')
             return
         f, m = msg.wrench.force, msg.wrench.torque
         values = (f.x, f.y, f.z, m.x, m.y, m.z)
         if not all(math.isfinite(v) for v in values):
-            self._reject('external_wrench.wrench', f'non-finite wrench {values}')
             self._wrench = None
+            self.report.reject('external_wrench.wrench', f'non-finite wrench {values}')
             return
-        self._wrench = (np.array(values), frame == self._platform_frame,
-                        self.get_clock().now().nanoseconds, values)
+        self._wrench = Wrench(values, in_platform=frame == platform)
+        self._wrench_ns = self.get_clock().now().nanoseconds
 
     def _current_wrench(self):
-        """Return the wrench message in force, or None (none received, or too old)."""
-        if self._wrench is None:
-            return None
-        age = self.get_clock().now().nanoseconds - self._wrench[2]
-        if self._wrench_timeout_ns and age > self._wrench_timeout_ns:
+        """Return the external wrench in force (a Wrench), or None (none, or too old)."""
+        timeout_ns = int(self.params.wrench_timeout * 1e9)
+        if self._wrench is None or (timeout_ns and self.get_clock().now().nanoseconds
+                                    - self._wrench_ns > timeout_ns):
             return None
         return self._wrench
 
-    def _wrenches(self, quaternions):
-        wrench = self._current_wrench()
-        if wrench is None:
-            return None
-        values, in_platform, _, _ = wrench
-        if not in_platform:
-            return np.tile(values, (len(quaternions), 1))
-        rotations = quaternion_to_matrix(quaternions)
-        return np.concatenate((rotations @ values[:3], rotations @ values[3:]), axis=1)
-
-    def _wrench_one(self, quaternion):
-        """Return the wrench in force in B for one unit quaternion, 6 floats, or None."""
-        wrench = self._current_wrench()
-        if wrench is None:
-            return None
-        _, in_platform, _, values = wrench
-        if not in_platform:
-            return values
-        r0, r1, r2, r3, r4, r5, r6, r7, r8 = quaternion_to_matrix_tuple(*quaternion)
-        fx, fy, fz, mx, my, mz = values
-        return (r0 * fx + r1 * fy + r2 * fz, r3 * fx + r4 * fy + r5 * fz,
-                r6 * fx + r7 * fy + r8 * fz, r0 * mx + r1 * my + r2 * mz,
-                r3 * mx + r4 * my + r5 * mz, r6 * mx + r7 * my + r8 * mz)
-
     def _on_trajectory(self, msg: MultiDOFJointTrajectory) -> None:
-        self._received += 1
+        self.report.received += 1
         frame = msg.header.frame_id
         if frame and frame != self._base_frame:
-            self._reject('desired_trajectory.header.frame_id', f'trajectory frame '
-                         f'{quoted(frame)} is not the base frame "{self._base_frame}"')
+            self.report.reject('desired_trajectory.header.frame_id', f'trajectory frame '
+                               f'{quoted(frame)} is not the base frame "{self._base_frame}"')
             return
-        points = msg.points
-        if not points:
-            self._reject('desired_trajectory.points', 'the trajectory has no points')
+        if not msg.points:
+            self.report.reject('desired_trajectory.points', 'the trajectory has no points')
             return
-        if len(points) == 1 and self._single_point(msg, points[0]):
-            self._accepted += 1
+        if len(msg.points) == 1 and self._single_point(msg, msg.points[0]):
+            self.report.accepted += 1
             return
-        self._trajectory(msg)
+        # Every value and every result is checked for finiteness: numpy's overflow warnings
+        # for hostile values (1e308) would only be noise on stderr.
+        with np.errstate(over='ignore', invalid='ignore', divide='ignore'):
+            self._trajectory(msg)
 
     def _single_point(self, msg, point) -> bool:
-        """
-        Answer a one-point trajectory on Python floats; False leaves it to the general path.
-
-        Every check of :meth:`_trajectory` is made here too (finite values, a quaternion
-        norm within the tolerance, the limits, finite actuator values) and only a point
-        that passes them all is answered here, with the same outputs and diagnostics. A
-        point that fails one goes to the general path, so that its refusal and the
-        diagnostic naming the field are the general path's own.
-        """
-        values = point_values(point)
-        if values is None:
+        """Answer a one-point trajectory on Python floats; False leaves it to the general path."""
+        answer = setpoint_forces(point, self.dynamics, self._current_wrench(),
+                                 norm_tolerance=self.params.quaternion_tolerance)
+        if answer is None:
             return False
-        isfinite = math.isfinite
-        for group in values:
-            if group is not None:
-                for v in group:
-                    if not isfinite(v):
-                        return False
-        position, (qx, qy, qz, qw), twist, acceleration = values
-        norm = math.sqrt(qx * qx + qy * qy + qz * qz + qw * qw)
-        if abs(norm - 1.0) > self._quaternion_tolerance:
-            return False
-        quaternion = (qx / norm, qy / norm, qz / norm, qw / norm)
-        try:
-            out = self.dynamics.compute_one(position, quaternion, twist, acceleration,
-                                            self._wrench_one(quaternion))
-        except DynamicsError:
-            return False
-        if not out.reachable:
-            return False
-        positions, rates, accelerations, forces = out[:4]
-        for group in (positions, rates, accelerations, forces):
-            for v in group:
-                if not isfinite(v):
-                    return False
-        zero_filled = [name for name, missing in zip(_ZERO_FILLED, (twist, acceleration))
-                       if missing is None]
-        self._defaulted = zero_filled
+        out = answer.forces
+        self._defaulted = answer.zero_filled
         state = self._state
         state.header.stamp = msg.header.stamp
-        state.position = array('d', positions)
-        state.velocity = array('d', rates)
-        state.effort = array('d', forces)
+        state.position = array('d', out.positions)
+        state.velocity = array('d', out.rates)
+        state.effort = array('d', out.forces)
         self._forces_pub.publish(state)
-        command = self._command
-        command.data = array('d', forces)
-        self._commands_pub.publish(command)
-        self._peak_forces = forces
-        for f, limit in zip(forces, self._force_limit):
+        self._command.data = array('d', out.forces)
+        self._commands_pub.publish(self._command)
+        self._peak_forces = forces = out.forces
+        for f, limit in zip(forces, self.dynamics.force_limit.tolist()):
             if abs(f) > limit:
-                t = point.time_from_start
-                self._check_limits(np.array([forces]), np.array([t.sec + 1e-9 * t.nanosec]))
+                self._check_limits(np.array([forces]), np.array(answer.times))
                 break
         return True
 
     def _trajectory(self, msg) -> None:
         """Answer a trajectory of any length through arrays (the general path)."""
-        # Every value and every result is checked for finiteness here: numpy's overflow
-        # warnings for hostile values (1e308) would only be noise on stderr.
-        with np.errstate(over='ignore', invalid='ignore', divide='ignore'):
-            self._checked_trajectory(msg)
-
-    def _checked_trajectory(self, msg) -> None:
         try:
-            arrays = trajectory_arrays(msg.points, 'desired_trajectory.points')
+            out, times, self._defaulted = trajectory_forces(
+                msg, self.dynamics, self._current_wrench(),
+                norm_tolerance=self.params.quaternion_tolerance)
         except MessageError as err:
-            self._reject(err.field, err.reason)
+            self.report.reject(err.field, err.reason)
             return
-        P, Q, XI, XID = (arrays.positions, arrays.quaternions, arrays.twists,
-                         arrays.accelerations)
-        times = arrays.times
-        for values, group in ((P, 'transforms[0].translation'), (Q, 'transforms[0].rotation'),
-                              (XI, 'velocities[0]'), (XID, 'accelerations[0]')):
-            bad = np.flatnonzero(~np.all(np.isfinite(values), axis=1))
-            if bad.size:
-                k = int(bad[0])
-                self._reject(f'desired_trajectory.points[{k}].{group}',
-                             f'non-finite values {values[k].tolist()}')
-                return
-        norms = np.linalg.norm(Q, axis=1)
-        bad = np.flatnonzero(np.abs(norms - 1.0) > self._quaternion_tolerance)
-        if bad.size:
-            k = int(bad[0])
-            self._reject(f'desired_trajectory.points[{k}].transforms[0].rotation',
-                         f'quaternion norm {norms[k]:.6g} is not within '
-                         f'{self._quaternion_tolerance:g} of 1')
-            return
-        bad = np.flatnonzero(np.diff(times) <= 0.0)
-        if bad.size:
-            k = int(bad[0]) + 1
-            self._reject(f'desired_trajectory.points[{k}].time_from_start',
-                         f'{times[k]:.9g} s is not later than the previous point '
-                         f'({times[k - 1]:.9g} s)')
-            return
-        Q /= norms[:, None]
-        try:
-            out = self.dynamics.compute(P, Q, XI, XID, self._wrenches(Q))
-        except DynamicsError as err:
-            self._reject('dynamics', str(err))
-            return
-        k = out.first_unreachable
-        if k is not None:
-            self._reject('limits', f'point {k} (t = {times[k]:.6g} s) unreachable: '
-                         + '; '.join(map(str, out.violations[k])))
-            return
-        finite = np.all(np.isfinite(np.c_[out.positions, out.rates, out.accelerations,
-                                          out.forces]), axis=1)
-        if not finite.all():
-            k = int(np.flatnonzero(~finite)[0])
-            self._reject('dynamics', f'point {k} (t = {times[k]:.6g} s): actuator rates, '
-                         'accelerations or forces are not finite (velocities, accelerations '
-                         'or wrench too large)')
-            return
-        self._defaulted = [f'desired_trajectory.points[{k}].{group}'
-                           for group, missing in (('velocities', arrays.missing_velocities),
-                                                  ('accelerations',
-                                                   arrays.missing_accelerations))
-                           for k in missing[-1:]]
-        self._publish(msg, out)
-        self._check_limits(out.forces, times)
-        self._accepted += 1
-
-    def _publish(self, msg, out) -> None:
-        state = JointState()
-        state.header.stamp = msg.header.stamp
-        state.name = self._names
-        state.position = out.positions[0].tolist()
-        state.velocity = out.rates[0].tolist()
-        state.effort = out.forces[0].tolist()
-        self._forces_pub.publish(state)
+        self._forces_pub.publish(joint_state(msg.header.stamp, self._names, out.positions[0],
+                                             out.rates[0], out.forces[0]))
         self._commands_pub.publish(Float64MultiArray(data=out.forces[0].tolist()))
         if len(msg.points) > 1:
-            traj = JointTrajectory()
-            traj.header.stamp = msg.header.stamp
-            traj.header.frame_id = self._base_frame
-            traj.joint_names = self._names
-            traj.points = [
-                JointTrajectoryPoint(positions=out.positions[k].tolist(),
-                                     velocities=out.rates[k].tolist(),
-                                     accelerations=out.accelerations[k].tolist(),
-                                     effort=out.forces[k].tolist(),
-                                     time_from_start=pt.time_from_start)
-                for k, pt in enumerate(msg.points)]
-            self._trajectory_pub.publish(traj)
+            self._trajectory_pub.publish(joint_trajectory(msg, self._names, out,
+                                                          self._base_frame))
         self._peak_forces = out.forces
+        self._check_limits(out.forces, times)
+        self.report.accepted += 1
 
     def _check_limits(self, forces, times) -> None:
         """Diagnose forces (N, k) above the actuator limits at the points' times (N,)."""
         limit = self.dynamics.force_limit
-        with np.errstate(invalid='ignore'):
-            excess = np.abs(forces) > limit
-        if not excess.any():
+        excess = force_excess(forces, limit)
+        if not excess:
             return
-        self._over_limit += 1
-        self._last_excess = {}
-        for i in np.flatnonzero(excess.any(axis=0)):
-            k = int(np.argmax(np.abs(forces[:, i]) * excess[:, i]))
-            self._last_excess[f'force_limit.{self._names[i]}'] = (
-                f'{forces[k, i]:.6g} N at t = {times[k]:.6g} s (point {k}), limit '
-                f'{limit[i]:.6g} N')
-        self._warnings.warning(lambda: 'actuator force limit exceeded: ' + '; '.join(
+        self._last_excess = {
+            f'force_limit.{self._names[i]}': f'{forces[k, i]:.6g} N at t = {times[k]:.6g} s '
+            f'(point {k}), limit {limit[i]:.6g} N' for i, k in excess.items()}
+        self.report.log(lambda: 'actuator force limit exceeded: ' + '; '.join(
             f'{k.split(".", 1)[1]}: {v}' for k, v in self._last_excess.items()),
-            self._throttle, 'force_limit')
-        self._immediate_diagnostics()
-
-    def _reject(self, field: str, reason: str) -> None:
-        self._rejected += 1
-        self._last_rejection = (field, reason)
-        self._warnings.warning(f'{field}: {reason}; nothing published', self._throttle,
-                               'rejected')
-        self._immediate_diagnostics()
-
-    def _immediate_diagnostics(self) -> None:
-        now = self.get_clock().now().nanoseconds
-        if self._last_immediate_ns is None or now - self._last_immediate_ns > 100_000_000:
-            self._last_immediate_ns = now
-            self._publish_diagnostics()
+            key='force_limit', counted=True)
 
     def _publish_diagnostics(self) -> None:
-        values = {'dynamics_model': self.dynamics.model, 'trajectories_received': self._received,
-                  'trajectories_accepted': self._accepted,
-                  'trajectories_rejected': self._rejected,
-                  'trajectories_over_force_limit': self._over_limit}
+        report = self.report
+        values = {'dynamics_model': self.dynamics.model, **report.counter_values()}
         if self._peak_forces is not None:
             # The peak of the last answered trajectory, worked out only when reported.
-            peak = np.abs(np.asarray(self._peak_forces, dtype=float)).reshape(
-                -1, len(self._names)).max(axis=0)
-            leg = int(np.argmax(peak))
-            values.update(last_peak_force_leg=self._names[leg],
-                          last_peak_force=float(peak[leg]))
-        if self._last_rejection is not None:
-            values.update(last_rejection_field=self._last_rejection[0],
-                          last_rejection=self._last_rejection[1])
+            leg, peak = peak_force(np.reshape(self._peak_forces, (-1, len(self._names))))
+            values.update(last_peak_force_leg=self._names[leg], last_peak_force=peak)
+        values.update(report.rejection_values())
         values.update(self._last_excess)
         if self._defaulted:
             values['last_zero_filled'] = ', '.join(self._defaulted)
-        rejected = self._rejected - self._reported[0]
-        over = self._over_limit - self._reported[1]
-        self._reported = (self._rejected, self._over_limit)
+        rejected, over = report.since_last_report()
         if rejected or over:
-            level = WARN
             parts = [f'{rejected} trajectory(ies) rejected'] if rejected else []
             parts += [f'{over} over the force limit'] if over else []
-            message = ', '.join(parts) + ' since the last report'
+            level, message = WARN, ', '.join(parts) + ' since the last report'
         else:
             level = OK
-            message = 'computing actuator forces' if self._accepted else \
+            message = 'computing actuator forces' if report.accepted else \
                 'waiting for desired_trajectory'
-        self._diagnostics.publish(level, message, values)
+        report.publish(level, message, values)
 
 
 def main(args=None) -> None:

@@ -38,6 +38,23 @@ def node_parameters(mechanism: str) -> tuple:
             + COMMON_PARAMETERS)
 
 
+def model_values(values: dict, mechanism: str) -> dict:
+    """Return the values of the model's own parameters (not the common ones) among ``values``."""
+    common = {s.name for s in COMMON_PARAMETERS}
+    return {s.name: values[s.name] for s in node_parameters(mechanism)
+            if s.name not in common and s.name in values}
+
+
+def make_dynamics(values: dict, mechanism):
+    """
+    Build the dynamics the parameters describe, as ``dynamics_node`` does.
+
+    :param values: parameter values (those of the model are read, defaults where absent).
+    :raises ValueError: naming the parameter.
+    """
+    return dynamics_from_parameters(model_values(values, mechanism.name), mechanism)
+
+
 def check(values: dict, mechanism) -> list:
     """
     Return what ``dynamics_node`` refuses at start-up beyond the schema (empty when all is well).
@@ -49,9 +66,8 @@ def check(values: dict, mechanism) -> list:
     :param mechanism: the validated :mod:`stewart_ros.core.mechanism` adapter.
     :returns: :class:`~stewart_ros.core.params.Problem` list.
     """
-    own = {s.name for s in node_parameters(mechanism.name)}
     try:
-        dynamics_from_parameters({k: v for k, v in values.items() if k in own}, mechanism)
+        make_dynamics(values, mechanism)
     except ValueError as err:
         return [Problem.of(err)]
     return []

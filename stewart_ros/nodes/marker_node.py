@@ -20,13 +20,17 @@ import numpy as np
 from rclpy.node import Node
 from std_msgs.msg import ColorRGBA
 
+from stewart_ros.core.pose import checked_pose, PoseError
 from stewart_ros.core.visual import scene, usage_colour
 from stewart_ros.nodes import marker_params
-from stewart_ros.nodes.common import (declare_mechanism, declare_parameters, DiagnosticsReporter,
-                                      exit_with, OK, run, WARN)
 from stewart_ros.nodes.conversions import quoted
-from stewart_ros.nodes.throttle import ThrottledWarnings
+from stewart_ros.nodes.main import exit_with, run
+from stewart_ros.nodes.reporting import OK, Reporter, WARN
+from stewart_ros.nodes.snapshot import declare_node
 from visualization_msgs.msg import Marker, MarkerArray
+
+#: Largest | |q| - 1 | of a pose drawn (the pose comes from fk_node: unit to rounding).
+QUATERNION_TOLERANCE = 1e-3
 
 
 def _points(array):
@@ -38,41 +42,32 @@ class MarkerNode(Node):
 
     def __init__(self, **kwargs):
         super().__init__('marker_node', **kwargs)
-        self.mechanism = declare_mechanism(self)
-        p = declare_parameters(self, marker_params.PARAMETERS)
-        self._period_ns = int(1e9 / p['marker_rate'])
-        self._width = p['leg_width']
+        self.mechanism, self.parameters = declare_node(self, marker_params)
         self._frame = self.mechanism.geometry.base_frame
         self._last_ns = None
+        self._usage = None
+        self.create_interfaces()
+
+    def create_interfaces(self) -> None:
+        """Create the publisher, subscription and timer (all of them: here)."""
         self._pub = self.create_publisher(MarkerArray, 'markers', 10)
         self.create_subscription(PoseStamped, 'estimated_pose', self._on_pose, 10)
-        self._diagnostics = DiagnosticsReporter(self, f'{self.get_name()}: markers',
-                                                self.mechanism.geometry.platform_frame)
-        self._drawn = self._rejected = self._reported_rejected = 0
-        self._usage = None
-        self._last_rejection = None
-        self._warnings = ThrottledWarnings(self.get_logger())
+        self.report = Reporter(self, 'markers')
         self.create_timer(1.0, self._publish_diagnostics)
 
-    def _refuse(self, key: str, text: str) -> None:
-        self._rejected += 1
-        self._last_rejection = text
-        self._warnings.warning(text, 1.0, key)
-
     def _publish_diagnostics(self) -> None:
-        rejected = self._rejected - self._reported_rejected
-        self._reported_rejected = self._rejected
-        values = {'poses_drawn': self._drawn, 'poses_rejected': self._rejected}
-        if self._last_rejection is not None:
-            values['last_rejection'] = self._last_rejection
+        rejected, _ = self.report.since_last_report()
+        values = {'poses_drawn': self.report.accepted, 'poses_rejected': self.report.rejected}
+        if self.report.last_rejection is not None:
+            values['last_rejection'] = ': '.join(self.report.last_rejection)
         if self._usage is not None:
             known = [u for u in self._usage if math.isfinite(u)]
             values['largest_stroke_usage'] = max(known) if known else math.nan
         if rejected:
-            self._diagnostics.publish(WARN, f'{rejected} invalid pose(s) not drawn', values)
+            self.report.publish(WARN, f'{rejected} invalid pose(s) not drawn', values)
         else:
-            self._diagnostics.publish(OK, 'drawing' if self._drawn else 'waiting for '
-                                      'estimated_pose', values)
+            self.report.publish(OK, 'drawing' if self.report.accepted else 'waiting for '
+                                'estimated_pose', values)
 
     def _marker(self, stamp, ns, kind, points, rgb, width, colours=None) -> Marker:
         m = Marker(ns=ns, id=0, type=kind, action=Marker.ADD, points=_points(points))
@@ -87,23 +82,25 @@ class MarkerNode(Node):
 
     def _on_pose(self, msg: PoseStamped) -> None:
         now = self.get_clock().now().nanoseconds
-        if self._last_ns is not None and now - self._last_ns < self._period_ns:
+        if self._last_ns is not None and \
+                now - self._last_ns < int(1e9 / self.params.marker_rate):
             return
         frame = msg.header.frame_id
         if frame and frame != self._frame:
-            self._refuse('frame', f'estimated_pose: frame {quoted(frame)} is not the base '
-                         f'frame "{self._frame}"; not drawn')
+            self.report.reject('estimated_pose', f'frame {quoted(frame)} is not the base '
+                               f'frame "{self._frame}"; not drawn', key='frame')
             return
         p, o = msg.pose.position, msg.pose.orientation
-        values = (p.x, p.y, p.z, o.x, o.y, o.z, o.w)
-        norm = math.hypot(o.x, o.y, o.z, o.w)   # a float ** 2 may raise OverflowError
-        if not all(math.isfinite(v) for v in values) or abs(norm - 1.0) > 1e-3:
-            self._refuse('pose', 'estimated_pose: not a finite pose with a unit quaternion; '
-                         'not drawn')
+        try:
+            pose = checked_pose(p.x, p.y, p.z, o.x, o.y, o.z, o.w,
+                                norm_tolerance=QUATERNION_TOLERANCE)
+        except PoseError:
+            self.report.reject('estimated_pose', 'not a finite pose with a unit quaternion; '
+                               'not drawn', key='pose')
             return
         self._last_ns = now
         with np.errstate(over='ignore', invalid='ignore'):     # a pose 1e308 m away
-            s = scene(self.mechanism, values[:3], [v / norm for v in values[3:]])
+            s = scene(self.mechanism, pose[:3], pose[3:])
         stamp = msg.header.stamp
         # A 3-PRS leg that cannot reach the pose has no lower end: it is left out.
         drawn, missing = [], []
@@ -111,27 +108,27 @@ class MarkerNode(Node):
             finite = all(math.isfinite(v) for point in leg for v in point)
             (drawn if finite else missing).append(k)
         if missing:
-            self._warnings.warning(
-                lambda: f'estimated_pose: leg(s) {", ".join(str(k + 1) for k in missing)} '
-                'cannot reach it; not drawn', 1.0, 'legs')
+            self.report.log(lambda: f'estimated_pose: leg(s) '
+                            f'{", ".join(str(k + 1) for k in missing)} cannot reach it; not '
+                            'drawn', key='legs')
         colours = []
         for k in drawn:
             r, g, b = usage_colour(float(s.usage[k]))
             colours += [ColorRGBA(r=r, g=g, b=b, a=1.0)] * 2
         markers = [
             self._marker(stamp, 'base', Marker.LINE_STRIP, s.base_outline, (0.6, 0.6, 0.6),
-                         self._width),
+                         self.params.leg_width),
             self._marker(stamp, 'platform', Marker.LINE_STRIP, s.platform_outline,
-                         (0.2, 0.4, 1.0), self._width),
+                         (0.2, 0.4, 1.0), self.params.leg_width),
             self._marker(stamp, 'legs', Marker.LINE_LIST, s.legs[drawn].reshape(-1, 3),
-                         (0, 1, 0), self._width, colours),
+                         (0, 1, 0), self.params.leg_width, colours),
         ]
         if len(s.rails):
             markers.append(self._marker(stamp, 'rails', Marker.LINE_LIST,
                                         s.rails.reshape(-1, 3), (0.6, 0.6, 0.6),
-                                        self._width / 2))
+                                        self.params.leg_width / 2))
         self._pub.publish(MarkerArray(markers=markers))
-        self._drawn += 1
+        self.report.accepted += 1
         self._usage = s.usage.tolist()
 
 

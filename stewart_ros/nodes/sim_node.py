@@ -16,16 +16,21 @@ stop since the last report (with the steps of each), and the counts since the st
 import math
 
 import numpy as np
-from rcl_interfaces.msg import SetParametersResult
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 
 from stewart_ros.nodes import sim_params
-from stewart_ros.nodes.common import (command_qos, declare_mechanism, declare_parameters,
-                                      DiagnosticsReporter, exit_with, OK, overridable, run, WARN)
-from stewart_ros.nodes.throttle import ThrottledWarnings
+from stewart_ros.nodes.main import exit_with, run
+from stewart_ros.nodes.qos import command_qos, data_publisher, data_subscription
+from stewart_ros.nodes.reporting import OK, Reporter, WARN
+from stewart_ros.nodes.snapshot import declare_node
 from stewart_ros.sim.actuators import ActuatorBank, ActuatorParams
+
+
+def _actuator_params(params) -> ActuatorParams:
+    """Return the actuators' lag, rate limit and noise of a parameter snapshot."""
+    return ActuatorParams(params.sim_time_constant, params.sim_max_rate, params.sim_noise_std)
 
 
 def _shown(values, count: int = 8) -> str:
@@ -39,24 +44,11 @@ class SimNode(Node):
 
     def __init__(self, **kwargs):
         super().__init__('sim_node', **kwargs)
-        self.mechanism = declare_mechanism(self)
-        p = declare_parameters(self, sim_params.PARAMETERS)
-        self._params = ActuatorParams(p['sim_time_constant'], p['sim_max_rate'],
-                                      p['sim_noise_std'])
-        m = self.mechanism
+        self.mechanism, self.parameters = declare_node(self, sim_params)
+        m, p = self.mechanism, self.params
         self.bank = ActuatorBank(m.home_actuators(), m.actuator_min, m.actuator_max,
-                                 self._params, seed=p['sim_seed'])
-        self.add_on_set_parameters_callback(self._on_set_parameters)
+                                 _actuator_params(p), seed=p.sim_seed)
         self._names = list(m.actuator_names)
-        self._pub = self.create_publisher(JointState, 'joint_states', command_qos(10),
-                                          qos_overriding_options=overridable())
-        self.create_subscription(Float64MultiArray, 'leg_length_commands', self._on_command,
-                                 command_qos(10), qos_overriding_options=overridable())
-        self.diagnostics_name = f'{self.get_name()}: actuators'
-        self._diagnostics = DiagnosticsReporter(self, self.diagnostics_name,
-                                                m.geometry.platform_frame)
-        self._rejected = 0
-        self._warnings = ThrottledWarnings(self.get_logger())
         self._last_ns = None
         n = len(self._names)
         #: Simulation steps so far, and per actuator those at the rate limit and at a stop.
@@ -64,31 +56,27 @@ class SimNode(Node):
         self.rate_limited_steps = np.zeros(n, dtype=int)
         self.hard_stop_steps = np.zeros(n, dtype=int)
         self._reported = (self.rate_limited_steps.copy(), self.hard_stop_steps.copy())
-        self.create_timer(1.0 / p['sim_rate'], self._step)
+        self.create_interfaces()
+
+    def create_interfaces(self) -> None:
+        """Create the publisher, subscription and timers (all of them: here)."""
+        self._pub = data_publisher(self, JointState, 'joint_states', command_qos(10))
+        data_subscription(self, Float64MultiArray, 'leg_length_commands', self._on_command,
+                          command_qos(10))
+        self.report = Reporter(self, 'actuators')
+        self.diagnostics_name = self.report.name
+        self.create_timer(1.0 / self.params.sim_rate, self._step)
         self.create_timer(1.0, self._publish_diagnostics)
 
-    def _on_set_parameters(self, params):
-        values = {'sim_time_constant': self._params.time_constant,
-                  'sim_max_rate': self._params.max_rate,
-                  'sim_noise_std': self._params.noise_std}
-        for param in params:
-            if param.name in values:
-                values[param.name] = param.value
-        try:
-            self._params = ActuatorParams(values['sim_time_constant'], values['sim_max_rate'],
-                                          values['sim_noise_std'])
-        except ValueError as err:
-            return SetParametersResult(successful=False, reason=str(err))
-        self.bank.params = self._params
-        return SetParametersResult(successful=True)
+    def apply_parameters(self, old, new) -> None:
+        """Give the actuators the new lag, rate limit and noise (validated)."""
+        self.bank.params = _actuator_params(new)
 
     def _on_command(self, msg: Float64MultiArray) -> None:
         data = msg.data
         if len(data) != len(self._names) or not all(math.isfinite(v) for v in data):
-            self._rejected += 1
-            self._warnings.warning(lambda: f'leg_length_commands: expected '
-                                   f'{len(self._names)} finite values, got {len(data)}: '
-                                   f'{_shown(data)}; ignored', 1.0)
+            self.report.reject('leg_length_commands', f'expected {len(self._names)} finite '
+                               f'values, got {len(data)}: {_shown(data)}; ignored')
             return
         self.bank.set_command(list(data))
 
@@ -123,11 +111,11 @@ class SimNode(Node):
             parts.append('at hard stop: ' + ', '.join(
                 f'{n} ({k} steps)' for n, k in zip(self._names, stop.tolist()) if k or n in
                 at_stop))
-        if self._rejected:
-            parts.append(f'{self._rejected} command(s) rejected')
-        self._diagnostics.publish(WARN if parts else OK, '; '.join(parts) or 'running', {
+        if self.report.rejected:
+            parts.append(f'{self.report.rejected} command(s) rejected')
+        self.report.publish(WARN if parts else OK, '; '.join(parts) or 'running', {
             'positions': self.bank.position.tolist(), 'commands': self.bank.command.tolist(),
-            'commands_rejected': self._rejected, 'steps': self.steps,
+            'commands_rejected': self.report.rejected, 'steps': self.steps,
             'rate_limited_steps': self.rate_limited_steps.tolist(),
             'hard_stop_steps': self.hard_stop_steps.tolist()})
 

@@ -11,6 +11,7 @@ and ``check(values, mechanism)`` (what the node refuses beyond the schema).
 
 import importlib
 import pkgutil
+import sys
 import textwrap
 
 from stewart_ros.core.params import ALLOW_UNKNOWN_PARAMETER
@@ -29,6 +30,15 @@ def node_parameter_modules() -> dict:
             node = info.name[:-len('_params')] + '_node'
             out[node] = importlib.import_module(f'{nodes_package.__name__}.{info.name}')
     return out
+
+
+def default_node_name(node_class) -> str:
+    """Return the ROS name a node class starts with: its module's name (``ik_node``)."""
+    module = node_class.__module__
+    if module == '__main__':            # python -m stewart_ros.nodes.ik_node
+        spec = getattr(sys.modules['__main__'], '__spec__', None)
+        module = spec.name if spec is not None else module
+    return module.rsplit('.', 1)[-1]
 
 
 def node_specs(module, mechanism: str) -> tuple:

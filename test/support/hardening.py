@@ -306,7 +306,7 @@ def assert_refusal_diagnosed(node, out, field, counter):
     last = fresh[-1]
     assert last.level in (DiagnosticStatus.WARN, DiagnosticStatus.ERROR), last
     assert values(last)['last_rejection_field'] == field
-    assert int(values(last)[counter]) == node._rejected
+    assert int(values(last)[counter]) == node.report.rejected
 
 
 def long_trajectory(position, quaternion, count: int, dt: float = 1e-3):
@@ -346,8 +346,8 @@ def call_counted(node, out, callback, msg, assert_safe) -> int:
     :returns: the node's count of refused inputs before the call.
     """
     out.clear()
-    received, rejected = node._received, node._rejected
+    received, rejected = node.report.received, node.report.rejected
     callback(msg)
-    assert node._received == received + 1
+    assert node.report.received == received + 1
     assert_safe(node, out)
     return rejected

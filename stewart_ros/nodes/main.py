@@ -1,0 +1,130 @@
+# Copyright 2026 stewart_ros contributors
+# SPDX-License-Identifier: Apache-2.0
+"""
+A node's ``main()``: init, resilient spin, clean shutdown, and why it could not start.
+
+Every node module ends with ``def main(args=None): exit_with(run(NodeClass, args))``:
+``-h``/``--help`` prints its usage, a command line or params file that rcl refuses and a
+start-up refusal (:class:`~stewart_ros.nodes.declare.StartupError`) are one FATAL line
+under the node's name (exit code 1), SIGINT and SIGTERM stop the spin cleanly (exit code
+0), and no exception in a callback ends the node (:mod:`stewart_ros.nodes.spin`).
+"""
+
+import re
+import sys
+
+import rclpy
+from rclpy.exceptions import ParameterException
+from rclpy.executors import ExternalShutdownException
+from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
+from rclpy.signals import SignalHandlerOptions
+
+from stewart_ros.core.params_file import ParamsFileError, read_params_file
+from stewart_ros.nodes.declare import StartupError
+from stewart_ros.nodes.specs import default_node_name, usage
+from stewart_ros.nodes.spin import spin_until_stopped
+
+
+def wants_help(argv) -> bool:
+    """Tell whether the command line asks for usage (``-h``/``--help`` outside --ros-args)."""
+    in_ros_args = False
+    for arg in list(argv)[1:]:
+        if arg == '--ros-args':
+            in_ros_args = True
+        elif arg == '--':
+            in_ros_args = False
+        elif not in_ros_args and arg in ('-h', '--help'):
+            return True
+    return False
+
+
+def _params_files(argv) -> list:
+    files, args = [], list(argv)
+    for k, arg in enumerate(args[:-1]):
+        if arg == '--params-file':
+            files.append(args[k + 1])
+    return files
+
+
+def _init_failure(err, argv) -> str:
+    """Explain why rcl refused the command line: our reading of a params file, or rcl's."""
+    for path in _params_files(argv):
+        try:
+            read_params_file(path)
+        except ParamsFileError as problem:
+            return str(problem)
+    return re.sub(r', at [^,]*:[0-9]+', '', str(err)).strip()
+
+
+def init_or_fatal(args, name: str, **options) -> bool:
+    """
+    Call ``rclpy.init(args=args)``; when rcl refuses the command line, log why and say so.
+
+    A params file that rcl cannot parse (a list mixing integers and floats, an alias...)
+    is explained by :func:`~stewart_ros.core.params_file.read_params_file`, with its line,
+    in one FATAL line under ``name``.
+
+    :param options: further keyword arguments of ``rclpy.init`` (signal handler options).
+    :returns: True when rclpy is initialised.
+    """
+    argv = sys.argv if args is None else args
+    try:
+        rclpy.init(args=args, **options)
+    except _rclpy.RCLError as err:          # a params file or argument rcl cannot parse
+        rclpy.logging.get_logger(name).fatal(f'cannot start: {_init_failure(err, argv)}')
+        return False
+    return True
+
+
+def _create(node_class, name: str):
+    """Construct the node, or log why it cannot start (one FATAL line) and return None."""
+    try:
+        return node_class()
+    except StartupError as err:
+        rclpy.logging.get_logger(err.logger_name or name).fatal(str(err))
+    except ParameterException as err:      # refused by rclpy itself (use_sim_time: 1)
+        rclpy.logging.get_logger(name).fatal(f'invalid parameter: {err}')
+    return None
+
+
+class _NotStarted(Exception):
+    """The node refused to start (the reason is logged already)."""
+
+
+def run(node_class, args=None) -> int:
+    """
+    Jazzy-correct main(): init, resilient spin, clean shutdown; exit code 1 on a bad start-up.
+
+    ``-h``/``--help`` prints the node's usage and exits 0; a start-up refusal is one FATAL
+    line under the node's ROS name. rclpy's signal handlers are replaced by
+    :func:`stewart_ros.nodes.spin.stop_on_signals` (SIGINT and SIGTERM stop the spin between
+    callbacks, exit code 0), and no exception in a callback ends the node
+    (:class:`stewart_ros.nodes.spin.ResilientSpin`).
+    """
+    argv = sys.argv if args is None else args
+    name = default_node_name(node_class)
+    if wants_help(argv):
+        print(usage(name, sys.modules[node_class.__module__].__doc__ or ''))
+        return 0
+    if not init_or_fatal(args, name, signal_handler_options=SignalHandlerOptions.NO):
+        return 1
+
+    def make_nodes():
+        node = _create(node_class, name)
+        if node is None:
+            raise _NotStarted()
+        return [node]
+    try:
+        spin_until_stopped(make_nodes)
+    except _NotStarted:
+        return 1
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        rclpy.try_shutdown()
+    return 0
+
+
+def exit_with(code: int) -> None:
+    """``sys.exit`` for console scripts, kept apart so tests can call :func:`run`."""
+    sys.exit(code)
