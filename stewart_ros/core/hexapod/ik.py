@@ -3,10 +3,14 @@
 """
 Inverse kinematics of a Gough-Stewart platform: lengths, rates, Jacobian, limits.
 
-For the pose ``(p, R)`` of the platform in the base frame, leg i is the vector
-``s_i = p + R a_i - b_i`` with length ``l_i = |s_i|`` and unit direction ``n_i = s_i / l_i``.
-For the twist ``(v, w)`` of the platform origin (both in the base frame) the leg rates are
-``ldot_i = n_i . (v + w x R a_i)``, so row i of the Jacobian is ``[n_i, (R a_i) x n_i]``.
+For the pose ``X_BP = (p_BP, R_BP)`` of the platform in the base frame, leg i runs from the
+base joint ``Bi`` (``b_i = p_BBi``) to the platform joint ``Pi`` (``a_i = p_PPi``): its vector
+``s_i = p_BiPi_B = p_BP + R_BP p_PPi - p_BBi`` has length ``l_i = |s_i|`` and unit direction
+``n_i = s_i / l_i``. For the twist ``(v, w)`` of the platform origin (both in B) the leg
+rates are ``ldot_i = n_i . (v + w x R a_i)``, so row i of the Jacobian is
+``[n_i, (R a_i) x n_i]``. In the code, names carry their frames where it matters (``p_BiPi_B``
+a leg vector from Bi to Pi expressed in B, ``p_PoPi_B = R a_i`` the arm of joint Pi from the
+platform origin in B); the papers' symbols are kept in the docstrings.
 
 Three paths share these definitions: :func:`solve` (numpy, one pose, full detail),
 :class:`FastIK` (pure Python, one pose, for the control-rate hot path; no numpy call
@@ -69,9 +73,10 @@ def leg_lengths(geometry: StewartGeometry, position: Vector3, R: Rotation3) -> L
 
 def jacobian(geometry: StewartGeometry, position: Vector3, R: Rotation3) -> Jacobian:
     """Return the 6x6 Jacobian J with ``ldot = J @ (v, w)``; rows ``[n_i, (R a_i) x n_i]``."""
-    s = leg_vectors(geometry, position, R)
-    n = s / np.linalg.norm(s, axis=1)[:, None]
-    return np.hstack((n, np.cross(geometry.platform_joints @ R.T, n)))
+    p_BiPi_B = leg_vectors(geometry, position, R)
+    n_B = p_BiPi_B / np.linalg.norm(p_BiPi_B, axis=1)[:, None]
+    p_PoPi_B = geometry.platform_joints @ R.T
+    return np.hstack((n_B, np.cross(p_PoPi_B, n_B)))
 
 
 def condition_number(J: Jacobian, length_scale: float) -> float:
@@ -115,19 +120,19 @@ def solve(geometry: StewartGeometry, position: Vector3, R: Rotation3,
     :param twist: optional (v, w) of the platform origin in the base frame, m/s and rad/s.
     """
     position = np.asarray(position, dtype=float)
-    s = leg_vectors(geometry, position, R)
-    lengths = np.linalg.norm(s, axis=1)
-    n = s / lengths[:, None]
-    base_angles = np.arccos(np.clip(np.einsum('ij,ij->i', n, geometry.base_joint_axes),
+    p_BiPi_B = leg_vectors(geometry, position, R)
+    lengths = np.linalg.norm(p_BiPi_B, axis=1)
+    n_B = p_BiPi_B / lengths[:, None]
+    base_angles = np.arccos(np.clip(np.einsum('ij,ij->i', n_B, geometry.base_joint_axes),
                                     -1.0, 1.0))
-    platform_axes_b = geometry.platform_joint_axes @ R.T
-    platform_angles = np.arccos(np.clip(-np.einsum('ij,ij->i', n, platform_axes_b),
+    platform_axes_B = geometry.platform_joint_axes @ R.T
+    platform_angles = np.arccos(np.clip(-np.einsum('ij,ij->i', n_B, platform_axes_B),
                                         -1.0, 1.0))
     rates = None
     if twist is not None:
         twist = np.asarray(twist, dtype=float)
         rates = jacobian(geometry, position, R) @ twist
-    return IKSolution(lengths, n, base_angles, platform_angles,
+    return IKSolution(lengths, n_B, base_angles, platform_angles,
                       check_limits(geometry, lengths, base_angles, platform_angles), rates)
 
 

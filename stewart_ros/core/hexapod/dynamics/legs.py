@@ -80,21 +80,29 @@ class LegKinematics:
 
 
 def leg_kinematics(base_joints, platform_joints, traj: Trajectory) -> LegKinematics:
-    """Leg vectors, lengths, rates and accelerations of every sample of ``traj``."""
-    R = traj.rotations
-    arms = platform_joints @ np.swapaxes(R, 1, 2)          # (N, 6, 3): rows (R a_i)^T
-    s = arms + (traj.positions[:, None, :] - base_joints)
-    lengths = np.sqrt(np.einsum('nij,nij->ni', s, s))
-    n = s / lengths[..., None]
-    v, w = traj.twists[:, None, :3], traj.twists[:, 3:]
-    a, alpha = traj.accelerations[:, None, :3], traj.accelerations[:, 3:]
-    W = skew(w)
-    qdot = v + arms @ np.swapaxes(W, 1, 2)
-    qddot = a + arms @ np.swapaxes(skew(alpha) + W @ W, 1, 2)
-    rates = np.einsum('nij,nij->ni', n, qdot)
-    perp2 = np.einsum('nij,nij->ni', qdot, qdot) - rates * rates
-    accelerations = np.einsum('nij,nij->ni', n, qddot) + perp2 / lengths
-    return LegKinematics(arms, n, lengths, qdot, qddot, rates, accelerations)
+    """
+    Leg vectors, lengths, rates and accelerations of every sample of ``traj``.
+
+    With the arm ``r_i = p_PoPi_B = R_BP a_i`` and the leg vector
+    ``s_i = p_BiPi_B = p_BP + r_i - b_i``, the platform joint moves at
+    ``qdot_i = v + w x r_i`` and accelerates at ``qddot_i = a + wdot x r_i + w x (w x r_i)``
+    (all in B); the leg rate is ``n_i . qdot_i`` and its acceleration
+    ``n_i . qddot_i + |qdot_i perp n_i|^2 / l_i``.
+    """
+    R_BP = traj.rotations
+    p_PoPi_B = platform_joints @ np.swapaxes(R_BP, 1, 2)       # (N, 6, 3): rows (R a_i)^T
+    p_BiPi_B = p_PoPi_B + (traj.positions[:, None, :] - base_joints)
+    lengths = np.sqrt(np.einsum('nij,nij->ni', p_BiPi_B, p_BiPi_B))
+    n_B = p_BiPi_B / lengths[..., None]
+    v_BPo_B, w_BP_B = traj.twists[:, None, :3], traj.twists[:, 3:]
+    a_BPo_B, alpha_BP_B = traj.accelerations[:, None, :3], traj.accelerations[:, 3:]
+    W = skew(w_BP_B)
+    v_BPi_B = v_BPo_B + p_PoPi_B @ np.swapaxes(W, 1, 2)
+    a_BPi_B = a_BPo_B + p_PoPi_B @ np.swapaxes(skew(alpha_BP_B) + W @ W, 1, 2)
+    rates = np.einsum('nij,nij->ni', n_B, v_BPi_B)
+    perp2 = np.einsum('nij,nij->ni', v_BPi_B, v_BPi_B) - rates * rates
+    accelerations = np.einsum('nij,nij->ni', n_B, a_BPi_B) + perp2 / lengths
+    return LegKinematics(p_PoPi_B, n_B, lengths, v_BPi_B, a_BPi_B, rates, accelerations)
 
 
 def transpose_jacobians(kin: LegKinematics) -> FloatArray:
