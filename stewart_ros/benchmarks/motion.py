@@ -39,7 +39,7 @@ def _generator(mechanism, **params) -> MotionGenerator:
 
 
 def cycle_rows(mechanism, target, label: str) -> list:
-    """Time one step of a long move (so that it runs through the measurement)."""
+    """Time one step of a long move (so that it runs through the measurement), next to IK."""
     gen = _generator(mechanism, max_linear_velocity=0.0015, max_angular_velocity=0.002)
     plan = gen.start(*target, BASE)
     assert plan.accepted and plan.duration > 30.0, plan
@@ -50,16 +50,15 @@ def cycle_rows(mechanism, target, label: str) -> list:
     assert gen.state == MOVING
     p, q = target
     base = time_per_call(lambda: mechanism.ik(*p, *q, TWIST))
-    name = 'IK one pose with rates' if mechanism.name == 'stewart' else \
-        '3-PRS IK one pose with rates'
+    name = f'{mechanism.title} IK one pose with rates'
     return [Row(f'{label} command cycle (straight move)', straight * 1e6, 'us', 50.0, name,
                 base * 1e6),
             Row(f'{label} command cycle (re-planned move)', free * 1e6, 'us', 50.0, name,
                 base * 1e6)]
 
 
-def precheck_rows(mechanism, target, label: str, quick: bool, *, target_ms=None,
-                  **params) -> list:
+def precheck_rows(mechanism, target, label: str, quick: bool, batch_baseline, *,
+                  target_ms=None, **params) -> list:
     """Time the pre-check of a move of about 2 s, and of the same move slowed down."""
     repeat = 3 if quick else 7
     gen = _generator(mechanism, **params)
@@ -67,7 +66,7 @@ def precheck_rows(mechanism, target, label: str, quick: bool, *, target_ms=None,
     assert plan.accepted, plan.reason
     cycles = round(plan.duration / gen.period)
     t_check = time_per_call(lambda: gen.check(*target, BASE), repeat=repeat)
-    baseline = _batch_baseline(mechanism, cycles, repeat)
+    baseline = batch_baseline(mechanism.geometry, cycles, repeat)
     rows = [Row(f'{label} move pre-check ({plan.duration:.2f} s, {cycles} cycles)',
                 t_check * 1e3, 'ms', target_ms, *baseline)]
     slowed = _generator(mechanism, leg_max_speed=[0.3 * plan.peak_actuator_speed], **params)
@@ -80,15 +79,18 @@ def precheck_rows(mechanism, target, label: str, quick: bool, *, target_ms=None,
     return rows
 
 
-def _batch_baseline(mechanism, n: int, repeat: int) -> tuple:
-    """Batch IK (lengths and limits) of n poses near home, ms."""
-    g = mechanism.geometry
+def hexapod_batch_baseline(g, n: int, repeat: int) -> tuple:
+    """Batch IK (lengths and limits) of n hexapod poses near home, ms."""
     rng = np.random.default_rng(1)
-    if mechanism.name == 'stewart':
-        P = g.home_position + rng.normal(0.0, 0.01, (n, 3))
-        Q = np.tile(g.home_quaternion, (n, 1))
-        t = time_per_call(lambda: ik.batch_solve(g, P, Q), repeat=repeat)
-        return f'IK batch {n} poses', t * 1e3
+    P = g.home_position + rng.normal(0.0, 0.01, (n, 3))
+    Q = np.tile(g.home_quaternion, (n, 1))
+    t = time_per_call(lambda: ik.batch_solve(g, P, Q), repeat=repeat)
+    return f'IK batch {n} poses', t * 1e3
+
+
+def prs3_batch_baseline(g, n: int, repeat: int) -> tuple:
+    """Batch IK (sliders and limits) of n 3-PRS coordinate triples near home, ms."""
+    rng = np.random.default_rng(1)
     X = np.array(g.home) + rng.normal(0.0, 0.01, (n, 3))
     t = time_per_call(lambda: prs3.batch_solve(g, X), repeat=repeat)
     return f'3-PRS IK batch {n} poses', t * 1e3
@@ -116,10 +118,11 @@ def run(config, quick: bool = False) -> list:
     """Benchmark the motion layer on the hexapod of ``config`` and the shipped 3-PRS."""
     hexapod = mechanism_from_file(config)
     rows = cycle_rows(hexapod, HEXAPOD_TARGET, 'hexapod')
-    rows += precheck_rows(hexapod, HEXAPOD_TARGET, 'hexapod', quick, target_ms=5.0,
-                          max_linear_velocity=0.045)
+    rows += precheck_rows(hexapod, HEXAPOD_TARGET, 'hexapod', quick, hexapod_batch_baseline,
+                          target_ms=5.0, max_linear_velocity=0.045)
     rows.append(sampling_row(quick))
     prs = mechanism_from_file(config_path('prs3_li_xu2005.yaml'))
     rows += cycle_rows(prs, PRS3_TARGET, '3-PRS')
-    rows += precheck_rows(prs, PRS3_TARGET, '3-PRS', quick, max_angular_velocity=0.04)
+    rows += precheck_rows(prs, PRS3_TARGET, '3-PRS', quick, prs3_batch_baseline,
+                          max_angular_velocity=0.04)
     return rows
