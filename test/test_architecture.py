@@ -122,7 +122,7 @@ def test_nothing_outside_a_mechanism_compares_a_mechanism_name(module):
                 # mechanism.name == ..., self.mechanism.name != ...
                 if (isinstance(side, ast.Attribute) and side.attr == 'name'
                         and 'mechanism' in ast.unparse(side.value)):
-                    pytest.fail(f'{module}:{node.lineno}: compares a mechanism\'s name')
+                    pytest.fail(f"{module}:{node.lineno}: compares a mechanism's name")
 
 
 def test_every_registered_adapter_has_the_whole_interface():
