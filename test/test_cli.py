@@ -9,7 +9,7 @@ from numpy.testing import assert_allclose
 import pytest
 
 from stewart_ros.cli import main
-from stewart_ros.cli.params import readme_block
+from stewart_ros.cli.params import parameter_block
 from stewart_ros.core.hexapod import ik
 from stewart_ros.core.hexapod.params import geometry_from_file
 from support.mechanisms import CONFIG_DIR, DATA_DIR, ROOT
@@ -81,6 +81,19 @@ def test_every_shipped_config_checks_clean(capsys, path):
     assert 'warning' not in out
 
 
-def test_readme_parameter_reference_is_current():
-    readme = (ROOT / 'README.md').read_text(encoding='utf-8')
-    assert readme_block() in readme, 'run: stewart params --readme README.md'
+def test_the_parameter_reference_is_current():
+    text = (ROOT / 'docs' / 'parameters.md').read_text(encoding='utf-8')
+    assert parameter_block() in text, 'run: stewart params --write docs/parameters.md'
+
+
+@pytest.mark.parametrize('flag', ['--write', '--readme'])
+def test_params_write_rewrites_only_the_block(capsys, tmp_path, flag):
+    # --readme is the flag's earlier name, kept for scripts that use it.
+    path = tmp_path / 'reference.md'
+    path.write_text('# Title\n\n<!-- params:begin -->\nold\n<!-- params:end -->\n\nafter\n',
+                    encoding='utf-8')
+    code, out, err = run(capsys, 'params', flag, str(path))
+    assert code == 0 and out == '' and err == ''
+    assert path.read_text(encoding='utf-8') == f'# Title\n\n{parameter_block()}\n\nafter\n'
+    code, out, _ = run(capsys, 'params')
+    assert code == 0 and out.strip() in parameter_block()

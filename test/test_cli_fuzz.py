@@ -133,7 +133,8 @@ def argument_vector(rng: random.Random, tmp_path, index: int) -> list:
             readme = tmp_path / f'readme_{index}.md'
             readme.write_bytes(rng.choice([b'# x\n', b'<!-- params:begin -->\n<!-- '
                                            b'params:end -->\n', b'\xff\xfe']))
-            argv += ['--readme', rng.choice([str(readme), str(tmp_path), '/nonexistent/r.md'])]
+            argv += [rng.choice(['--write', '--readme']),
+                     rng.choice([str(readme), str(tmp_path), '/nonexistent/r.md'])]
         return argv
     argv += ['--config', str(config)]
     pose = numbers(rng, 7, home + ['0', '0', '0', '1'])

@@ -141,10 +141,11 @@ def test_alias_bomb_is_answered_at_once(tmp_path):
 
 
 @pytest.mark.parametrize('argv, fragment', [
+    (['params', '--write', '/nonexistent/parameters.md'], 'cannot read'),
     (['params', '--readme', '/nonexistent/README.md'], 'cannot read'),
-    (['params', '--readme', '{tmp}'], 'cannot read'),
-    (['params', '--readme', '{tmp}/latin1.md'], 'not UTF-8'),
-    (['params', '--readme', '{tmp}/plain.md'], 'no <!-- params:begin -->'),
+    (['params', '--write', '{tmp}'], 'cannot read'),
+    (['params', '--write', '{tmp}/latin1.md'], 'not UTF-8'),
+    (['params', '--write', '{tmp}/plain.md'], 'no <!-- params:begin -->'),
     (['fk', '--config', GENG, '--lengths', *PAPER, '--delta', 'inf'], '--delta'),
     (['fk', '--config', GENG, '--lengths', *PAPER, '--delta', 'nan'], '--delta'),
     (['fk', '--config', HEXAPOD, '--lengths', '1e308', *['0.6'] * 5], '--lengths'),

@@ -1,7 +1,7 @@
 # Copyright 2026 stewart_ros contributors
 # SPDX-License-Identifier: Apache-2.0
 """
-The closed loop in one process reaches steady tracking (the README's stated tolerance).
+The closed loop in one process reaches steady tracking (the tolerance docs/testing.md states).
 
 Generator -> ik_node -> sim_node -> fk_node, with dynamics_node and marker_node running,
 on simulated time in lock-step. With the default actuator lag (20 ms) the estimated pose

@@ -1,7 +1,8 @@
 # Copyright 2026 stewart_ros contributors
 # SPDX-License-Identifier: Apache-2.0
-"""``stewart params``: every public parameter as a Markdown table (the README's tables)."""
+"""``stewart params``: every public parameter as Markdown tables (``docs/parameters.md``)."""
 
+import argparse
 import math
 from pathlib import Path
 import re
@@ -14,8 +15,11 @@ from stewart_ros.nodes.specs import node_parameter_modules, SUITE_PARAMETERS
 def register(subparsers) -> None:
     """Add the ``params`` subcommand."""
     p = subparsers.add_parser('params', help='print the parameter reference (Markdown)')
-    p.add_argument('--readme', type=Path,
-                   help='rewrite the block between the params markers of this file instead')
+    p.add_argument('--write', type=Path, metavar='FILE',
+                   help='instead of printing, rewrite the block between the params markers '
+                   'of FILE (docs/parameters.md)')
+    # The flag's earlier name, kept so that existing scripts go on working.
+    p.add_argument('--readme', type=Path, dest='write', help=argparse.SUPPRESS)
     p.set_defaults(func=run)
 
 
@@ -56,31 +60,32 @@ def reference() -> str:
     return '\n\n'.join(f'#### {title}\n\n{table(specs)}' for title, specs in sections)
 
 
-README_BLOCK = re.compile(r'<!-- params:begin -->.*<!-- params:end -->', re.S)
+#: The block of a Markdown file that :func:`reference` fills, markers included.
+BLOCK = re.compile(r'<!-- params:begin -->.*<!-- params:end -->', re.S)
 
 
-def readme_block() -> str:
-    """Return the README block (markers included) that :func:`reference` fills."""
+def parameter_block() -> str:
+    """Return the block (markers included) that ``stewart params --write FILE`` writes."""
     return f'<!-- params:begin -->\n{reference()}\n<!-- params:end -->'
 
 
 def run(args) -> int:
-    """Print the reference, or write it into a README (exit 2 when it cannot)."""
-    if args.readme is None:
+    """Print the reference, or write it into a Markdown file (exit 2 when it cannot)."""
+    if args.write is None:
         print(reference())
         return 0
-    path = args.readme
+    path = args.write
     try:
         text = path.read_text(encoding='utf-8')
     except OSError as err:
-        return fail(f'--readme {path}: cannot read: {err.strerror or err}')
+        return fail(f'--write {path}: cannot read: {err.strerror or err}')
     except UnicodeDecodeError as err:
-        return fail(f'--readme {path}: not UTF-8 text (byte {err.start})')
-    if not README_BLOCK.search(text):
-        return fail(f'--readme {path}: no <!-- params:begin --> ... <!-- params:end --> '
+        return fail(f'--write {path}: not UTF-8 text (byte {err.start})')
+    if not BLOCK.search(text):
+        return fail(f'--write {path}: no <!-- params:begin --> ... <!-- params:end --> '
                     'block to fill')
     try:
-        path.write_text(README_BLOCK.sub(lambda _: readme_block(), text), encoding='utf-8')
+        path.write_text(BLOCK.sub(lambda _: parameter_block(), text), encoding='utf-8')
     except OSError as err:
-        return fail(f'--readme {path}: cannot write: {err.strerror or err}')
+        return fail(f'--write {path}: cannot write: {err.strerror or err}')
     return 0
