@@ -11,16 +11,28 @@
   <maintainer email="maintainers@stewart-ros.dev">stewart_ros maintainers</maintainer>
   <license>Apache-2.0</license>
 
+  <!-- Every package the code imports; test/test_docs.py checks this list against the
+       imports of stewart_ros/ and launch/. -->
   <exec_depend>rclpy</exec_depend>
+  <exec_depend>rcl_interfaces</exec_depend>
+  <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>std_msgs</exec_depend>
+  <exec_depend>std_srvs</exec_depend>
   <exec_depend>trajectory_msgs</exec_depend>
   <exec_depend>diagnostic_msgs</exec_depend>
   <exec_depend>visualization_msgs</exec_depend>
+  <!-- The launch file (launch/stewart.launch.py). -->
+  <exec_depend>ament_index_python</exec_depend>
+  <exec_depend>launch</exec_depend>
+  <exec_depend>launch_ros</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
+  <!-- The demo's and stewart workspace's plots, and the workspace's progress bar. -->
+  <exec_depend>python3-matplotlib</exec_depend>
+  <exec_depend>python3-tqdm</exec_depend>
   <!-- ruckig: the Python module of the pip package "ruckig" (>= 0.19, setup.py installs it).
        No rosdep key provides it: the key "ruckig" resolves to the ROS release of the C++
        library, built without its Python module, so install it with pip. -->
@@ -28,6 +40,8 @@
 
   <test_depend>ament_flake8</test_depend>
   <test_depend>ament_pep257</test_depend>
+  <test_depend>builtin_interfaces</test_depend>
+  <test_depend>python3-hypothesis</test_depend>
   <test_depend>python3-pytest</test_depend>
 
   <export>
