@@ -17,6 +17,7 @@ import sys
 import numpy as np
 
 from stewart_ros.benchmarks.timing import format_table
+from stewart_ros.cli.common import quiet_on_a_closed_pipe
 from stewart_ros.configs import config_path
 
 #: Benchmark modules of stewart_ros.benchmarks and the config each one runs on.
@@ -39,7 +40,11 @@ def machine() -> str:
 
 
 def main(argv=None) -> int:
-    """Entry point of ``stewart_bench``."""
+    """Entry point of ``stewart_bench`` (a closed output pipe ends it quietly, status 141)."""
+    return quiet_on_a_closed_pipe(lambda: _run(argv))
+
+
+def _run(argv) -> int:
     parser = argparse.ArgumentParser(prog='stewart_bench', description=__doc__.split('\n')[1])
     parser.add_argument('suites', nargs='*', metavar='SUITE',
                         help=f'which benchmarks: {", ".join(SUITES)} (default: all)')

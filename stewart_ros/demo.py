@@ -17,6 +17,7 @@ import math
 from pathlib import Path
 import sys
 
+from stewart_ros.cli.common import quiet_on_a_closed_pipe
 from stewart_ros.closed_loop import run_closed_loop
 from stewart_ros.configs import default_config
 from stewart_ros.core.params import ConfigError
@@ -56,7 +57,11 @@ def print_report(report, config, out=None) -> None:
 
 
 def main(argv=None) -> int:
-    """Entry point of ``stewart_demo``."""
+    """Entry point of ``stewart_demo`` (a closed output pipe ends it quietly, status 141)."""
+    return quiet_on_a_closed_pipe(lambda: _run(argv))
+
+
+def _run(argv) -> int:
     parser = argparse.ArgumentParser(prog='stewart_demo', description=__doc__.split('\n\n')[0])
     parser.add_argument('--config', type=Path,
                         help='params file (default: the shipped hexapod.yaml)')

@@ -4,6 +4,7 @@
 
 import json
 import os
+from pathlib import Path
 import subprocess
 import sys
 
@@ -248,3 +249,17 @@ def test_a_closed_pipe_ends_every_output_quietly(tmp_path):
         _, err = process.communicate(timeout=60)
         assert b'Traceback' not in err and b'BrokenPipe' not in err, err
         assert process.returncode in (0, CLOSED_PIPE)
+
+
+@pytest.mark.parametrize('command', [
+    ['stewart_demo', '--duration', '2', '--no-plots'],
+    ['stewart', 'params'],
+])
+def test_other_entry_points_end_quietly_on_a_closed_pipe(command):
+    """The demo's summary and the parameter reference into a reader that stops at once."""
+    exe = Path(sys.executable).with_name(command[0])
+    process = subprocess.run(f'{exe} {" ".join(command[1:])} | head -c 1 > /dev/null',
+                             shell=True, capture_output=True, text=True, timeout=120,
+                             executable='/bin/bash', env=dict(os.environ, PYTHONUNBUFFERED='0'))
+    assert 'Traceback' not in process.stderr and 'BrokenPipe' not in process.stderr, \
+        process.stderr

@@ -382,7 +382,7 @@ def test_matrix_every_measurement_field_at_every_extreme(platforms, kind):
     matrix = Matrix()
     for case, msg in _variants(pl):
         if kind == 'hexapod' and case.startswith('position[') and case.endswith('=1e308'):
-            continue            # the known defect: its own expected failure below
+            continue            # one leg at 1e308: a test of its own below
         _restart(pl)
         if not case.startswith('stamp='):
             msg.header.stamp.sec, msg.header.stamp.nanosec = pl.stamp()     # 10 ms later

@@ -12,11 +12,11 @@ a process ended by SIGPIPE (141), as Unix tools do.
 
 import argparse
 import importlib
-import os
 import sys
 
-#: Exit status after the reader of the output went away (128 + SIGPIPE).
-CLOSED_PIPE = 141
+from stewart_ros.cli.common import CLOSED_PIPE, quiet_on_a_closed_pipe
+
+__all__ = ['CLOSED_PIPE', 'build_parser', 'main']
 
 #: Modules of this package that provide subcommands, in help order.
 SUBCOMMAND_MODULES = ('ik', 'fk', 'dynamics', 'reach', 'workspace', 'check_config', 'params')
@@ -35,14 +35,7 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv=None) -> int:
     """Entry point of the ``stewart`` console script."""
     args = build_parser().parse_args(argv)
-    try:
-        code = args.func(args)
-        sys.stdout.flush()
-    except BrokenPipeError:
-        # Whatever is still buffered would fail again at exit: send it nowhere.
-        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
-        return CLOSED_PIPE
-    return code
+    return quiet_on_a_closed_pipe(lambda: args.func(args))
 
 
 if __name__ == '__main__':

@@ -4,6 +4,7 @@
 
 import json
 import math
+import os
 import sys
 
 import numpy as np
@@ -11,6 +12,27 @@ import numpy as np
 from stewart_ros.core.params import ConfigError, LENGTH_BOUND, load_params_file
 from stewart_ros.core.pose import PoseError, validate_pose
 from stewart_ros.nodes.gate import check_parameters, UNKNOWN_HINT
+
+
+#: Exit status after the reader of the output went away (128 + SIGPIPE).
+CLOSED_PIPE = 141
+
+
+def quiet_on_a_closed_pipe(run) -> int:
+    """
+    Call ``run()`` (it returns an exit code) and flush stdout; end quietly on a closed pipe.
+
+    When the reader of the output goes away (``... | head``), a command exits with the status
+    of a process ended by SIGPIPE (:data:`CLOSED_PIPE`), as Unix tools do, not a traceback.
+    """
+    try:
+        code = run()
+        sys.stdout.flush()
+    except BrokenPipeError:
+        # Whatever is still buffered would fail again at exit: send it nowhere.
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return CLOSED_PIPE
+    return code
 
 
 def fail(message: str) -> int:
