@@ -4,6 +4,7 @@
 
 import os
 import signal
+import threading
 import time
 
 import pytest
@@ -172,3 +173,30 @@ def test_a_signal_stops_the_spin_between_callbacks(world, signum):
         assert time.monotonic() - t0 < 2.0
     assert spin.stopping and spin.errors.count == 0
     assert signal.getsignal(signum) is before
+
+
+class _ContextThatMustNotBeCalled:
+    """A context whose ``ok()`` fails the test: what rcl does when re-entered from a signal."""
+
+    def ok(self):
+        raise AssertionError('the signal handler called into rcl')
+
+
+class _SpinInsideRcl(ResilientSpin):
+    """A spin whose context stands for rcl in the middle of a call on the main thread."""
+
+    def __init__(self):
+        self._stop, self._stopped = threading.Event(), threading.Event()
+        self.spinning = True
+        self.context = _ContextThatMustNotBeCalled()
+
+
+def test_the_signal_handler_sets_flags_only_and_a_second_signal_interrupts():
+    spin = _SpinInsideRcl()
+    with stop_on_signals(spin):
+        os.kill(os.getpid(), signal.SIGINT)
+        time.sleep(0.01)
+        assert spin.stop_requested
+        with pytest.raises(KeyboardInterrupt):
+            os.kill(os.getpid(), signal.SIGINT)
+            time.sleep(0.05)

@@ -179,6 +179,11 @@ class ResilientSpin:
         self._stop.set()
 
     @property
+    def stop_requested(self) -> bool:
+        """Whether a stop was requested or a guard saw the context go (flags only)."""
+        return self._stop.is_set() or self._stopped.is_set()
+
+    @property
     def stopping(self) -> bool:
         """Whether a stop was requested or the context went away."""
         return self._stop.is_set() or self._stopped.is_set() or not self.context.ok()
@@ -246,8 +251,10 @@ def stop_on_signals(spin: ResilientSpin, signals=(signal.SIGINT, signal.SIGTERM)
         yield
         return
 
+    # Flags only: the signal may arrive while the main thread is inside rcl (context.ok()
+    # included), and calling into rcl again from the handler aborts the process.
     def handler(signum, frame):
-        if not spin.stopping:
+        if not spin.stop_requested:
             spin.request_stop()
         elif spin.spinning:
             raise KeyboardInterrupt
