@@ -8,9 +8,8 @@ import shutil
 import subprocess
 import sys
 
-from support.mechanisms import CONFIG_DIR, ROOT
-
 from stewart_ros.configs import config_path, default_config
+from support.mechanisms import CONFIG_DIR, ROOT
 
 
 def test_the_source_tree_config_folder_is_found():
