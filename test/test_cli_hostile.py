@@ -4,6 +4,7 @@
 
 import json
 import os
+from pathlib import Path
 import subprocess
 import sys
 
@@ -141,10 +142,11 @@ def test_alias_bomb_is_answered_at_once(tmp_path):
 
 
 @pytest.mark.parametrize('argv, fragment', [
+    (['params', '--write', '/nonexistent/parameters.md'], 'cannot read'),
     (['params', '--readme', '/nonexistent/README.md'], 'cannot read'),
-    (['params', '--readme', '{tmp}'], 'cannot read'),
-    (['params', '--readme', '{tmp}/latin1.md'], 'not UTF-8'),
-    (['params', '--readme', '{tmp}/plain.md'], 'no <!-- params:begin -->'),
+    (['params', '--write', '{tmp}'], 'cannot read'),
+    (['params', '--write', '{tmp}/latin1.md'], 'not UTF-8'),
+    (['params', '--write', '{tmp}/plain.md'], 'no <!-- params:begin -->'),
     (['fk', '--config', GENG, '--lengths', *PAPER, '--delta', 'inf'], '--delta'),
     (['fk', '--config', GENG, '--lengths', *PAPER, '--delta', 'nan'], '--delta'),
     (['fk', '--config', HEXAPOD, '--lengths', '1e308', *['0.6'] * 5], '--lengths'),
@@ -247,3 +249,17 @@ def test_a_closed_pipe_ends_every_output_quietly(tmp_path):
         _, err = process.communicate(timeout=60)
         assert b'Traceback' not in err and b'BrokenPipe' not in err, err
         assert process.returncode in (0, CLOSED_PIPE)
+
+
+@pytest.mark.parametrize('command', [
+    ['stewart_demo', '--duration', '2', '--no-plots'],
+    ['stewart', 'params'],
+])
+def test_other_entry_points_end_quietly_on_a_closed_pipe(command):
+    """The demo's summary and the parameter reference into a reader that stops at once."""
+    exe = Path(sys.executable).with_name(command[0])
+    process = subprocess.run(f'{exe} {" ".join(command[1:])} | head -c 1 > /dev/null',
+                             shell=True, capture_output=True, text=True, timeout=120,
+                             executable='/bin/bash', env=dict(os.environ, PYTHONUNBUFFERED='0'))
+    assert 'Traceback' not in process.stderr and 'BrokenPipe' not in process.stderr, \
+        process.stderr
