@@ -92,8 +92,9 @@ INTERPOLATION = _interpolation_matrix()
 
 # The sampled rows are a0..a2, x0..x2, y0..y2, w0..w2 (see :func:`eliminant`) and a row of
 # ones. Products of pairs of them give the quartic r(u_1) = x^2 - y w, summed over the
-# anti-diagonals, and a0..a2 times one; one matrix product then yields the rows
-# a0..a2, r0..r4 and a zero row from which the Sylvester matrices are gathered.
+# anti-diagonals, and a0..a2 times one: the rows a0..a2, r0..r4 and a zero row, from which
+# the Sylvester matrices are gathered. Sums and gathering are one fixed linear map, so one
+# matrix product takes the products of pairs at every sample to its Sylvester matrix.
 _PAIRS = np.array([[3 + i for i in range(3) for _ in range(3)]
                    + [6 + i for i in range(3) for _ in range(3)] + [0, 1, 2],
                    [3 + j for _ in range(3) for j in range(3)]
@@ -111,6 +112,10 @@ for _i in range(4):
     _SYLVESTER[_i, _i:_i + 3] = [2, 1, 0]
 for _i in range(2):
     _SYLVESTER[4 + _i, _i:_i + 5] = [7, 6, 5, 4, 3]
+#: Products of pairs (21) to the 36 Sylvester entries, row-major.
+_TO_SYLVESTER = np.ascontiguousarray(_SUMS[_SYLVESTER.ravel()].T)
+#: (1, cos, sin) of the sample angles as rows, shape (17, 3).
+_W_ROWS = np.ascontiguousarray(_W.T)
 
 
 @dataclass(frozen=True)
@@ -262,8 +267,7 @@ def eliminant(k_01, k_12, k_02) -> FloatArray:
             ca, cb = c[ka], c[kb]
             rows += (ca * qa[0] - cb * qb[0], ca * qa[1] - cb * qb[1], ca * qa[2] - cb * qb[2])
     rows += (1.0, 0.0, 0.0)
-    values = np.fromiter(rows, float, 39).reshape(13, 3) @ _W      # (13, 17)
-    factors = values[_PAIRS]
-    rows_ar = _SUMS @ (factors[0] * factors[1])                  # a0..a2, r0..r4, 0
-    sylvester = rows_ar[_SYLVESTER].transpose(2, 0, 1)           # (17, 6, 6)
-    return INTERPOLATION @ np.linalg.det(sylvester)
+    values = _W_ROWS @ np.fromiter(rows, float, 39).reshape(13, 3).T      # (17, 13)
+    factors = values[:, _PAIRS]                                          # (17, 2, 21)
+    sylvester = (factors[:, 0] * factors[:, 1]) @ _TO_SYLVESTER         # (17, 36)
+    return INTERPOLATION @ np.linalg.det(sylvester.reshape(SAMPLES, 6, 6))

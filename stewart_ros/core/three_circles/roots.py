@@ -135,13 +135,19 @@ def group_angles(angles: list, imag_tolerance: float, cluster_radius: float) -> 
     order = sorted(angles)
     two_pi, r2 = 2.0 * math.pi, cluster_radius * cluster_radius
     # Runs of neighbours in angle order closer than the radius.
-    runs = [[order[0]]]
-    for a, b in zip(order, order[1:]):
-        d, e = b[0] - a[0], b[1] - a[1]
+    runs = []
+    run = [order[0]]
+    t0, s0 = order[0]
+    for b in order[1:]:
+        t1, s1 = b
+        d, e = t1 - t0, s1 - s0
         if d * d + e * e <= r2:
-            runs[-1].append(b)
+            run.append(b)
         else:
-            runs.append([b])
+            runs.append(run)
+            run = [b]
+        t0, s0 = t1, s1
+    runs.append(run)
     # The last run continues the first across pi.
     if len(runs) > 1:
         (t0, s0), (t1, s1) = runs[0][0], runs[-1][-1]
@@ -150,19 +156,27 @@ def group_angles(angles: list, imag_tolerance: float, cluster_radius: float) -> 
             runs[0] = runs.pop() + [(t + two_pi, s) for t, s in runs[0]]
     single, multiple = [], []
     for run in runs:
-        if len(run) == 1:
+        n = len(run)
+        if n == 1:
             t, s = run[0]
             if -imag_tolerance <= s <= imag_tolerance:
                 single.append(RootGroup((t,), 1, t, t))
             continue
-        n = len(run)
-        starts = [t for t, s in run if 0.0 <= s <= imag_tolerance]
-        if -imag_tolerance <= sum(s for _, s in run) / n <= imag_tolerance:
-            starts.insert(0, sum(t for t, _ in run) / n)
-        # A complex pair re +- i im may stand for two real roots closer than rounding
-        # lets the eigenvalues show: at the midpoint the Jacobian is singular, from
-        # re +- im Newton reaches each.
-        starts.extend(x for t, s in run if 0.0 < s <= imag_tolerance for x in (t - s, t + s))
+        # The mean, the members near the real circle (one of each conjugate pair), and
+        # re -+ im of the complex ones: a complex pair re +- i im may stand for two real
+        # roots closer than rounding lets the eigenvalues show (at the midpoint the
+        # Jacobian is singular, from re +- im Newton reaches each).
+        members, pairs, sum_t, sum_s = [], [], 0.0, 0.0
+        for t, s in run:
+            sum_t += t
+            sum_s += s
+            if 0.0 <= s <= imag_tolerance:
+                members.append(t)
+                if s > 0.0:
+                    pairs += (t - s, t + s)
+        starts = members + pairs
+        if -imag_tolerance <= sum_s / n <= imag_tolerance:
+            starts.insert(0, sum_t / n)
         if starts:
             multiple.append(RootGroup(tuple(dict.fromkeys(starts)), n, run[0][0],
                                       run[-1][0]))
