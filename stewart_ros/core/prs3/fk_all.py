@@ -79,7 +79,15 @@ def leg_circles(geometry, sliders) -> ThreeCircles:
     mu = tuple(tuple((-leg * e).tolist()) for e in geometry.radial)
     mv = ((0.0, 0.0, leg),) * 3
     side = math.sqrt(3.0) * geometry.platform_radius
-    return ThreeCircles(centers, mu, mv, (side, side, side))
+    forms = []
+    for c, k in _SIDES:
+        delta = tuple(x - y for x, y in zip(centers[c], centers[k]))
+        e_c, e_k = geometry.radial[c], geometry.radial[k]
+        # Unit frames (u, v) = (-e, e_z): projections of delta and the mutual dot products.
+        projections = (-float(e_c @ delta), delta[2], -float(e_k @ delta), delta[2])
+        dots = ((float(e_c @ e_k), 0.0), (0.0, 1.0))
+        forms.append(side_form(delta, leg, leg, projections, dots, side))
+    return ThreeCircles(centers, mu, mv, (side, side, side), forms)
 
 
 def forward_kinematics_all(geometry, sliders, *, imag_tolerance: float = 0.02,
@@ -107,16 +115,7 @@ def forward_kinematics_all(geometry, sliders, *, imag_tolerance: float = 0.02,
         return Prs3FKResult(NO_SOLUTION, (), None, 0, math.nan,
                             f'slider positions {d.tolist()} are not finite')
     problem = leg_circles(geometry, d)
-    forms = []
-    for c, k in _SIDES:
-        delta = tuple(x - y for x, y in zip(problem.centers[c], problem.centers[k]))
-        e_c, e_k = geometry.radial[c], geometry.radial[k]
-        # Unit frames (u, v) = (-e, e_z): projections of delta and the mutual dot products.
-        projections = (-float(e_c @ delta), delta[2], -float(e_k @ delta), delta[2])
-        dots = ((float(e_c @ e_k), 0.0), (0.0, 1.0))
-        forms.append(side_form(delta, geometry.leg_length, geometry.leg_length, projections,
-                               dots, math.sqrt(3.0) * geometry.platform_radius))
-    groups = root_groups(eliminant(*forms), imag_tolerance=imag_tolerance,
+    groups = root_groups(eliminant(*problem.forms), imag_tolerance=imag_tolerance,
                          cluster_radius=cluster_radius)
     found = solve_modes(problem, groups, resolution=merge_tolerance,
                         max_steps=polish_iterations)

@@ -7,9 +7,15 @@ The problem is that of :mod:`stewart_ros.core.three_circles.polynomial`: points 
 circles c = 0, 1, 2 with ``|X_0 X_1| = G_01``, ``|X_1 X_2| = G_12``, ``|X_0 X_2| = G_02``.
 The unknowns are the three angles; the equations ``f = (|X_c - X_d|^2 - G^2) / G^2``.
 
-**Back-substitution on every branch.** From a candidate ``theta_0``, ``X_1`` and ``X_2``
-follow from ``|X_0 X_1| = G_01`` and ``|X_0 X_2| = G_02``, each ``A cos + B sin = C`` on its
-circle: two branches each, solved without trigonometry through the unit vector
+**Through the side forms.** Every side is evaluated as the bilinear form of
+:func:`~stewart_ros.core.three_circles.polynomial.side_form`,
+``f = w_c^T K w_d / G^2`` with ``w = (1, cos, sin)``, the same forms the eliminant is built
+from: a side costs a dozen products and no point of a circle is formed (the front ends form
+the three points once, for the pose of each mode).
+
+**Back-substitution on every branch.** From a candidate ``theta_0``, ``theta_1`` and
+``theta_2`` follow from sides 01 and 02, each ``A cos + B sin = C`` in its angle (the form
+with ``w_0`` fixed): two branches each, solved without trigonometry through the unit vector
 ``(A, B) / rho`` turned by ``+-acos(C / rho)``, with ``C / rho`` clamped where a candidate's
 rounding pushes a tangency past 1. Every pair of branches that nearly closes ``G_12`` is
 kept: modes that share ``theta_0`` (a multiple root of the eliminant) differ in the other
@@ -47,13 +53,12 @@ REACH = 0.5
 #: Rounding error (rad) of an angle held as its cosine and sine, added to existence radii.
 ROUNDING = 1e-15
 
-CircleMode = namedtuple('CircleMode', 'angles cs points residual existence uniqueness')
+CircleMode = namedtuple('CircleMode', 'angles cs residual existence uniqueness')
 CircleMode.__doc__ = """
 One verified solution.
 
 :ivar angles: ``(theta_0, theta_1, theta_2)`` in (-pi, pi], rad.
 :ivar cs: their cosines and sines ``(c0, s0, c1, s1, c2, s2)``.
-:ivar points: ``(X_0, X_1, X_2)``, three tuples, m.
 :ivar residual: largest relative side error ``| |X_c X_d|^2 / G^2 - 1 |`` before the last
     Newton step (the step itself is below the existence radius).
 :ivar existence: radius (rad, max-norm over the angles) within which the certified root
@@ -88,19 +93,37 @@ class ThreeCircles:
     :param mu: ``m_c u_c`` (radius times the first in-plane unit vector), m.
     :param mv: ``m_c v_c``, m (orthogonal to ``mu``, of the same length).
     :param sides: ``(G_01, G_12, G_02)``, m.
+    :param forms: the side forms ``K_01, K_12, K_02`` of these circles
+        (:func:`~stewart_ros.core.three_circles.polynomial.side_form`, 3x3 nested): the
+        eliminant is built from them, and the back-substitution and Newton evaluate the
+        sides through them.
+    :param radii: ``m_c``, m, when the caller has them (else the lengths of ``mu``).
     """
 
-    __slots__ = ('centers', 'mu', 'mv', 'g2', 'radii', '_reach', '_flat', '_bounds')
+    __slots__ = ('centers', 'mu', 'mv', 'g2', 'radii', 'forms', '_scaled', '_bounds')
 
-    def __init__(self, centers, mu, mv, sides):
+    def __init__(self, centers, mu, mv, sides, forms, radii=None):
         self.centers, self.mu, self.mv = tuple(centers), tuple(mu), tuple(mv)
-        self.g2 = tuple(g * g for g in sides)
-        self.radii = m = tuple(math.sqrt(x * x + y * y + z * z) for x, y, z in self.mu)
-        self._reach = (m[0] + m[1], m[1] + m[2], m[0] + m[2])
-        # Flat copies for the refinement, and the terms of :meth:`lipschitz` per side.
-        self._flat = sum(self.centers + self.mu + self.mv, ())
-        self._bounds = sum(((2.0 * r * r * (1.0 + REACH) / g2, 2.0 * r / g2)
-                            for r, g2 in zip(self._reach, self.g2)), ())
+        g01, g12, g02 = self.g2 = (sides[0] * sides[0], sides[1] * sides[1],
+                                   sides[2] * sides[2])
+        if radii is None:
+            radii = [math.sqrt(x * x + y * y + z * z) for x, y, z in self.mu]
+        m0, m1, m2 = self.radii = tuple(radii)
+        self.forms = tuple(forms)
+        # Each form divided by its G^2, flat: w_c^T (K / G^2) w_d is the side equation f.
+        scaled = []
+        for K, g2 in zip(self.forms, self.g2):
+            (k00, k01, k02), (k10, k11, k12), (k20, k21, k22) = K
+            i = 1.0 / g2
+            scaled += (k00 * i, k01 * i, k02 * i, k10 * i, k11 * i, k12 * i, k20 * i, k21 * i,
+                       k22 * i)
+        self._scaled = tuple(scaled)
+        # The terms of :meth:`lipschitz` per side: its constant, and its factor of the side
+        # length in units of G.
+        r01, r12, r02 = m0 + m1, m1 + m2, m0 + m2
+        grow = 2.0 * (1.0 + REACH)
+        self._bounds = (grow * r01 * r01 / g01, 2.0 * r01 / sides[0], grow * r12 * r12 / g12,
+                        2.0 * r12 / sides[1], grow * r02 * r02 / g02, 2.0 * r02 / sides[2])
 
     def lipschitz(self, side_lengths) -> float:
         """
@@ -112,8 +135,11 @@ class ThreeCircles:
 
         :param side_lengths: ``|X_0 X_1|, |X_1 X_2|, |X_0 X_2|`` at the centre, m.
         """
-        return max(2.0 * r * (r * (1.0 + REACH) + length) / g2
-                   for r, length, g2 in zip(self._reach, side_lengths, self.g2))
+        k0, k1, k2, k3, k4, k5 = self._bounds
+        g01, g12, g02 = self.g2
+        return max(k0 + k1 * side_lengths[0] / math.sqrt(g01),
+                   k2 + k3 * side_lengths[1] / math.sqrt(g12),
+                   k4 + k5 * side_lengths[2] / math.sqrt(g02))
 
     def angle_of(self, c: int, point) -> float:
         """Angle (rad) of the projection of a point onto the plane of circle c."""
@@ -126,41 +152,36 @@ class ThreeCircles:
         """
         Angle cosines and sines of every branch pair from ``theta_0`` that nearly closes.
 
+        Through the side forms: with ``w_0 = (1, c0, s0)`` fixed, side 01 is
+        ``(K_01^T w_0) . w_1 = 0``, ``A cos + B sin = C`` in ``theta_1``, and side 02 the same
+        in ``theta_2``; side 12 then measures each pair's closure.
+
         :param c0: cosine of ``theta_0``.
         :param s0: sine of ``theta_0``.
         :param tolerance: largest relative error ``| |X_1 X_2|^2 / G_12^2 - 1 |`` kept, and
             how far past a tangency (``|C / rho| - 1``) a branch is still clamped.
         :param errors: return ``(closure error, tuple)`` pairs.
-        :returns: tuples ``(c0, s0, c1, s1, c2, s2)`` followed by the nine coordinates of
-            ``X_0, X_1, X_2`` (m), best closure first.
+        :returns: tuples ``(c0, s0, c1, s1, c2, s2)``, best closure first.
         """
-        (o0x, o0y, o0z, o1x, o1y, o1z, o2x, o2y, o2z, u0x, u0y, u0z, u1x, u1y, u1z, u2x, u2y,
-         u2z, v0x, v0y, v0z, v1x, v1y, v1z, v2x, v2y, v2z) = self._flat
-        m0, m1, m2 = self.radii
-        g01, g12, g02 = self.g2
-        rx = o0x + c0 * u0x + s0 * v0x
-        ry = o0y + c0 * u0y + s0 * v0y
-        rz = o0z + c0 * u0z + s0 * v0z
-        first = _sphere_circle(rx - o1x, ry - o1y, rz - o1z, u1x, u1y, u1z, v1x, v1y, v1z,
-                               m1 * m1 - g01, tolerance)
+        (p00, p01, p02, p10, p11, p12, p20, p21, p22, q00, q01, q02, q10, q11, q12, q20, q21,
+         q22, t00, t01, t02, t10, t11, t12, t20, t21, t22) = self._scaled
+        first = _branch_pair(p00 + c0 * p10 + s0 * p20, p01 + c0 * p11 + s0 * p21,
+                             p02 + c0 * p12 + s0 * p22, tolerance)
         if first is None:
             return []
-        second = _sphere_circle(rx - o2x, ry - o2y, rz - o2z, u2x, u2y, u2z, v2x, v2y, v2z,
-                                m2 * m2 - g02, tolerance)
+        second = _branch_pair(t00 + c0 * t10 + s0 * t20, t01 + c0 * t11 + s0 * t21,
+                              t02 + c0 * t12 + s0 * t22, tolerance)
         if second is None:
             return []
-        second = [(c2, s2, o2x + c2 * u2x + s2 * v2x, o2y + c2 * u2y + s2 * v2y,
-                   o2z + c2 * u2z + s2 * v2z) for c2, s2 in second]
         out = []
         for c1, s1 in first:
-            x1, y1, z1 = o1x + c1 * u1x + s1 * v1x, o1y + c1 * u1y + s1 * v1y, \
-                o1z + c1 * u1z + s1 * v1z
-            for c2, s2, x2, y2, z2 in second:
-                dx, dy, dz = x1 - x2, y1 - y2, z1 - z2
-                err = abs((dx * dx + dy * dy + dz * dz) / g12 - 1.0)
+            # Side 12 as a function of theta_2: (K_12^T w_1) . w_2.
+            k0, k1, k2 = (q00 + c1 * q10 + s1 * q20, q01 + c1 * q11 + s1 * q21,
+                          q02 + c1 * q12 + s1 * q22)
+            for c2, s2 in second:
+                err = abs(k0 + k1 * c2 + k2 * s2)
                 if err <= tolerance:
-                    out.append((err, (c0, s0, c1, s1, c2, s2, rx, ry, rz, x1, y1, z1, x2, y2,
-                                      z2)))
+                    out.append((err, (c0, s0, c1, s1, c2, s2)))
         if len(out) > 1:
             out.sort()
         return out if errors else [cs for _, cs in out]
@@ -171,8 +192,9 @@ class ThreeCircles:
         """
         Damped Newton from ``(c0, s0, c1, s1, c2, s2)`` to a certified mode, or None.
 
-        ``cs`` may go on with the nine coordinates of the three points at those angles (as
-        :meth:`branches` returns them), which the first iteration then uses.
+        The sides are evaluated through the forms: side cd is ``f = w_c^T K w_d / G^2`` with
+        ``w = (1, cos, sin)``, its derivative in ``theta_c`` is ``w_c'^T K w_d / G^2`` with
+        ``w' = (0, -sin, cos)``, so no point of a circle is formed.
 
         :param max_steps: largest number of Newton steps.
         :param max_step: largest step of one angle (rad).
@@ -185,45 +207,30 @@ class ThreeCircles:
             finish=False)`` certifies ``cs`` itself).
         :returns: a :data:`CircleMode`, or None when no root is certified or reached.
         """
-        (o0x, o0y, o0z, o1x, o1y, o1z, o2x, o2y, o2z, u0x, u0y, u0z, u1x, u1y, u1z, u2x, u2y,
-         u2z, v0x, v0y, v0z, v1x, v1y, v1z, v2x, v2y, v2z) = self._flat
-        g01, g12, g02 = self.g2
-        i01, i12, i02 = 2.0 / g01, 2.0 / g12, 2.0 / g02
+        (p00, p01, p02, p10, p11, p12, p20, p21, p22, q00, q01, q02, q10, q11, q12, q20, q21,
+         q22, t00, t01, t02, t10, t11, t12, t20, t21, t22) = self._scaled
         c0, s0, c1, s1, c2, s2 = cs[0:6]
-        given = len(cs) == 15
         previous = math.inf
         step = 0
-        last = False            # the certified last step is taken: only the points remain
         while True:
-            if given:
-                p0x, p0y, p0z, p1x, p1y, p1z, p2x, p2y, p2z = cs[6:15]
-                given = False
-            else:
-                p0x, p0y, p0z = o0x + c0 * u0x + s0 * v0x, o0y + c0 * u0y + s0 * v0y, \
-                    o0z + c0 * u0z + s0 * v0z
-                p1x, p1y, p1z = o1x + c1 * u1x + s1 * v1x, o1y + c1 * u1y + s1 * v1y, \
-                    o1z + c1 * u1z + s1 * v1z
-                p2x, p2y, p2z = o2x + c2 * u2x + s2 * v2x, o2y + c2 * u2y + s2 * v2y, \
-                    o2z + c2 * u2z + s2 * v2z
-            if last:
-                break
-            ax, ay, az = p0x - p1x, p0y - p1y, p0z - p1z
-            bx, by, bz = p1x - p2x, p1y - p2y, p1z - p2z
-            ex, ey, ez = p0x - p2x, p0y - p2y, p0z - p2z
-            f0 = (ax * ax + ay * ay + az * az) / g01 - 1.0
-            f1 = (bx * bx + by * by + bz * bz) / g12 - 1.0
-            f2 = (ex * ex + ey * ey + ez * ez) / g02 - 1.0
-            # Jacobian [[A, B, 0], [0, C, D], [E, 0, G]] with the tangents dX/dtheta.
-            t0x, t0y, t0z = c0 * v0x - s0 * u0x, c0 * v0y - s0 * u0y, c0 * v0z - s0 * u0z
-            t1x, t1y, t1z = c1 * v1x - s1 * u1x, c1 * v1y - s1 * u1y, c1 * v1z - s1 * u1z
-            t2x, t2y, t2z = c2 * v2x - s2 * u2x, c2 * v2y - s2 * u2y, c2 * v2z - s2 * u2z
-            A = i01 * (ax * t0x + ay * t0y + az * t0z)
-            B = -i01 * (ax * t1x + ay * t1y + az * t1z)
-            C = i12 * (bx * t1x + by * t1y + bz * t1z)
-            D = -i12 * (bx * t2x + by * t2y + bz * t2z)
-            E = i02 * (ex * t0x + ey * t0y + ez * t0z)
-            G = -i02 * (ex * t2x + ey * t2y + ez * t2z)
-            # adj(J) = [[CG, -BG, BD], [DE, AG, -AD], [-CE, BE, AC]]
+            # Side 01: v = K w_1, f0 = w_0 . v; u = K^T w_0 (its entries 1, 2).
+            v0, v1, v2 = (p00 + p01 * c1 + p02 * s1, p10 + p11 * c1 + p12 * s1,
+                          p20 + p21 * c1 + p22 * s1)
+            f0 = v0 + c0 * v1 + s0 * v2
+            A = c0 * v2 - s0 * v1
+            B = c1 * (p02 + c0 * p12 + s0 * p22) - s1 * (p01 + c0 * p11 + s0 * p21)
+            v0, v1, v2 = (q00 + q01 * c2 + q02 * s2, q10 + q11 * c2 + q12 * s2,
+                          q20 + q21 * c2 + q22 * s2)
+            f1 = v0 + c1 * v1 + s1 * v2
+            C = c1 * v2 - s1 * v1
+            D = c2 * (q02 + c1 * q12 + s1 * q22) - s2 * (q01 + c1 * q11 + s1 * q21)
+            v0, v1, v2 = (t00 + t01 * c2 + t02 * s2, t10 + t11 * c2 + t12 * s2,
+                          t20 + t21 * c2 + t22 * s2)
+            f2 = v0 + c0 * v1 + s0 * v2
+            E = c0 * v2 - s0 * v1
+            G = c2 * (t02 + c0 * t12 + s0 * t22) - s2 * (t01 + c0 * t11 + s0 * t21)
+            # Jacobian [[A, B, 0], [0, C, D], [E, 0, G]];
+            # adj(J) = [[CG, -BG, BD], [DE, AG, -AD], [-CE, BE, AC]].
             CG, BG, BD, DE, AG, AD, CE, BE, AC = (C * G, B * G, B * D, D * E, A * G, A * D,
                                                   C * E, B * E, A * C)
             det = A * CG + B * DE
@@ -236,10 +243,11 @@ class ThreeCircles:
             if eta <= 1e-6 or eta >= 0.9 * previous or step == max_steps:
                 beta = max(abs(CG) + abs(BG) + abs(BD), abs(DE) + abs(AG) + abs(AD),
                            abs(CE) + abs(BE) + abs(AC)) / abs(det)
+                # :meth:`lipschitz` at the side lengths |X_c X_d| = G sqrt(1 + f), bounded
+                # by G (1 + f / 2).
                 k0, k1, k2, k3, k4, k5 = self._bounds
-                lipschitz = max(k0 + k1 * math.sqrt(g01 * (1.0 + f0)),
-                                k2 + k3 * math.sqrt(g12 * (1.0 + f1)),
-                                k4 + k5 * math.sqrt(g02 * (1.0 + f2)))
+                lipschitz = max(k0 + k1 * (1.0 + 0.5 * f0), k2 + k3 * (1.0 + 0.5 * f1),
+                                k4 + k5 * (1.0 + 0.5 * f2))
                 h = beta * lipschitz * eta
                 if h * eta <= 2.0 * final_error or eta >= 0.9 * previous or step == max_steps:
                     residual = max(abs(f0), abs(f1), abs(f2))
@@ -251,27 +259,24 @@ class ThreeCircles:
                     root = math.sqrt(1.0 - 2.0 * h)
                     existence = 2.0 * eta / (1.0 + root)
                     uniqueness = min((1.0 + root) / (beta * lipschitz), REACH)
-                    if not finish:
-                        break
-                    # The last step lands within h eta / 2 of the root; its ball lies in
-                    # this one.
-                    existence = max(existence - eta, 0.0) + ROUNDING
-                    uniqueness -= eta
-                    last = True
-            if not last:
-                previous = eta
-                step += 1
-                if step > 8 and eta > 1e-4:       # not converging: not near a root
-                    return None
-                if eta > max_step:
-                    x0, x1, x2 = (x * max_step / eta for x in (x0, x1, x2))
-            c0, s0 = turn(c0, s0, -x0)
-            c1, s1 = turn(c1, s1, -x1)
-            c2, s2 = turn(c2, s2, -x2)
+                    if finish:
+                        # The last step lands within h eta / 2 of the root; its ball lies
+                        # in this one.
+                        existence = max(existence - eta, 0.0) + ROUNDING
+                        uniqueness -= eta
+                        c0, s0, c1, s1, c2, s2 = _stepped(c0, s0, c1, s1, c2, s2, x0, x1, x2,
+                                                          eta)
+                    break
+            previous = eta
+            step += 1
+            if step > 8 and eta > 1e-4:       # not converging: not near a root
+                return None
+            if eta > max_step:
+                x0, x1, x2 = (x * max_step / eta for x in (x0, x1, x2))
+                eta = max_step
+            c0, s0, c1, s1, c2, s2 = _stepped(c0, s0, c1, s1, c2, s2, x0, x1, x2, eta)
         return CircleMode((math.atan2(s0, c0), math.atan2(s1, c1), math.atan2(s2, c2)),
-                          (c0, s0, c1, s1, c2, s2),
-                          ((p0x, p0y, p0z), (p1x, p1y, p1z), (p2x, p2y, p2z)),
-                          residual, existence, uniqueness)
+                          (c0, s0, c1, s1, c2, s2), residual, existence, uniqueness)
 
     def point(self, k: int, c: float, s: float) -> tuple:
         """Return the point of circle k at cosine c and sine s, m."""
@@ -279,32 +284,48 @@ class ThreeCircles:
         return (o[0] + c * u[0] + s * v[0], o[1] + c * u[1] + s * v[1],
                 o[2] + c * u[2] + s * v[2])
 
+    def points(self, cs) -> tuple:
+        """Return ``(X_0, X_1, X_2)`` at cosines and sines ``(c0, s0, c1, s1, c2, s2)``, m."""
+        point = self.point
+        return point(0, cs[0], cs[1]), point(1, cs[2], cs[3]), point(2, cs[4], cs[5])
 
-def _sphere_circle(wx, wy, wz, ux, uy, uz, vx, vy, vz, offset, tolerance):
+
+def _branch_pair(k0: float, k1: float, k2: float, tolerance: float):
     """
-    Cosines and sines of the two points of a circle at a given distance from a point.
+    Cosines and sines of the two angles with ``k0 + k1 cos t + k2 sin t = 0``.
 
-    With ``w`` the point minus the centre, ``mu``, ``mv`` the circle's scaled axes and
-    ``offset = m^2 - G^2``, ``|w - X(t)|^2 = G^2`` is ``A cos t + B sin t = C``: the unit
-    vector ``(A, B) / rho`` turned by ``+-acos(C / rho)``, trigonometry-free; ``C / rho``
-    is clamped within ``tolerance`` past a tangency.
+    ``A cos t + B sin t = C`` with ``(A, B, C) = (-k1, -k2, k0)``: the unit vector
+    ``(A, B) / rho`` turned by ``+-acos(C / rho)``, trigonometry-free; ``C / rho`` is
+    clamped within ``tolerance`` past a tangency.
 
-    :returns: two ``(cos, sin)`` pairs, or None when the sphere misses the circle.
+    :returns: two ``(cos, sin)`` pairs, or None when there is no real angle.
     """
-    A = 2.0 * (wx * ux + wy * uy + wz * uz)
-    B = 2.0 * (wx * vx + wy * vy + wz * vz)
-    rho = math.sqrt(A * A + B * B)
+    rho = math.sqrt(k1 * k1 + k2 * k2)
     if rho == 0.0:
         return None
-    kappa = (wx * wx + wy * wy + wz * wz + offset) / rho
+    kappa = k0 / rho
     if not -1.0 <= kappa <= 1.0:
         if not -1.0 - tolerance <= kappa <= 1.0 + tolerance:
             return None
         kappa = 1.0 if kappa > 0.0 else -1.0
     root = math.sqrt(1.0 - kappa * kappa) / rho
     kappa /= rho
-    ca, sa, ra, rb = A * kappa, B * kappa, A * root, B * root
+    ca, sa, ra, rb = -k1 * kappa, -k2 * kappa, -k1 * root, -k2 * root
     return (ca - rb, sa + ra), (ca + rb, sa - ra)
+
+
+def _stepped(c0, s0, c1, s1, c2, s2, x0, x1, x2, largest) -> tuple:
+    """
+    Turn the three angles (cosines and sines) by ``-x0, -x1, -x2`` (rad).
+
+    :param largest: ``max |x|``: below 1e-5 every turn is the series to rounding
+        (``x^3 / 6 < 2e-16``), as in :func:`turn`, without trigonometry.
+    """
+    if largest < 1e-5:
+        a0, a1, a2 = 1.0 - 0.5 * x0 * x0, 1.0 - 0.5 * x1 * x1, 1.0 - 0.5 * x2 * x2
+        return (c0 * a0 + s0 * x0, s0 * a0 - c0 * x0, c1 * a1 + s1 * x1, s1 * a1 - c1 * x1,
+                c2 * a2 + s2 * x2, s2 * a2 - c2 * x2)
+    return turn(c0, s0, -x0) + turn(c1, s1, -x1) + turn(c2, s2, -x2)
 
 
 def turn(c: float, s: float, angle: float) -> tuple:

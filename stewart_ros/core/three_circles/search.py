@@ -23,9 +23,10 @@ The Newton-Kantorovich radii of each refined point decide:
   pair) are both found this way.
 
 A simple root (a group of one eigenvalue: one real mode at most, and no other root near)
-whose best branch pair already closes the sides to 1e-13 is taken without refinement; it is
-verified by that residual (and by the caller on its pose), not certified: its radii are 0,
-and it merges with another point only within ``resolution``.
+is back-substituted and refined from the pair of branches that closes best; its first
+evaluation already certifies it when the back-substitution closes (the Kantorovich test
+needs only that point's residual and Jacobian), and the one step then taken lands within
+the certified ``h eta / 2``.
 """
 
 import math
@@ -78,8 +79,7 @@ def same_mode(a: CircleMode, b: CircleMode, resolution: float) -> bool:
 
 
 def solve_modes(problem: ThreeCircles, groups, *, branch_tolerance: float = 2e-2,
-                resolution: float = 1e-7, partner_radius: float = 2e-3,
-                closed: float = 1e-13, **refine) -> list:
+                resolution: float = 1e-7, partner_radius: float = 2e-3, **refine) -> list:
     """
     Every certified mode reached from the root groups of the eliminant.
 
@@ -90,8 +90,6 @@ def solve_modes(problem: ThreeCircles, groups, *, branch_tolerance: float = 2e-2
     :param resolution: distance (rad) within which two uncertified points are one mode.
     :param partner_radius: modes with a uniqueness radius below this (rad), in a group with
         fewer modes than eigenvalues, are searched for a partner across a fold.
-    :param closed: a simple root's back-substitution whose sides close to this (relative)
-        is taken without refinement (verified, not certified: its radii are 0).
     :param refine: keyword arguments of :meth:`~.modes.ThreeCircles.refine`.
     :returns: list of :data:`~stewart_ros.core.three_circles.modes.CircleMode`, in the order found.
     """
@@ -100,17 +98,10 @@ def solve_modes(problem: ThreeCircles, groups, *, branch_tolerance: float = 2e-2
     branches, refine_mode = problem.branches, problem.refine
     for group in groups:
         if group.size == 1:
-            # A simple root: one mode, from the pair of branches that closes best; when
-            # that closes to rounding already, it is the mode as it stands.
+            # A simple root: one mode, from the pair of branches that closes best.
             theta = group.starts[0]
-            for err, cs in branches(math.cos(theta), math.sin(theta), branch_tolerance,
-                                    errors=True):
-                if err <= closed:
-                    mode = CircleMode((theta, math.atan2(cs[3], cs[2]),
-                                       math.atan2(cs[5], cs[4])), cs[0:6],
-                                      (cs[6:9], cs[9:12], cs[12:15]), err, 0.0, 0.0)
-                else:
-                    mode = refine_mode(cs, **refine)
+            for cs in branches(math.cos(theta), math.sin(theta), branch_tolerance):
+                mode = refine_mode(cs, **refine)
                 if mode is not None:
                     _add(modes, mode, resolution)
                     break
@@ -148,18 +139,25 @@ def _add(modes: list, mode: CircleMode, resolution: float) -> bool:
 
     :returns: whether it was new.
     """
-    theta, reach = mode.angles[0], mode.uniqueness + mode.existence + resolution
+    angles, _, _, existence, uniqueness = mode
+    theta = angles[0]
     pi, two_pi = math.pi, 2.0 * math.pi
-    for k, other in enumerate(modes):
-        d = abs(theta - other.angles[0])
+    for k, (other, _, _, other_existence, other_uniqueness) in enumerate(modes):
+        d = abs(theta - other[0])
         if d > pi:
             d = two_pi - d
-        # Quick rejection: the first angles alone are farther apart than any merging radius.
-        if d > reach + other.uniqueness + other.existence or not same_mode(mode, other,
-                                                                           resolution):
+        # Quick rejection on the first angles alone (the max-norm distance is at least d):
+        # beyond every radius that :func:`same_mode` merges within.
+        if uniqueness > 0.0 and other_uniqueness > 0.0:
+            if (d > existence + other_existence and d + existence >= other_uniqueness
+                    and d + other_existence >= uniqueness):
+                continue
+        elif d > resolution:
             continue
-        if other.uniqueness == 0.0 < mode.uniqueness or (
-                mode.uniqueness > 0.0 and mode.existence < other.existence):
+        if not same_mode(mode, modes[k], resolution):
+            continue
+        if other_uniqueness == 0.0 < uniqueness or (
+                uniqueness > 0.0 and existence < other_existence):
             modes[k] = mode
         return False
     modes.append(mode)

@@ -209,7 +209,7 @@ class ClosedFormFK:
             from the per-geometry in-plane frames, which do not change with the lengths), or
             a :class:`ClosedFormResult` with status ``NO_REAL_SOLUTION`` or ``DEGENERATE``.
         """
-        centers, mu, mv = [], [], []
+        centers, radii, mu, mv = [], [], [], []
         for (i, j), (bx, by, bz), d, (ex, ey, ez), (ux, uy, uz), (vx, vy, vz) in \
                 self._pair_data:
             li, lj = lengths_list[i], lengths_list[j]
@@ -229,9 +229,17 @@ class ClosedFormFK:
                 return _empty(FKStatus.DEGENERATE, f'legs {i + 1} and {j + 1} are collinear '
                               '(singular configuration): their common point has no circle')
             centers.append((bx + r * ex, by + r * ey, bz + r * ez))
+            radii.append(m)
             mu.append((m * ux, m * uy, m * uz))
             mv.append((m * vx, m * vy, m * vz))
-        return ThreeCircles(centers, mu, mv, self._sides)
+        forms = []
+        for c, d, frames, dots, side in self._side_data:
+            (cx, cy, cz), (dx, dy, dz) = centers[c], centers[d]
+            delta = (cx - dx, cy - dy, cz - dz)
+            projections = [delta[0] * fx + delta[1] * fy + delta[2] * fz
+                           for fx, fy, fz in frames]
+            forms.append(side_form(delta, radii[c], radii[d], projections, dots, side))
+        return ThreeCircles(centers, mu, mv, self._sides, forms, radii)
 
     def solve_checked(self, lengths_list: list, *, imag_tolerance: float = 0.02,
                       cluster_radius: float = 0.02, polish_steps: int = 12,
@@ -261,16 +269,7 @@ class ClosedFormFK:
         problem = self.circles(lengths_list)
         if isinstance(problem, ClosedFormResult):
             return problem
-        (o0, o1, o2), radii = problem.centers, problem.radii
-        centers = (o0, o1, o2)
-        forms = []
-        for c, d, frames, dots, side in self._side_data:
-            (cx, cy, cz), (dx, dy, dz) = centers[c], centers[d]
-            delta = (cx - dx, cy - dy, cz - dz)
-            projections = [delta[0] * fx + delta[1] * fy + delta[2] * fz
-                           for fx, fy, fz in frames]
-            forms.append(side_form(delta, radii[c], radii[d], projections, dots, side))
-        poly = eliminant(*forms)
+        poly = eliminant(*problem.forms)
         groups = root_groups(poly, imag_tolerance=imag_tolerance,
                              cluster_radius=cluster_radius)
         if not groups:
@@ -281,7 +280,7 @@ class ClosedFormFK:
                             uncertified_residual=side_tolerance)
         modes = []
         for mode in found:
-            row = self._pose(*mode.points, lengths_list)
+            row = self._pose(*problem.points(mode.cs), lengths_list)
             if row[16] <= length_tolerance:
                 modes.append(row)
         if not modes:
