@@ -22,7 +22,9 @@ from stewart_ros.nodes.spin import make_executor
 
 
 #: Time between the stamps of consecutive inputs, ns.
-STAMP_STEP_NS = 10_000_000
+STAMP_STEP_NS = 1_000_000
+#: Longest time an input's stamp runs ahead of the wall clock when it is published, ns.
+LEAD_NS = 50_000_000
 
 
 class Relay(Node):
@@ -40,7 +42,8 @@ class Relay(Node):
         self._pub.publish(out)
 
 
-def _measure(executor, probe, in_type, in_topic, out_type, out_topic, make_input, count):
+def _measure(executor, probe, in_type, in_topic, out_type, out_topic, make_input, count,
+             first: int = 0):
     pub = probe.create_publisher(in_type, in_topic, 10)
     arrivals = {}
 
@@ -54,11 +57,17 @@ def _measure(executor, probe, in_type, in_topic, out_type, out_topic, make_input
     while pub.get_subscription_count() < 1 and time.monotonic() < deadline:
         executor.spin_once(timeout_sec=0.01)
     latencies = []
+    # Stamps 1 ms apart identify the answers and look like a 1 kHz stream of measurements
+    # taken now: they start at the wall clock and are published no more than LEAD_NS ahead
+    # of it, as a real stream's are (fk_node refuses stamps far from their arrival).
+    start = time.time_ns()
     for k in range(count + 20):
-        msg = make_input(k)
-        # Stamps 10 ms apart identify the answers (and look like a 100 Hz stream).
-        ns = k * STAMP_STEP_NS
+        msg = make_input(first + k)
+        ns = start + k * STAMP_STEP_NS
         msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(ns, 1_000_000_000)
+        ahead = (ns - LEAD_NS - time.time_ns()) * 1e-9
+        if ahead > 0:
+            time.sleep(ahead)
         t0 = time.perf_counter()
         pub.publish(msg)
         limit = time.monotonic() + 1.0
@@ -76,7 +85,7 @@ def node_latency(node_factory, in_type, in_topic, out_type, out_topic, make_inpu
 
     :param node_factory: ``node_factory(context) -> Node`` building the node under test.
     :param make_input: ``make_input(k) -> msg``, the k-th of a stream of valid inputs
-        ``STAMP_STEP_NS`` apart; its stamp is overwritten.
+        ``STAMP_STEP_NS`` apart, for k up to ``count + 80``; its stamp is overwritten.
     :param make_relay_output: returns the relay's output message (same type as the node's).
     :param executor: ``single`` (SingleThreadedExecutor) or ``events`` (EventsExecutor).
     :returns: ``(node_latencies, relay_latencies)`` as arrays (lost messages left out).
@@ -91,10 +100,12 @@ def node_latency(node_factory, in_type, in_topic, out_type, out_topic, make_inpu
         executor.add_node(n)
     try:
         # Interleave the two measurements so machine noise hits both alike.
+        # The node's inputs go on where the last run stopped (a jump back to the first
+        # input would be a step of the whole motion, which fk_node rightly refuses).
         node_runs, relay_runs = [], []
-        for _ in range(4):
+        for run in range(4):
             node_runs.append(_measure(executor, probe, in_type, in_topic, out_type, out_topic,
-                                      make_input, count // 4))
+                                      make_input, count // 4, first=run * (count // 4 + 20)))
             relay_runs.append(_measure(executor, probe, in_type, 'relay_in', out_type,
                                        'relay_out', make_input, count // 4))
         return np.concatenate(node_runs), np.concatenate(relay_runs)

@@ -37,7 +37,7 @@ def fk_rows(config, label, count):
 
     geometry = mechanism_from_file(config).geometry
     params = load_params_file(config)
-    samples, lengths = _stream(geometry, count + 40)
+    samples, lengths = _stream(geometry, count + 80)
     names = list(geometry.leg_names)
     s0 = samples[0]
     params['fk_initial_pose'] = np.r_[s0.position, s0.quaternion].tolist()
@@ -64,7 +64,7 @@ def dynamics_rows(config, count):
 
     geometry = mechanism_from_file(config).geometry
     params = load_params_file(config)
-    samples, _ = _stream(geometry, count + 40)
+    samples, _ = _stream(geometry, count + 80)
     names = list(geometry.leg_names)
 
     def make_input(k):
