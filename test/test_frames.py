@@ -175,7 +175,8 @@ def test_frame_parameters_are_checked():
     assert f.work_position == (0.0, 0.0, 0.1) and f.tool_position == (0.0, 0.0, 0.05)
     for bad, match in (([0.0] * 6, '7 values'), ([0.0] * 6 + [float('nan')], 'non-finite'),
                        ([0.0] * 6 + [2.0], 'norm'), (['a'] * 7, 'expected 7 numbers'),
-                       ([0.0] * 7, 'norm')):
+                       ([0.0] * 7, 'norm'), ([1e308, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0],
+                                             'beyond 1000 m')):
         with pytest.raises(PoseError, match=match) as err:
             pose_from_values('work_frame_pose', bad, norm_tolerance=1e-6)
         assert err.value.field == 'work_frame_pose'

@@ -9,9 +9,13 @@ import sys
 
 import numpy as np
 
+from stewart_ros.core.motion.frames import FRAME_KINDS, TOOL
+from stewart_ros.core.motion.params import (motion_config_from_file_values,
+                                            MOTION_PARAMETER_NAMES, MotionParameterError)
 from stewart_ros.core.params import ConfigError, LENGTH_BOUND, load_params_file
 from stewart_ros.core.pose import PoseError, validate_pose
 from stewart_ros.nodes.gate import check_parameters, UNKNOWN_HINT
+from stewart_ros.nodes.specs import node_parameter_modules
 
 
 #: Exit status after the reader of the output went away (128 + SIGPIPE).
@@ -55,6 +59,10 @@ def load_checked(path, node: str = 'ik_node'):
     except ConfigError as err:
         fail(str(err))
         return None
+    return _gate(path, params, node)
+
+
+def _gate(path, params: dict, node: str):
     checked = check_parameters(params, node)
     if not checked.ok:
         for problem in checked.problems:
@@ -111,6 +119,92 @@ def mechanism_and_pose(args):
     if pose is None:
         return None
     return (mechanism,) + tuple(pose)
+
+
+#: The pose flags of the frames, and the motion parameter each one replaces.
+FRAME_POSE_OPTIONS = (('work_frame_pose', '--work-frame-pose'),
+                      ('tool_frame_pose', '--tool-frame-pose'))
+POSE_METAVAR = ('X', 'Y', 'Z', 'QX', 'QY', 'QZ', 'QW')
+
+
+def add_frame_options(parser, *, targets: bool = False) -> None:
+    """
+    Add ``--work-frame-pose`` and ``--tool-frame-pose`` (and, for targets, ``--frame``).
+
+    :param targets: the command takes a pose: add ``--frame`` and ``--from-pose``.
+    """
+    if targets:
+        parser.add_argument('--frame', choices=FRAME_KINDS, default='base',
+                            help='frame of --pose: base (the platform pose in the base frame, '
+                            'the default), work (the tool pose in the work frame) or tool '
+                            '(the new tool frame in the tool frame at --from-pose: a move '
+                            'relative to the tool, about the pivot)')
+        parser.add_argument('--from-pose', nargs=7, type=float, metavar=POSE_METAVAR,
+                            help='platform pose in the base frame that a --frame tool target '
+                            'is relative to (default: the home pose)')
+    parser.add_argument('--work-frame-pose', nargs=7, type=float, metavar=POSE_METAVAR,
+                        help='pose of the work frame in the base frame (default: '
+                        'work_frame_pose of the params file, else identity)')
+    parser.add_argument('--tool-frame-pose', nargs=7, type=float, metavar=POSE_METAVAR,
+                        help='pose of the tool frame in the platform frame (default: '
+                        'tool_frame_pose of the params file, else identity)')
+
+
+def _declared_by_a_node() -> set:
+    return {s.name for m in node_parameter_modules().values() for s in m.PARAMETERS}
+
+
+def load_motion(args):
+    """
+    Return ``(mechanism, motion config)`` of ``--config`` and the frame options.
+
+    The motion parameters of the file (frames, Cartesian soft limits, ...:
+    :data:`~stewart_ros.core.motion.params.MOTION_PARAMETERS`) are read as a node that
+    declares them reads them, whether or not a node of the suite declares them yet; the
+    rest of the file goes through the IK node's start-up gate. ``--work-frame-pose`` and
+    ``--tool-frame-pose`` replace the file's frames. Prints why not and returns None when
+    anything is invalid.
+    """
+    try:
+        params = load_params_file(args.config)
+    except ConfigError as err:
+        fail(str(err))
+        return None
+    own = MOTION_PARAMETER_NAMES - _declared_by_a_node()
+    checked = _gate(args.config, {k: v for k, v in params.items() if k not in own}, 'ik_node')
+    if checked is None:
+        return None
+    values = {k: v for k, v in params.items() if k in MOTION_PARAMETER_NAMES}
+    for name, flag in FRAME_POSE_OPTIONS:
+        given = getattr(args, name, None)
+        if given is not None:
+            pose = pose_or_fail(given, flag)
+            if pose is None:
+                return None
+            values[name] = np.r_[pose[0], pose[1]].tolist()
+    mechanism = checked.mechanism
+    try:
+        motion = motion_config_from_file_values(values, len(mechanism.actuator_names))
+    except MotionParameterError as err:
+        fail(f'{args.config}: {err}')
+        return None
+    return mechanism, motion
+
+
+def reference_or_fail(args):
+    """
+    Return the ``--from-pose`` of a tool target (None: home), or False after saying why.
+
+    ``--from-pose`` is refused with another ``--frame``: it would be silently ignored.
+    """
+    if args.from_pose is None:
+        return None
+    if args.frame != TOOL:
+        fail(f'--from-pose: only a --frame tool target is relative to a pose (--frame is '
+             f'{args.frame})')
+        return False
+    pose = pose_or_fail(args.from_pose, '--from-pose')
+    return False if pose is None else pose
 
 
 def _clean(value):

@@ -1,10 +1,22 @@
 # Copyright 2026 stewart_ros contributors
 # SPDX-License-Identifier: Apache-2.0
-"""``stewart ik``: actuator positions, rates, limits and conditioning of one pose."""
+"""
+``stewart ik``: actuator positions, rates, limits and conditioning of one pose.
+
+The pose is given in the base frame (the platform pose, the default), the work frame (the
+tool pose in W) or the tool frame (relative to the tool frame at ``--from-pose``, the home
+pose by default); see :mod:`stewart_ros.core.motion.targets`. The Cartesian soft limits of
+the params file apply, as the IK node applies them.
+"""
+
+import sys
 
 import numpy as np
 
-from stewart_ros.cli.common import bounded_or_fail, fail, mechanism_and_pose, print_json
+from stewart_ros.cli.common import (add_frame_options, bounded_or_fail, fail, load_motion,
+                                    POSE_METAVAR, pose_or_fail, print_json, reference_or_fail)
+from stewart_ros.core.motion.frames import pose_error
+from stewart_ros.core.motion.targets import platform_target, TargetError
 from stewart_ros.core.trajectory_csv import BOUNDS
 
 #: Largest |value| of --twist (m/s, rad/s), as in trajectory files.
@@ -15,39 +27,79 @@ def register(subparsers) -> None:
     """Add the ``ik`` subcommand."""
     p = subparsers.add_parser('ik', help='inverse kinematics of one pose (JSON)')
     p.add_argument('--config', required=True, help='params file (YAML)')
-    p.add_argument('--pose', required=True, nargs=7, type=float,
-                   metavar=('X', 'Y', 'Z', 'QX', 'QY', 'QZ', 'QW'),
-                   help='platform pose in the base frame: m and quaternion')
+    p.add_argument('--pose', required=True, nargs=7, type=float, metavar=POSE_METAVAR,
+                   help='the target: m and quaternion, in the frame --frame names (default: '
+                   'the platform pose in the base frame)')
     p.add_argument('--twist', nargs=6, type=float,
                    metavar=('VX', 'VY', 'VZ', 'WX', 'WY', 'WZ'),
-                   help='twist of the platform origin in the base frame: m/s and rad/s')
+                   help='m/s and rad/s: the twist of the platform origin in the base frame '
+                   '(--frame base), of the tool origin in the work frame (work) or in the '
+                   'tool frame of --from-pose (tool)')
+    add_frame_options(p, targets=True)
     p.set_defaults(func=run)
+
+
+def target_or_fail(args, mechanism, motion, twist=None):
+    """
+    Return the :class:`~stewart_ros.core.motion.targets.PlatformTarget` of ``--pose``.
+
+    :returns: the target; 2 after printing why the input is invalid; 1 after printing why
+        the mechanism cannot take it (a 3-PRS tool axis it cannot point).
+    """
+    pose = pose_or_fail(args.pose, '--pose')
+    reference = reference_or_fail(args)
+    if pose is None or reference is False:
+        return 2
+    try:
+        return platform_target(mechanism, motion, args.frame, *pose, reference=reference,
+                               twist=twist)
+    except TargetError as err:
+        print(f'stewart: --pose (--frame {args.frame}): {err}', file=sys.stderr)
+        return 1
+    except ValueError as err:
+        return fail(f'{args.config}: {err}')
+
+
+def _pose(position, quaternion) -> list:
+    return np.r_[position, quaternion].tolist()
 
 
 def run(args) -> int:
     """Solve and print JSON; exit 0 when within limits, 1 when not, 2 on bad input."""
-    loaded = mechanism_and_pose(args)
+    loaded = load_motion(args)
     if loaded is None:
         return 2
-    mechanism, position, quaternion = loaded
+    mechanism, motion = loaded
     twist = None if args.twist is None else tuple(args.twist)
     if twist is not None and not bounded_or_fail(twist, TWIST_BOUND, '--twist', 'm/s or rad/s'):
         return 2
-    answer = mechanism.ik(*position.tolist(), *quaternion.tolist(), twist)
+    target = target_or_fail(args, mechanism, motion, twist)
+    if isinstance(target, int):
+        return target
+    position, quaternion = np.array(target.position), np.array(target.quaternion)
+    answer = mechanism.ik(*target.position, *target.quaternion, target.twist)
     if answer.rates is not None and not all(np.isfinite(answer.rates)):
         return fail(f'--twist: the actuator rates are not finite for {list(twist)}')
+    reached = (position, quaternion) if answer.reached is None else answer.reached
+    violations = answer.violations + motion.cartesian_violations(*reached)
     data = {
         'mechanism': mechanism.name,
         'leg_names': list(mechanism.actuator_names),
         'lengths': list(answer.commands),
         'leg_rates': answer.rates,
-        'within_limits': not answer.violations,
-        'violations': [v.as_dict() for v in answer.violations],
+        'within_limits': not violations,
+        'violations': [v.as_dict() for v in violations],
     }
-    reached = (position, quaternion) if answer.reached is None else answer.reached
     data['jacobian_condition_number'] = mechanism.condition_number(*reached)
     if answer.reached is not None:
-        data['reached_pose'] = np.r_[answer.reached[0], answer.reached[1]].tolist()
+        data['reached_pose'] = _pose(*answer.reached)
     data.update(mechanism.joint_angles(position, quaternion))
+    tool = motion.frames.tool_pose(tuple(reached[0]), tuple(reached[1]))
+    data.update(frame=args.frame, platform_pose=_pose(position, quaternion),
+                tool_pose=_pose(*tool))
+    if mechanism.has_parasitic_motion:
+        distance, angle = pose_error(*target.requested, *tool)
+        data.update(requested_tool_pose=_pose(*target.requested),
+                    tool_error={'distance': distance, 'angle': angle})
     print_json(data)
-    return 0 if not answer.violations else 1
+    return 0 if not violations else 1

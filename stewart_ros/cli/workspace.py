@@ -5,8 +5,10 @@
 
 Hexapod: constant-orientation slices of reachable positions at several heights, with the
 Jacobian condition number, and the tilt/yaw range at the home position. 3-PRS: maps of the
-reachable tilts at several heights. Slices run in parallel processes (``--jobs``) with a
-progress bar; a JSON summary goes to stdout and PNG plots to ``--out``.
+reachable tilts at several heights. When the params file sets Cartesian soft limits of the
+tool in the work frame, a pose outside them is not in the workspace (the JSON lists the
+limits applied). Slices run in parallel processes (``--jobs``) with a progress bar; a JSON
+summary goes to stdout and PNG plots to ``--out``.
 """
 
 from concurrent.futures import ProcessPoolExecutor
@@ -17,7 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
-from stewart_ros.cli.common import fail, load_mechanism, print_json
+from stewart_ros.cli.common import add_frame_options, fail, load_motion, print_json
 from stewart_ros.core.params import LENGTH_BOUND
 from stewart_ros.core.registry import mechanism_from_file
 
@@ -40,6 +42,7 @@ def register(subparsers) -> None:
     p.add_argument('--jobs', type=int, default=os.cpu_count() or 1,
                    help='parallel processes (default: all cores)')
     p.add_argument('--no-plots', action='store_true', help='skip the PNG plots')
+    add_frame_options(p)
     p.set_defaults(func=run)
 
 
@@ -66,10 +69,23 @@ def _argument_problem(args) -> str | None:
     return None
 
 
+def admissible(motion):
+    """Return the test of the Cartesian soft limits of ``motion``, or None when none is set."""
+    return motion.within_cartesian if motion.cartesian.active else None
+
+
 def compute_slice(task):
-    """Compute one slice in a worker process: ``task = (config, z, quaternion, grid)``."""
-    config, z, quaternion, grid = task
-    return mechanism_from_file(config).workspace_slice(z, quaternion, grid, grid)
+    """Compute one slice in a worker process: ``task = (config, z, quaternion, grid, motion)``."""
+    config, z, quaternion, grid, motion = task
+    return mechanism_from_file(config).workspace_slice(z, quaternion, grid, grid,
+                                                       admissible(motion))
+
+
+def cartesian_summary(limits) -> dict:
+    """Return the Cartesian soft limits that are set, by parameter name."""
+    default = type(limits)()
+    return {f'cartesian_{name}': list(value) if isinstance(value, tuple) else value
+            for name, value in vars(limits).items() if value != getattr(default, name)}
 
 
 def _progress(iterable, total):
@@ -125,9 +141,10 @@ def _plot_orientation(r, path) -> None:
 
 def run(args) -> int:
     """Compute the slices (in parallel), print a JSON summary, write plots."""
-    mechanism = load_mechanism(args.config)
-    if mechanism is None:
+    loaded = load_motion(args)
+    if loaded is None:
         return 2
+    mechanism, motion = loaded
     problem = _argument_problem(args)
     if problem:
         return fail(problem)
@@ -151,7 +168,7 @@ def run(args) -> int:
             return fail(f'--orientation: {args.orientation} is not a rotation (zero or not '
                         'finite)')
         quaternion = np.asarray(args.orientation) / norm
-    tasks = [(str(args.config), float(z), quaternion, grid) for z in heights]
+    tasks = [(str(args.config), float(z), quaternion, grid, motion) for z in heights]
     if args.jobs == 1:
         slices = [compute_slice(t) for t in _progress(tasks, len(tasks))]
     else:
@@ -161,10 +178,12 @@ def run(args) -> int:
             slices = list(_progress(pool.map(compute_slice, tasks), len(tasks)))
     result = {'mechanism': mechanism.name, 'grid_points': args.points, 'extent': extent,
               'slices': [_summary(s) for s in slices]}
+    if motion.cartesian.active:
+        result['cartesian_limits'] = cartesian_summary(motion.cartesian)
     if len(slices) > 1 and slices[0].axes == ('x', 'y'):      # slices of positions
         dz = np.diff(sorted(heights)).mean()
         result['volume_estimate'] = float(sum(s.area for s in slices) * dz)
-    orientation = mechanism.orientation_range(g.home_position)
+    orientation = mechanism.orientation_range(g.home_position, admissible(motion))
     if orientation is not None:
         result['orientation_range_at_home'] = {
             'max_tilt_min': float(orientation.max_tilt.min()),

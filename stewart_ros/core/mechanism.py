@@ -97,6 +97,9 @@ class Mechanism(Protocol):
     def ik(self, x, y, z, qx, qy, qz, qw, twist=None) -> IKAnswer:
         """Actuator positions, rates and limit violations of one target pose."""
 
+    def reached_poses(self, positions, quaternions) -> tuple:
+        """Return the poses ``(P (N, 3), Q (N, 4))`` reached for N targets (parasitic motion)."""
+
     def home_actuators(self) -> np.ndarray:
         """Return the actuator positions at the home pose, m."""
 
@@ -130,8 +133,13 @@ class Mechanism(Protocol):
     def workspace_extent(self) -> float:
         """Half-width of the default grid of :meth:`workspace_slice`."""
 
-    def workspace_slice(self, z: float, quaternion, u, v):
-        """Reachability map at height ``z`` (:class:`~stewart_ros.core.workspace.Slice`)."""
+    def workspace_slice(self, z: float, quaternion, u, v, admissible=None):
+        """
+        Reachability map at height ``z`` (:class:`~stewart_ros.core.workspace.Slice`).
 
-    def orientation_range(self, position):
-        """Tilt and yaw range at a position, or None where the slices show it."""
+        ``admissible``: None, or a further test of N platform poses (the poses reached),
+        ``(P (N, 3), Q (N, 4)) -> (N,) bool``; what it refuses is unreachable.
+        """
+
+    def orientation_range(self, position, admissible=None):
+        """Tilt and yaw range at a position (``admissible`` as above), or None (the slices)."""

@@ -8,7 +8,10 @@ constant-orientation slices of reachable positions with the Jacobian condition n
 the tilt and yaw range at a position for the hexapod
 (``stewart_ros.core.hexapod.workspace``), tilt maps per height for the 3-PRS
 (``stewart_ros.core.prs3.workspace``). Everything is vectorised over the grid; a slice of
-10^4 points takes milliseconds.
+10^4 points takes milliseconds. Both take ``admissible``, a further test of the platform
+poses reached (the Cartesian soft limits of the tool in the work frame:
+:meth:`~stewart_ros.core.motion.params.MotionConfig.within_cartesian`), so that a map shows
+only what those limits allow.
 """
 
 from dataclasses import dataclass

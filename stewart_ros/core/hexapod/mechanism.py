@@ -66,6 +66,11 @@ class StewartMechanism:
         lengths, rates, violations = self._fast.solve(x, y, z, qx, qy, qz, qw, twist)
         return IKAnswer(lengths, rates, violations)
 
+    def reached_poses(self, positions, quaternions) -> tuple:
+        """Return the poses reached for N target poses: the targets (six DOF)."""
+        return (np.asarray(positions, dtype=float).reshape(-1, 3),
+                np.asarray(quaternions, dtype=float).reshape(-1, 4))
+
     def home_actuators(self) -> np.ndarray:
         """Return the actuator positions at the home pose, m."""
         g = self.geometry
@@ -186,13 +191,13 @@ class StewartMechanism:
         """Half-width of the default workspace grid: 1.2 times the base radius, m."""
         return 1.2 * float(np.linalg.norm(self.geometry.base_joints[:, :2], axis=1).max())
 
-    def workspace_slice(self, z: float, quaternion, u, v) -> Slice:
+    def workspace_slice(self, z: float, quaternion, u, v, admissible=None) -> Slice:
         """Reachable positions (x, y) on a grid at height ``z`` with a fixed orientation."""
-        return position_slice(self.geometry, z, quaternion, u, v)
+        return position_slice(self.geometry, z, quaternion, u, v, admissible)
 
-    def orientation_range(self, position) -> OrientationRange:
+    def orientation_range(self, position, admissible=None) -> OrientationRange:
         """Return the tilt and yaw range at a position."""
-        return orientation_range(self.geometry, position)
+        return orientation_range(self.geometry, position, admissible)
 
     def describe(self) -> str:
         """Summarise the geometry: general 6-6, or the 6-3 class and its leg pairs."""

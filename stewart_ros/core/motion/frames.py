@@ -28,6 +28,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from stewart_ros.core.params import LENGTH_BOUND
 from stewart_ros.core.pose import PoseError, quaternion_to_matrix, rotation_angle, validate_pose
 from stewart_ros.core.rotation_vectors import (columns, conjugate, cross, quaternion_product,
                                                rotate, rows)
@@ -46,8 +47,10 @@ def pose_from_values(name: str, values, *, norm_tolerance: float) -> tuple:
     """
     Read a 7-value pose parameter (x, y, z, qx, qy, qz, qw) into position and unit quaternion.
 
-    :raises PoseError: naming ``name`` when the values are not 7 finite numbers or the
-        quaternion is further than ``norm_tolerance`` from unit norm.
+    :raises PoseError: naming ``name`` when the values are not 7 finite numbers, the position
+        is farther than ``LENGTH_BOUND`` (1 km) from the origin on an axis (finite but
+        absurd, it would overflow the kinematics) or the quaternion is further than
+        ``norm_tolerance`` from unit norm.
     """
     try:
         v = np.asarray(values, dtype=float).reshape(-1)
@@ -60,6 +63,8 @@ def pose_from_values(name: str, values, *, norm_tolerance: float) -> tuple:
         p, q = validate_pose(v[:3], v[3:], norm_tolerance=norm_tolerance)
     except PoseError as err:
         raise PoseError(f'{name}: {err}', name) from err
+    if np.any(np.abs(p) > LENGTH_BOUND):
+        raise PoseError(f'{name}: position {p.tolist()} m is beyond {LENGTH_BOUND:g} m', name)
     return tuple(p.tolist()), tuple(q.tolist())
 
 

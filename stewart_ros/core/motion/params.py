@@ -6,7 +6,9 @@ Parameters of the motion layer (frames, Cartesian soft limits, moves) and their 
 :data:`MOTION_PARAMETERS` are :class:`~stewart_ros.core.params.ParamSpec` objects for a node
 to declare (descriptions with units, ranges); :func:`motion_config_from_parameters` checks a
 flat parameter dict and builds the frozen :class:`MotionConfig` the motion generator takes,
-raising :class:`MotionParameterError` naming the first bad parameter.
+raising :class:`MotionParameterError` naming the first bad parameter;
+:func:`motion_config_from_file_values` does the same for values as a params file types them
+(the ``stewart`` commands).
 """
 
 from dataclasses import dataclass
@@ -17,7 +19,7 @@ import numpy as np
 from stewart_ros.core.motion.cartesian_limits import cartesian_limits, CartesianLimits
 from stewart_ros.core.motion.frames import (BASE, Frames, frames_from_values, IDENTITY_POSE, TOOL,
                                             WORK)
-from stewart_ros.core.params import DOUBLE, DOUBLE_ARRAY, ParamSpec, STRING
+from stewart_ros.core.params import check_values, DOUBLE, DOUBLE_ARRAY, ParamSpec, STRING
 from stewart_ros.core.pose import PoseError
 
 SERVO = 'servo'
@@ -261,3 +263,26 @@ def motion_config_from_parameters(params: dict, actuator_count: int) -> MotionCo
         leg_max_acceleration=_per_actuator('leg_max_acceleration',
                                            value['leg_max_acceleration'], actuator_count),
         min_scale=min_scale, max_duration=max_duration)
+
+
+#: Names of the motion parameters.
+MOTION_PARAMETER_NAMES = frozenset(s.name for s in MOTION_PARAMETERS)
+
+
+def motion_config_from_file_values(params: dict, actuator_count: int) -> MotionConfig:
+    """
+    Build :class:`MotionConfig` from a params file's values, typed as rcl types them.
+
+    Each motion parameter given is first checked against its declaration, as a node that
+    declares it would (an integer where a float is meant is that float; a string, a
+    boolean or a list of the wrong size is refused), then the whole set goes through
+    :func:`motion_config_from_parameters`. Other keys of ``params`` are ignored.
+
+    :raises MotionParameterError: naming the first bad parameter (``name[k]`` for an
+        element of a list).
+    """
+    values, problems = check_values(params, MOTION_PARAMETERS)
+    if problems:
+        name, message = problems[0].split(': ', 1)
+        raise MotionParameterError(name, message)
+    return motion_config_from_parameters(values, actuator_count)

@@ -22,7 +22,8 @@ from stewart_ros.core.prs3.kinematics import batch_solve, condition_number, jaco
 from stewart_ros.core.prs3.models import DYNAMICS_MODELS, DYNAMICS_PARAMETERS, Prs3DynamicsModel
 from stewart_ros.core.prs3.motion import platform_motion
 from stewart_ros.core.prs3.move_space import Prs3Space
-from stewart_ros.core.prs3.poses import coordinates_from_motion, coordinates_from_pose
+from stewart_ros.core.prs3.poses import (constrained_poses, coordinates_from_motion,
+                                         coordinates_from_pose)
 from stewart_ros.core.prs3.workspace import tilt_slice
 from stewart_ros.core.workspace import Slice
 
@@ -69,6 +70,17 @@ class Prs3Mechanism:
         x = np.array([coordinates_from_pose(p, q)
                       for p, q in zip(positions, quaternions)]).reshape(-1, 3)
         return batch_solve(self.geometry, x)[1]
+
+    def reached_poses(self, positions, quaternions) -> tuple:
+        """
+        Return the poses reached for N target poses: their heights and tilts, parasitic motion.
+
+        :returns: ``(positions (N, 3), quaternions (N, 4))``, the x, y and yaw those of
+            the constraints.
+        """
+        x = np.array([coordinates_from_pose(p, q)
+                      for p, q in zip(positions, quaternions)]).reshape(-1, 3)
+        return constrained_poses(self.geometry, x)
 
     def home_actuators(self) -> np.ndarray:
         """Return the slider positions at the home pose, m."""
@@ -135,11 +147,11 @@ class Prs3Mechanism:
         """Half-width of the default workspace grid of the tilts: 1 rad."""
         return 1.0
 
-    def workspace_slice(self, z: float, quaternion, u, v) -> Slice:
+    def workspace_slice(self, z: float, quaternion, u, v, admissible=None) -> Slice:
         """Reachable tilts (psi, theta) on a grid at height ``z`` (the orientation is the grid)."""
-        return tilt_slice(self.geometry, z, u, v)
+        return tilt_slice(self.geometry, z, u, v, admissible)
 
-    def orientation_range(self, position) -> None:
+    def orientation_range(self, position, admissible=None) -> None:
         """Return None: the tilt slices are the 3-PRS's orientation range."""
         return None
 
