@@ -68,7 +68,11 @@ def mutate_text(rng: random.Random, text: str) -> bytes:
         elif kind == 6:                                         # a foreign key
             lines.insert(k, '    ' + rng.choice(['1: 2', 'null: 3', 'true:', 'a.b: 1',
                                                  'qos_overrides./x.publisher.depth: -1',
-                                                 'allow_unknown_parameters: true']))
+                                                 'allow_unknown_parameters: true',
+                                                 'cartesian_max_tilt: 0.1',
+                                                 'cartesian_z_range: [0.5, 0.4]',
+                                                 'work_frame_pose: [0.0, 0.0, 0.1, 0.0, '
+                                                 '0.0, 0.0, 1.0]']))
         else:
             lines.insert(k, rng.choice(['/**:', 'ik_node:', '  ros__parameters:', '- x']))
     data = ('\n'.join(lines) + '\n').encode('utf-8')
@@ -142,6 +146,11 @@ def argument_vector(rng: random.Random, tmp_path, index: int) -> list:
         argv += ['--pose', *pose]
         if command == 'ik' and rng.random() < 0.5:
             argv += ['--twist', *numbers(rng, 6)]
+        if rng.random() < 0.3:
+            argv += ['--frame', rng.choice(['base', 'work', 'tool', 'tool', 'pivot'])]
+        if rng.random() < 0.3:
+            argv += [rng.choice(['--work-frame-pose', '--tool-frame-pose', '--from-pose']),
+                     *numbers(rng, 7, ['0', '0', '0.05', '0', '0', '0', '1'])]
     elif command == 'fk':
         argv += ['--lengths', *numbers(rng, len(lengths), lengths)]
         if rng.random() < 0.5:

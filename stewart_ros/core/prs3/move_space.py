@@ -105,6 +105,8 @@ class Prs3Space:
                 break
             h = 1e-7
             J = np.column_stack([(residual(x + h * e)[0] - F) / h for e in np.eye(2)])
+            if not abs(np.linalg.det(J)) > 1e-12:
+                break                   # a singular step: no tilts point the axis there
             x = x - np.linalg.solve(J, F)
         F, R = residual(x)
         if not (np.max(np.abs(F)) < 1e-12 and (R @ u) @ n > 0.0):
