@@ -12,6 +12,7 @@ import numpy as np
 from stewart_ros.core.motion.frames import FRAME_KINDS, TOOL
 from stewart_ros.core.motion.params import (motion_config_from_file_values,
                                             MOTION_PARAMETER_NAMES, MotionParameterError)
+from stewart_ros.core.motion.targets import platform_target, TargetError
 from stewart_ros.core.params import ConfigError, LENGTH_BOUND, load_params_file
 from stewart_ros.core.pose import PoseError, validate_pose
 from stewart_ros.nodes.gate import check_parameters, UNKNOWN_HINT
@@ -106,21 +107,6 @@ def bounded_or_fail(values, bound: float, flag: str, unit: str) -> bool:
     return True
 
 
-def mechanism_and_pose(args):
-    """
-    Return ``(mechanism, position, quaternion)`` of ``--config`` and ``--pose``.
-
-    Prints why not and returns None when either is invalid.
-    """
-    mechanism = load_mechanism(args.config)
-    if mechanism is None:
-        return None
-    pose = pose_or_fail(args.pose, '--pose')
-    if pose is None:
-        return None
-    return (mechanism,) + tuple(pose)
-
-
 #: The pose flags of the frames, and the motion parameter each one replaces.
 FRAME_POSE_OPTIONS = (('work_frame_pose', '--work-frame-pose'),
                       ('tool_frame_pose', '--tool-frame-pose'))
@@ -205,6 +191,27 @@ def reference_or_fail(args):
         return False
     pose = pose_or_fail(args.from_pose, '--from-pose')
     return False if pose is None else pose
+
+
+def target_or_fail(args, mechanism, motion, twist=None):
+    """
+    Return the :class:`~stewart_ros.core.motion.targets.PlatformTarget` of ``--pose``.
+
+    :returns: the target; 2 after printing why the input is invalid; 1 after printing why
+        the mechanism cannot take it (a 3-PRS tool axis it cannot point).
+    """
+    pose = pose_or_fail(args.pose, '--pose')
+    reference = reference_or_fail(args)
+    if pose is None or reference is False:
+        return 2
+    try:
+        return platform_target(mechanism, motion, args.frame, *pose, reference=reference,
+                               twist=twist)
+    except TargetError as err:
+        print(f'stewart: --pose (--frame {args.frame}): {err}', file=sys.stderr)
+        return 1
+    except ValueError as err:
+        return fail(f'{args.config}: {err}')
 
 
 def _clean(value):

@@ -9,14 +9,11 @@ pose by default); see :mod:`stewart_ros.core.motion.targets`. The Cartesian soft
 the params file apply, as the IK node applies them.
 """
 
-import sys
-
 import numpy as np
 
 from stewart_ros.cli.common import (add_frame_options, bounded_or_fail, fail, load_motion,
-                                    POSE_METAVAR, pose_or_fail, print_json, reference_or_fail)
+                                    POSE_METAVAR, print_json, target_or_fail)
 from stewart_ros.core.motion.frames import pose_error
-from stewart_ros.core.motion.targets import platform_target, TargetError
 from stewart_ros.core.trajectory_csv import BOUNDS
 
 #: Largest |value| of --twist (m/s, rad/s), as in trajectory files.
@@ -37,27 +34,6 @@ def register(subparsers) -> None:
                    'tool frame of --from-pose (tool)')
     add_frame_options(p, targets=True)
     p.set_defaults(func=run)
-
-
-def target_or_fail(args, mechanism, motion, twist=None):
-    """
-    Return the :class:`~stewart_ros.core.motion.targets.PlatformTarget` of ``--pose``.
-
-    :returns: the target; 2 after printing why the input is invalid; 1 after printing why
-        the mechanism cannot take it (a 3-PRS tool axis it cannot point).
-    """
-    pose = pose_or_fail(args.pose, '--pose')
-    reference = reference_or_fail(args)
-    if pose is None or reference is False:
-        return 2
-    try:
-        return platform_target(mechanism, motion, args.frame, *pose, reference=reference,
-                               twist=twist)
-    except TargetError as err:
-        print(f'stewart: --pose (--frame {args.frame}): {err}', file=sys.stderr)
-        return 1
-    except ValueError as err:
-        return fail(f'{args.config}: {err}')
 
 
 def _pose(position, quaternion) -> list:

@@ -9,8 +9,8 @@ limit ``tilt``). ``check-pose`` takes its pose in any frame (``--frame``, as ``s
 ik``); a trajectory file holds platform poses in the base frame.
 """
 
-from stewart_ros.cli.common import add_frame_options, fail, load_motion, POSE_METAVAR, print_json
-from stewart_ros.cli.ik import target_or_fail
+from stewart_ros.cli.common import (add_frame_options, fail, load_motion, POSE_METAVAR,
+                                    print_json, target_or_fail)
 from stewart_ros.core.reachability import check_poses
 from stewart_ros.core.trajectory_csv import read_trajectory, TrajectoryFileError
 
