@@ -17,6 +17,10 @@ setup(
         ('share/' + PACKAGE, ['package.xml']),
         ('share/' + PACKAGE + '/config', sorted(glob('config/*.yaml'))),
         ('share/' + PACKAGE + '/launch', sorted(glob('launch/*.launch.py'))),
+        # A client to copy into a stack (a script and its targets file, not a module of
+        # the package: it imports nothing from stewart_ros).
+        ('share/' + PACKAGE + '/examples', sorted(glob('examples/*.py')
+                                                  + glob('examples/*.csv'))),
     ],
     python_requires='>=3.11',
     # ruckig: the jerk-limited trajectory generator of the move mode (0.19 exposes the

@@ -18,7 +18,7 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 def python_sources():
-    for folder in ('stewart_ros', 'test', 'launch'):
+    for folder in ('stewart_ros', 'test', 'launch', 'examples'):
         yield from sorted((ROOT / folder).rglob('*.py'))
     yield ROOT / 'setup.py'
 

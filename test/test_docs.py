@@ -271,7 +271,7 @@ def _declared(*tags) -> set:
 
 
 def test_package_xml_declares_what_the_code_imports():
-    runtime = _keys(imported_modules('stewart_ros', 'launch'))
+    runtime = _keys(imported_modules('stewart_ros', 'launch', 'examples'))
     assert _declared('depend', 'exec_depend') == runtime
     tests = _keys(imported_modules('test')) - runtime
     assert _declared('test_depend') == tests
@@ -286,6 +286,31 @@ def _setup_requirements() -> list:
                 if k.arg in ('install_requires', 'extras_require')}
     return keywords['install_requires'] + [r for extra in keywords['extras_require'].values()
                                            for r in extra]
+
+
+def _data_files() -> dict:
+    """Return the ``data_files`` of setup.py, globs expanded here: ``{folder: [file]}``."""
+    tree = ast.parse((ROOT / 'setup.py').read_text(encoding='utf-8'))
+    call = next(n for n in ast.walk(tree) if isinstance(n, ast.Call)
+                and getattr(n.func, 'id', None) == 'setup')
+    expression = next(k.value for k in call.keywords if k.arg == 'data_files')
+
+    def in_root(pattern):
+        return [p.relative_to(ROOT).as_posix() for p in ROOT.glob(pattern)]
+    pairs = eval(compile(ast.Expression(expression), 'setup.py', 'eval'),  # noqa: S307
+                 {'__builtins__': {}, 'glob': in_root, 'sorted': sorted,
+                  'PACKAGE': 'stewart_ros'})
+    return {folder: list(files) for folder, files in pairs}
+
+
+def test_setup_py_installs_every_example_and_config():
+    installed = _data_files()
+    for folder, pattern in (('examples', '*'), ('config', '*.yaml'),
+                            ('launch', '*.launch.py')):
+        files = sorted(p.relative_to(ROOT).as_posix() for p in (ROOT / folder).glob(pattern)
+                       if p.is_file())
+        assert files, folder
+        assert sorted(installed[f'share/stewart_ros/{folder}']) == files, folder
 
 
 def _name(requirement: str) -> str:
@@ -319,7 +344,7 @@ def _providers(module: str) -> set:
 def test_setup_py_requirements_bring_every_imported_module():
     # The launch file runs only in a ROS installation (launch is not on PyPI): not here.
     brought = _closure(_setup_requirements())
-    for module in sorted(imported_modules('stewart_ros', 'test')):
+    for module in sorted(imported_modules('stewart_ros', 'examples', 'test')):
         providers = _providers(module)
         assert providers, f'{module}: not installed'
         assert providers & brought, f'{module} ({providers}): not required by setup.py'

@@ -11,9 +11,11 @@ errors recomputed with scipy from the poses it prints, the estimates and measure
 probe saw with the same stamps, and the actuator speed limit of ``sim_node``.
 """
 
+import argparse
 import ast
 import importlib.util
 import json
+import re
 import signal
 import subprocess
 import sys
@@ -48,6 +50,12 @@ def start_suite(params_file, tag: str) -> NodeProcess:
                                             f'sim_noise_std:={NOISE}'], tag=tag)
     assert suite.wait_for_output(r'running ik_node, sim_node, fk_node'), suite.output()
     return suite
+
+
+#: A text line of the example (``report``), as the README shows it.
+TEXT_LINE = re.compile(r' {0,2}(\d+) (.{12}) (settled in \d+\.\d{3} s|NOT settled in \S+ s)  '
+                       r'error \d\.\de[+-]\d\d m \d\.\de[+-]\d\d rad( \(to reachable_pose\))?  '
+                       r'FK \w+(, certified unique|, not certified)?')
 
 
 def load_example():
@@ -205,6 +213,12 @@ def test_the_example_settles_on_every_target_of_the_running_suite(config, exact_
                                                      'roll 3 deg', 'pitch-3 yaw5', 'home']
             check_results(example, mechanism, probe, exact_pose=exact_pose)
             assert '6 of 6 targets settled' in example.stderr()
+            # The same results as text lines: the format the README shows.
+            module, text = load_example(), argparse.Namespace(json=False, timeout=5.0)
+            for r in results:
+                line = module.report(module.Result(**r), text)
+                assert TEXT_LINE.fullmatch(line), line
+                assert ('(to reachable_pose)' in line) is not exact_pose
             assert not UNCLEAN.search(example.stderr() + example.stdout())
     finally:
         assert suite.stop() == 0
@@ -345,3 +359,19 @@ def test_the_builtin_set_is_around_the_home_pose():
     relative = Rotation.from_quat(pitched[3:]) * Rotation.from_quat(home[3:]).inv()
     assert_allclose(relative.as_euler('xyz'), [0.0, np.radians(-3.0), np.radians(5.0)],
                     atol=1e-12)
+
+
+def test_the_readme_shows_the_output_of_the_example():
+    text = (ROOT / 'README.md').read_text(encoding='utf-8')
+    block = re.search(r'^```\n(target_client: waiting.*?)^```', text, re.S | re.M)
+    assert block, 'README.md: no output block of the example'
+    lines = block.group(1).splitlines()
+    assert lines[0] == 'target_client: waiting for the suite (up to 10 s)'
+    assert lines[-1] == (f'6 of 6 targets settled within {POSITION_TOLERANCE:g} m and '
+                         f'{ANGLE_TOLERANCE:g} rad')
+    labels = [label for label, *_ in load_example().BUILTIN]
+    shown = [TEXT_LINE.fullmatch(line) for line in lines[1:-1] if line.strip() != '...']
+    assert shown and all(shown), lines
+    for match in shown:
+        assert match.group(2).strip() == labels[int(match.group(1)) - 1]
+        assert match.group(3).startswith('settled')
