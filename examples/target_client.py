@@ -269,8 +269,8 @@ class TargetClient(Node):
         p.x, p.y, p.z, o.x, o.y, o.z, o.w = (float(v) for v in pose)
         return msg
 
-    def check(self, pose) -> tuple:
-        """Publish a reachability query; return its stamp (the answer carries it)."""
+    def check(self, pose) -> None:
+        """Publish a reachability query; its answer (same stamp) lands in ``answer``."""
         msg = self._stamped(pose)
         self.query, self.answer = (msg.header.stamp.sec, msg.header.stamp.nanosec), None
         self.check_pub.publish(msg)
@@ -437,8 +437,9 @@ class Settling:
 
 def report(result: Result, args) -> str:
     """Return the line of one target: JSON, or text (errors in m and rad)."""
-    if args.json:
-        return json.dumps(vars(result))
+    if args.json:                   # NaN (nothing measured) as null: strict JSON
+        return json.dumps({k: None if isinstance(v, float) and not math.isfinite(v) else v
+                           for k, v in vars(result).items()})
     head = f'{result.index:3d} {result.label:<12.12}'
     if result.outcome == 'unreachable':
         return f'{head} unreachable: {result.message}'
@@ -447,8 +448,9 @@ def report(result: Result, args) -> str:
     certified = {'True': ', certified unique', 'False': ', not certified'}.get(
         result.fk_certified, '')
     against = '' if result.reference_topic == 'target_pose' else ' (to reachable_pose)'
-    line = (f'{head} {when}  error {result.position_error:.1e} m {result.angle_error:.1e} rad'
-            f'{against}  FK {result.fk_status}{certified}')
+    error = ('no estimate' if result.estimate is None else
+             f'error {result.position_error:.1e} m {result.angle_error:.1e} rad{against}')
+    line = f'{head} {when}  {error}  FK {result.fk_status}{certified}'
     return line + (f'  ({result.message})' if result.message else '')
 
 

@@ -243,6 +243,18 @@ def test_the_targets_file_runs_and_an_unreachable_target_fails_the_run(tmp_path)
             check_results(example, mechanism, probe, exact_pose=True)
             assert '7 of 8 targets settled' in example.stderr()
 
+            # A tolerance below the measurement noise: reported as not settled, exit code 1.
+            one = tmp_path / 'one.csv'
+            one.write_text('x,y,z,qx,qy,qz,qw\n0.0,0.0,0.56,0.0,0.0,0.0,1.0\n')
+            example = run_against_suite(ros, probe, '--targets', one, '--position-tolerance',
+                                        1e-9, '--timeout', 1.0, tag='example_timeout')
+            assert example.process.returncode == 1, example.stderr()
+            (r,) = example.results()
+            assert r['outcome'] == 'timeout' and r['settle_time'] is None
+            assert 1e-9 < r['position_error'] < POSITION_TOLERANCE
+            assert r['fk_status'] == 'ok'
+            assert '0 of 1 targets settled' in example.stderr()
+
             # SIGINT while it follows a target: a clean end, exit code 130.
             example = Example('--targets', targets, tag='example_sigint')
             assert ros.wait_for(lambda: 'settled in' in example.stdout(), timeout=30.0)
@@ -375,3 +387,20 @@ def test_the_readme_shows_the_output_of_the_example():
     for match in shown:
         assert match.group(2).strip() == labels[int(match.group(1)) - 1]
         assert match.group(3).startswith('settled')
+
+
+def test_json_lines_are_strict_json_and_text_lines_say_what_failed():
+    example = load_example()
+    result = example.Result(3, 'far', (0.0, 0.0, 0.9, 0.0, 0.0, 0.0, 1.0))
+
+    def refuse(constant):
+        raise AssertionError(f'not strict JSON: {constant}')
+    line = example.report(result, argparse.Namespace(json=True, timeout=5.0))
+    decoded = json.loads(line, parse_constant=refuse)
+    assert decoded['position_error'] is None and decoded['outcome'] == 'timeout'
+    text = example.report(result, argparse.Namespace(json=False, timeout=5.0))
+    assert text == '  3 far          NOT settled in 5 s  no estimate  FK no status received'
+    result.outcome, result.message = 'unreachable', 'ik_node: leg_1: max_length ...'
+    text = example.report(result, argparse.Namespace(json=False, timeout=5.0))
+    assert text == '  3 far          unreachable: ik_node: leg_1: max_length ...'
+    assert example.shortened('x' * 500) == 'x' * (example.QUOTED_CHARS - 3) + '...'
