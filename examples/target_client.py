@@ -397,8 +397,8 @@ class Runner:
         settling.settled()              # the estimates that came in meanwhile
         if c.fk_status is not None and c.fk_status[0] > started:
             values = status_values(c.fk_status[1])
-            result.fk_status = values.get('status', c.fk_status[1].message)
-            result.fk_certified = values.get('certified_unique', '')
+            result.fk_status = shortened(values.get('status', c.fk_status[1].message))
+            result.fk_certified = shortened(values.get('certified_unique', ''))
         return result
 
 
