@@ -92,3 +92,31 @@ def test_invalid_options_are_refused():
     for bad in ({'tolerance': -1.0}, {'resync_after': math.nan}, {'default_period': math.inf}):
         with pytest.raises(ValueError):
             clock(**bad)
+
+
+def test_a_receiver_catching_up_after_a_stall_uses_every_message_with_its_stamps():
+    # The receiver handles message 2 150 ms late (a stall), then the newest one at once:
+    # its stamp difference (150 ms) is far more than the arrival difference (1 ms), yet
+    # it arrived after it was stamped, like every message before it.
+    steps = feed(clock(), [(S, S), (S + MS, S + MS), (S + 2 * MS, S + 152 * MS),
+                           (S + 152 * MS, S + 153 * MS), (S + 153 * MS, S + 154 * MS)])
+    assert [s.action for s in steps] == [USE] * 5
+    assert [s.dt for s in steps[1:]] == pytest.approx([1e-3, 1e-3, 0.15, 1e-3])
+
+
+def test_stamps_may_lead_the_arrivals_by_a_constant_clock_offset():
+    # The sender's clock runs 3 s ahead of the receiver's: a constant lead is no jump.
+    steps = feed(clock(), [(3 * S + k * MS, k * MS) for k in range(1, 50)])
+    assert [s.action for s in steps] == [USE] * 49
+
+
+def test_each_message_can_raise_the_largest_lead_by_the_tolerance_at_most():
+    c = clock()
+    feed(c, [(S, S), (S + MS, S + MS)])
+    # Stamps creeping ahead by 90 ms per message are each within the tolerance...
+    creeping = [c.step(S + (1 + k) * MS + (k - 1) * 90 * MS, S + (1 + k) * MS)
+                for k in range(2, 6)]
+    assert [s.action for s in creeping] == [USE] * 4
+    # ...but one that leads the latest by more than the tolerance is refused.
+    jump = c.step(S + 7 * MS + 4 * 90 * MS + 150 * MS, S + 7 * MS)
+    assert jump.action == REFUSE and 'earlier than any message' in jump.reason

@@ -28,10 +28,10 @@ PARAMETERS = (
     ParamSpec('fk_track_timeout', DOUBLE, 'After this long without an accepted measurement '
               '(s, from the stamps) the pose is re-acquired by the start-up rule.', 0.5,
               low=1e-3, high=3600.0, read_only=True),
-    ParamSpec('fk_stamp_tolerance', DOUBLE, 'How much more the stamps of two consecutive '
-              'joint_states may advance than their arrival times, s; a stamp that is not '
-              'later than the last used one or jumps further ahead is refused.', 0.1, low=0.0,
-              high=3600.0, read_only=True),
+    ParamSpec('fk_stamp_tolerance', DOUBLE, 'How far the stamp of a joint_states may lead '
+              'its arrival beyond the largest lead of the stream so far (its least delayed '
+              'message), s; a stamp that is not later than the last used one or leads '
+              'further is refused.', 0.1, low=0.0, high=3600.0, read_only=True),
     ParamSpec('fk_stale_timeout', DOUBLE, 'Diagnostics report STALE when no joint_states '
               'arrived for this long (steady clock, s).', 0.5, low=1e-3, high=3600.0),
     ParamSpec('fk_acquisition_margin', DOUBLE, 'At start-up, how much farther from home (m, '
