@@ -23,6 +23,8 @@
   <exec_depend>trajectory_msgs</exec_depend>
   <exec_depend>diagnostic_msgs</exec_depend>
   <exec_depend>visualization_msgs</exec_depend>
+  <!-- fk_node's TF broadcast; imported optionally (not in the Jazzy wheels on PyPI). -->
+  <exec_depend>tf2_ros</exec_depend>
   <!-- The launch file (launch/stewart.launch.py). -->
   <exec_depend>ament_index_python</exec_depend>
   <exec_depend>launch</exec_depend>

@@ -6,8 +6,8 @@ The documentation against the code: the topic graph, the links, the declared dep
 * The README's topic graph (a Mermaid flowchart) names, for every node of the suite, each
   topic it publishes or subscribes and each service it offers, with its message type; the
   nodes built in-process from every shipped params file, in a namespace, have exactly those
-  (besides ``/diagnostics``, which the README names in its text, and what every rclpy node
-  has), with every name relative to the namespace.
+  (besides ``/diagnostics`` and TF's ``/tf`` and ``/tf_static``, which the README names in
+  its text, and what every rclpy node has), with every name relative to the namespace.
 * Every relative link of the README and of ``docs/*.md`` points to a file that exists, and
   a link into a heading (``file.md#heading``) to a heading that exists there.
 * ``package.xml`` declares a rosdep key for every package the code imports, and no key it
@@ -43,6 +43,8 @@ OUTSIDE = re.compile(r'^(\w+)\(\[[^\]]+\]\)$')
 ARROW = re.compile(r'\s*-\.?->\s*')
 #: A qualifier in a topic's label -> the only mechanism that has the topic.
 ONLY_FOR = {'3-PRS': '3prs', 'hexapod': 'stewart'}
+#: Absolute topics, named in the README's text: TF's (where tf2_ros can be imported).
+TF_TOPICS = {('pub', '/tf', 'tf2_msgs/TFMessage'), ('pub', '/tf_static', 'tf2_msgs/TFMessage')}
 
 
 def _mermaid(text: str) -> list:
@@ -136,7 +138,7 @@ def actual_graph(config) -> set:
             entities = _entities(node, f'/{NAMESPACE}/{node.get_name()}/') - common
             diagnostics = ('pub', '/diagnostics', 'diagnostic_msgs/DiagnosticArray')
             assert diagnostics in entities, node.get_name()
-            for kind, name, msg in entities - {diagnostics}:
+            for kind, name, msg in entities - {diagnostics} - TF_TOPICS:
                 assert name.startswith(f'/{NAMESPACE}/'), (node.get_name(), name)
                 found.add((node.get_name(), kind, name[len(NAMESPACE) + 2:], msg))
         return found
@@ -235,7 +237,8 @@ ROSDEP_KEYS = {
     'diagnostic_msgs': 'diagnostic_msgs', 'geometry_msgs': 'geometry_msgs',
     'launch': 'launch', 'launch_ros': 'launch_ros', 'rcl_interfaces': 'rcl_interfaces',
     'rclpy': 'rclpy', 'rosgraph_msgs': 'rosgraph_msgs', 'sensor_msgs': 'sensor_msgs',
-    'std_msgs': 'std_msgs', 'std_srvs': 'std_srvs', 'trajectory_msgs': 'trajectory_msgs',
+    'std_msgs': 'std_msgs', 'std_srvs': 'std_srvs', 'tf2_ros': 'tf2_ros',
+    'trajectory_msgs': 'trajectory_msgs',
     'visualization_msgs': 'visualization_msgs',
     'hypothesis': 'python3-hypothesis', 'matplotlib': 'python3-matplotlib',
     'numpy': 'python3-numpy', 'pytest': 'python3-pytest', 'scipy': 'python3-scipy',
@@ -243,6 +246,11 @@ ROSDEP_KEYS = {
     # The Python module of the pip package; the key names the ROS release of the library.
     'ruckig': 'ruckig',
 }
+
+#: Modules imported optionally (``try: import ...`` with a fallback), and why setup.py
+#: cannot bring them.
+OPTIONAL_MODULES = {'tf2_ros': 'a ROS installation has it; the ROS 2 Jazzy wheels on PyPI '
+                               'do not'}
 
 
 def imported_modules(*folders) -> set:
@@ -316,10 +324,42 @@ def _providers(module: str) -> set:
     return {n.lower().replace('_', '-') for n in names}
 
 
+def _guarded_imports(tree) -> set:
+    """Return the import statements inside a ``try`` that catches ImportError."""
+    out = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Try) and any(
+                isinstance(h.type, ast.Name) and h.type.id in ('ImportError',
+                                                               'ModuleNotFoundError')
+                for h in node.handlers):
+            out |= {id(n) for statement in node.body for n in ast.walk(statement)}
+    return out
+
+
+def test_optional_modules_are_imported_with_a_fallback():
+    found = set()
+    for path in (ROOT / 'stewart_ros').rglob('*.py'):
+        tree = ast.parse(path.read_text(encoding='utf-8'))
+        guarded = _guarded_imports(tree)
+        for node in ast.walk(tree):
+            if isinstance(node, ast.Import):
+                names = [alias.name for alias in node.names]
+            elif isinstance(node, ast.ImportFrom) and node.level == 0:
+                names = [node.module]
+            else:
+                continue
+            for name in names:
+                if name.split('.')[0] in OPTIONAL_MODULES:
+                    found.add(name.split('.')[0])
+                    assert id(node) in guarded, (f'{path.relative_to(ROOT)}:{node.lineno}: '
+                                                 f'{name} imported without a fallback')
+    assert found == set(OPTIONAL_MODULES)
+
+
 def test_setup_py_requirements_bring_every_imported_module():
     # The launch file runs only in a ROS installation (launch is not on PyPI): not here.
     brought = _closure(_setup_requirements())
-    for module in sorted(imported_modules('stewart_ros', 'test')):
+    for module in sorted(imported_modules('stewart_ros', 'test') - set(OPTIONAL_MODULES)):
         providers = _providers(module)
         assert providers, f'{module}: not installed'
         assert providers & brought, f'{module} ({providers}): not required by setup.py'

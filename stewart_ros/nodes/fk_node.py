@@ -24,7 +24,11 @@ when every mode was computed and the topic has a subscriber, ``estimated_twist``
 (geometry_msgs/TwistStamped) when the measurement carries leg velocities (``J^-1 ldot`` at
 the estimated pose), and
 ``/diagnostics`` (method, status, number of modes, chosen index, distance to the next
-mode, residual, Jacobian condition number, solve time). Service ``reacquire``
+mode, residual, Jacobian condition number, solve time, TF state). With ``publish_tf`` and
+where tf2_ros can be imported, broadcasts each estimate of status ok as the transform
+base_frame -> platform_frame on ``/tf`` (stamp of the measurement), and the tool frame as
+platform_frame -> tool_frame on ``/tf_static`` (:mod:`stewart_ros.nodes.tf`). Service
+``reacquire``
 (std_srvs/Trigger) forgets the tracked pose; the next measurement re-acquires it by the
 start-up rule.
 """
@@ -49,6 +53,7 @@ from stewart_ros.nodes.main import exit_with, run
 from stewart_ros.nodes.qos import command_qos, data_publisher, data_subscription, sensor_data_qos
 from stewart_ros.nodes.reporting import ERROR, OK, Reporter, STALE, WARN
 from stewart_ros.nodes.snapshot import declare_node, values_of
+from stewart_ros.nodes.tf import TFBroadcast
 
 _LEVELS = {TrackStatus.OK: OK, TrackStatus.AMBIGUOUS: WARN,
            TrackStatus.NO_SOLUTION_IN_DELTA: WARN, TrackStatus.NOT_ACQUIRED: WARN,
@@ -80,6 +85,7 @@ class FKNode(Node):
         self._last_receive_ns = None
         self._last = None               # last TrackResult
         self._solve_us = math.nan
+        self.tf = None                  # TFBroadcast, made with the interfaces
         self.create_interfaces()
 
     def create_interfaces(self) -> None:
@@ -100,6 +106,8 @@ class FKNode(Node):
         self._solutions_msg = PoseArray()
         self._solutions_msg.header.frame_id = self.geometry.base_frame
         self._pose_pool = []
+        self.tf = TFBroadcast(self, self.params.publish_tf, self.geometry.base_frame,
+                              self.geometry.platform_frame)
         self.parameters.timer('diagnostics_period', self._publish_diagnostics)
 
     def _on_joint_states(self, msg: JointState) -> None:
@@ -140,8 +148,11 @@ class FKNode(Node):
         if result.accepted:                 # the estimate first: it is what control waits for
             out = self._pose_msg
             out.header.stamp = stamp
-            write_pose(out.pose, result.position.tolist(), result.quaternion.tolist())
+            position, quaternion = result.position.tolist(), result.quaternion.tolist()
+            write_pose(out.pose, position, quaternion)
             self._pose_pub.publish(out)
+            if result.status is TrackStatus.OK:     # never an ambiguous pose on TF
+                self.tf.send(stamp, position, quaternion)
         if result.num_modes and result.every_mode and \
                 self._solutions_pub.get_subscription_count():
             self._publish_solutions(result, stamp)
@@ -187,6 +198,11 @@ class FKNode(Node):
         lin.x, lin.y, lin.z, ang.x, ang.y, ang.z = (float(v) for v in twist)
         self._twist_pub.publish(out)
 
+    def apply_parameters(self, old, new) -> None:
+        """Re-send the static tool transform when the tool frame parameters changed."""
+        if self.tf is not None:
+            self.tf.send_tool()
+
     def _on_reacquire(self, request, response):
         self.tracker.reset()
         self._stamps.reset()
@@ -198,7 +214,7 @@ class FKNode(Node):
     def _publish_diagnostics(self) -> None:
         r, report = self._last, self.report
         values = {'method': self.tracker.method, **report.counter_values(),
-                  'solve_time_us': self._solve_us}
+                  'solve_time_us': self._solve_us, **self.tf.values()}
         level, message = OK, 'waiting for joint_states'
         if r is not None:
             values.update(track_values(r))

@@ -4,8 +4,8 @@
 
 import math
 
-from stewart_ros.core.params import (ConfigError, DOUBLE, DOUBLE_ARRAY, INTEGER, LENGTH_BOUND,
-                                     ParamSpec, Problem, STRING)
+from stewart_ros.core.params import (BOOL, ConfigError, DOUBLE, DOUBLE_ARRAY, INTEGER,
+                                     LENGTH_BOUND, ParamSpec, Problem, STRING)
 from stewart_ros.core.pose import PoseError
 from stewart_ros.core.tracking import FKTracker
 
@@ -51,6 +51,12 @@ PARAMETERS = (
               low=0.01, high=3600.0),
     ParamSpec('warn_throttle_period', DOUBLE, 'Smallest interval between two warnings about '
               'rejected measurements, s.', 1.0, low=0.0, high=3600.0),
+    ParamSpec('publish_tf', BOOL, 'Broadcast on TF: base_frame -> platform_frame on /tf with '
+              'each estimate of status ok (stamp of the measurement), and platform_frame -> '
+              'tool_frame on /tf_static where the tool frame parameters are declared. Where '
+              'tf2_ros cannot be imported (the ROS 2 Jazzy wheels on PyPI lack it) nothing '
+              'is broadcast, and the start-up log line and the diagnostics say so.', True,
+              read_only=True),
 )
 
 #: Accepted values of ``fk_method``.
