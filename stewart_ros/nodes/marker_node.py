@@ -5,7 +5,8 @@
 
 Subscribes ``estimated_pose`` (geometry_msgs/PoseStamped, from ``fk_node``; frame id the
 base frame or empty, a pose in any other frame is not drawn) and publishes
-``markers`` (visualization_msgs/MarkerArray, frame = base frame, stamp of the pose): the
+``markers`` (visualization_msgs/MarkerArray, stamp of the pose) in the frame ``base_frame``,
+the parent of fk_node's TF transform base -> platform, so RViz shows both together: the
 base outline (grey), the platform outline (blue), the rails of a 3-PRS (grey), and each leg
 coloured by its stroke usage (:func:`stewart_ros.core.visual.usage_colour`: green at
 mid-stroke, red at a limit; a 3-PRS leg that cannot reach the pose is left out), at most
