@@ -276,6 +276,15 @@ def test_the_tool_frame_is_a_static_transform_on_the_platform(ros, fake_tf2, too
     assert [topic for topic, _ in fake_tf2.created] == ['/tf', '/tf_static']
 
 
+@pytest.mark.parametrize('frame', ['platform', 'base'])
+def test_a_tool_frame_named_as_the_platform_or_base_is_not_broadcast(ros, fake_tf2,
+                                                                     tool_parameters, frame):
+    start(ros, tool_frame=frame, tool_frame_pose=[0.0, 0.0, 0.1, 0.0, 0.0, 0.0, 1.0])
+    assert fake_tf2.on('/tf_static') == []
+    measure(ros, *next(path(1)), sec=5, nanosec=0)
+    assert len(fake_tf2.on('/tf')) == 1         # the pose itself still goes on TF
+
+
 @pytest.mark.skipif(not TF2_ROS, reason=NO_TF2_REASON)
 def test_the_broadcast_reaches_a_tf2_listener(ros, tool_parameters):
     import rclpy.time

@@ -23,6 +23,7 @@ from geometry_msgs.msg import TransformStamped
 from stewart_ros.core.motion.frames import pose_from_values
 from stewart_ros.core.motion.params import FRAME_QUATERNION_TOLERANCE
 from stewart_ros.core.pose import PoseError
+from stewart_ros.nodes.conversions import quoted
 
 # tf2_ros is imported optionally: the ROS 2 Jazzy wheels on PyPI, with which the suite is
 # installed and tested without a ROS installation, include neither tf2_ros nor tf2_msgs
@@ -66,7 +67,7 @@ def transform_stamped(parent: str, child: str, position, quaternion,
     return out
 
 
-def tool_transform(params, platform_frame: str, stamp=None):
+def tool_transform(params, platform_frame: str):
     """
     Return the transform platform -> tool of a node's parameters, or None.
 
@@ -78,7 +79,7 @@ def tool_transform(params, platform_frame: str, stamp=None):
         return None
     position, quaternion = pose_from_values('tool_frame_pose', params.tool_frame_pose,
                                             norm_tolerance=FRAME_QUATERNION_TOLERANCE)
-    return transform_stamped(platform_frame, params.tool_frame, position, quaternion, stamp)
+    return transform_stamped(platform_frame, params.tool_frame, position, quaternion)
 
 
 class TFBroadcast:
@@ -142,6 +143,12 @@ class TFBroadcast:
             self._node.get_logger().error(f'TF: no tool frame ({err})')
             return
         if tool is None or (self._tool is not None and _same(tool, self._tool)):
+            return
+        if tool.child_frame_id in ('', self._parent, self._child):
+            # A transform of a frame to itself or to its parent would break the TF tree.
+            self._node.get_logger().error(
+                f'TF: tool_frame {quoted(tool.child_frame_id)} is empty or the base or '
+                'platform frame; no tool transform')
             return
         tool.header.stamp = self._node.get_clock().now().to_msg()
         if self._static is None:
