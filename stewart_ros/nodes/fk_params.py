@@ -2,8 +2,9 @@
 # SPDX-License-Identifier: Apache-2.0
 """Parameters of ``fk_node`` beyond the shared geometry (pure data, no ROS import)."""
 
-import math
-
+from stewart_ros.core.motion.frames import frames_from_values
+from stewart_ros.core.motion.params import (FRAME_QUATERNION_TOLERANCE, LEG_MAX_SPEED,
+                                            MOTION_SPECS)
 from stewart_ros.core.params import (ConfigError, DOUBLE, DOUBLE_ARRAY, INTEGER, LENGTH_BOUND,
                                      ParamSpec, Problem, STRING)
 from stewart_ros.core.pose import PoseError
@@ -20,11 +21,7 @@ PARAMETERS = (
     ParamSpec('fk_delta_margin', DOUBLE, 'Factor on the first-order pose change of the '
               'measured actuator motion since the last accepted pose (|J^-1 dL|, pose '
               'metric).', 2.0, low=0.0, high=1000.0, read_only=True),
-    ParamSpec('leg_max_speed', DOUBLE_ARRAY, 'Largest speed of each actuator, m/s: one value '
-              'for all or one per actuator (.inf: no bound). A measurement in which an '
-              'actuator moved farther since the last accepted one than this speed allows is '
-              'a jump of the measurement and is refused.', [1.0], low=1e-9, high=math.inf,
-              read_only=True),
+    LEG_MAX_SPEED,
     ParamSpec('fk_track_timeout', DOUBLE, 'After this long without an accepted measurement '
               '(s, from the stamps) the pose is re-acquired by the start-up rule.', 0.5,
               low=1e-3, high=3600.0, read_only=True),
@@ -51,6 +48,9 @@ PARAMETERS = (
               low=0.01, high=3600.0),
     ParamSpec('warn_throttle_period', DOUBLE, 'Smallest interval between two warnings about '
               'rejected measurements, s.', 1.0, low=0.0, high=3600.0),
+    # The frames of the motion layer: estimated_tool_pose is the tool pose in W.
+    MOTION_SPECS['work_frame_pose'], MOTION_SPECS['work_frame'],
+    MOTION_SPECS['tool_frame_pose'],
 )
 
 #: Accepted values of ``fk_method``.
@@ -112,18 +112,34 @@ def make_tracker(values: dict, mechanism) -> FKTracker:
         raise ConfigError(str(err)) from err
 
 
+def make_frames(values: dict):
+    """
+    Build the work and tool frames of ``estimated_tool_pose`` from the parameters.
+
+    :raises PoseError: naming ``work_frame_pose`` or ``tool_frame_pose``.
+    """
+    return frames_from_values(values['work_frame_pose'], values['tool_frame_pose'],
+                              norm_tolerance=FRAME_QUATERNION_TOLERANCE)
+
+
 def check(values: dict, mechanism) -> list:
     """
     Return what ``fk_node`` refuses at start-up beyond the schema (empty when all is well).
 
-    Builds the tracker as the node does (method for this geometry, initial pose).
+    Builds the tracker as the node does (method for this geometry, initial pose), and the
+    frames of the tool pose.
 
     :param values: every parameter, coerced, defaults filled in.
     :param mechanism: the validated :mod:`stewart_ros.core.mechanism` adapter.
     :returns: :class:`~stewart_ros.core.params.Problem` list.
     """
+    problems = []
     try:
         make_tracker(values, mechanism)
     except ConfigError as err:
-        return [Problem.of(err)]
-    return []
+        problems.append(Problem.of(err))
+    try:
+        make_frames(values)
+    except PoseError as err:
+        problems.append(Problem.of(err))
+    return problems

@@ -1,28 +1,49 @@
 # Copyright 2026 stewart_ros contributors
 # SPDX-License-Identifier: Apache-2.0
 """
-``ik_node``: target platform pose -> actuator commands, refusing unreachable targets.
+``ik_node``: target pose -> actuator commands, refusing unreachable targets.
 
-Subscribes ``target_pose`` (geometry_msgs/PoseStamped, in the base frame; an empty
-frame_id means the base frame) and ``target_twist`` (geometry_msgs/TwistStamped, optional,
-for actuator rates). Publishes ``leg_lengths`` (sensor_msgs/JointState: names, positions in
-m, rates in m/s when a fresh twist is known, stamp of the target) and
-``leg_length_commands`` (std_msgs/Float64MultiArray in leg order, for ros2_control's
-forward_command_controller). For a mechanism with parasitic motion (3-PRS) the positions are
-slider positions and ``reachable_pose`` (PoseStamped) carries the pose actually reached.
-An invalid or unreachable target publishes nothing on these topics; the node warns
-(throttled) and reports the leg and limit on ``/diagnostics``.
+Subscribes ``target_pose`` (geometry_msgs/PoseStamped). Its frame_id says what it is: the
+base frame (or empty): the platform pose in B; ``work_frame``: the pose of the tool frame
+in the work frame W; ``tool_frame``: the new tool frame in the commanded one (a move
+relative to the tool, turning about the pivot, the tool origin). Subscribes
+``target_twist`` (geometry_msgs/TwistStamped in the base frame, optional, for actuator
+rates in servo mode). Publishes ``leg_lengths`` (sensor_msgs/JointState: names, positions in
+m, rates in m/s) and ``leg_length_commands`` (std_msgs/Float64MultiArray in leg order, for
+ros2_control's forward_command_controller). For a mechanism with parasitic motion (3-PRS)
+the positions are slider positions.
+
+``motion_mode`` servo (the default): each target is commanded at once (rates when a fresh
+twist is known, stamp of the target); a 3-PRS publishes the pose reached on
+``reachable_pose`` (PoseStamped). ``motion_mode`` move: each target starts a smooth,
+jerk-limited move from the commanded state, pre-checked against every limit, streamed at
+``command_rate`` while it runs (stamps of the node clock): positions and rates on
+``leg_lengths`` and ``leg_length_commands``, the platform pose on ``commanded_pose``
+(PoseStamped, base frame) and the pose, twist and acceleration on
+``commanded_trajectory`` (trajectory_msgs/MultiDOFJointTrajectory, one point: remap
+dynamics_node's desired_trajectory onto it for feed-forward forces). Service ``stop``
+(std_srvs/Trigger) brings a motion to rest within the limits; the progress of a move is on
+``/diagnostics``.
+
+An invalid or unreachable target (the strokes, the joint cones, the Cartesian soft
+limits; in move mode anywhere on its path) publishes nothing; the node warns (throttled)
+and reports the leg and limit on ``/diagnostics``.
 """
 
 import math
+import time
 
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseStamped, TwistStamped
 import numpy as np
+from rcl_interfaces.msg import SetParametersResult
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
+from std_srvs.srv import Trigger
 
+from stewart_ros.core.motion.frames import BASE
+from stewart_ros.core.motion.params import MotionParameterError, MOVE
 from stewart_ros.core.pose import checked_pose, PoseError, validate_pose
 from stewart_ros.core.reachability import check_poses
 from stewart_ros.core.trajectory import check_increasing, SampleError
@@ -31,13 +52,23 @@ from stewart_ros.nodes.conversions import (invalid_query_status, MessageError, P
                                            pose_arrays, pose_stamped, quoted,
                                            reachability_status, trajectory_arrays)
 from stewart_ros.nodes.main import exit_with, run
+from stewart_ros.nodes.move_planner import BackgroundPlanner, MoveRequest
 from stewart_ros.nodes.qos import command_qos, data_publisher, data_subscription
 from stewart_ros.nodes.reporting import OK, Reporter, WARN
-from stewart_ros.nodes.snapshot import declare_node
+from stewart_ros.nodes.setpoint_messages import SetpointMessages
+from stewart_ros.nodes.snapshot import declare_node, values_of
 from trajectory_msgs.msg import MultiDOFJointTrajectory
 
 _COUNTERS = {'received': 'targets_received', 'accepted': 'targets_accepted',
              'rejected': 'targets_rejected'}
+#: Why ``prepare_to_deactivate`` refuses, and motion parameters cannot change, during a move.
+MOVE_IN_PROGRESS = 'a move is in progress; call stop and deactivate at rest'
+#: A re-plan whose pre-check outlasts this many command cycles of lead is refused.
+MAX_LEAD_CYCLES = 100_000
+
+
+def _violation_details(violations) -> dict:
+    return {f'violation.{v.leg_name}.{v.limit}': v.value for v in violations}
 
 
 class IKNode(Node):
@@ -53,25 +84,101 @@ class IKNode(Node):
         self._twist = None              # (v, w) of the last target_twist, and when it came
         self._twist_time_ns = 0
         self._last_pose = self._last_lengths = None
+        # The motion layer: frames, soft limits; in move mode the generator, at home.
+        self._config = ik_params.motion_config(values_of(self.params), self.mechanism)
+        self._space = self.mechanism.move_space(self._config)
+        self.motion = None
+        if self._config.mode == MOVE:
+            self.motion = ik_params.start_generator(self._config, self.mechanism)
+        self._planner = BackgroundPlanner()
+        self._cycles = self._late_cycles = 0
+        self._cycle_ns = None           # steady time of the last cycle of a running stream
+        self._max_gap = 0.0
+        self.add_on_set_parameters_callback(self._check_motion_change)
         self.create_interfaces()
 
     def create_interfaces(self) -> None:
-        """Create the publishers, subscriptions and timers (all of them: here)."""
+        """Create the publishers, subscriptions, service and timers (all of them: here)."""
         qos = command_qos(self.params.qos_depth)
         self._lengths_pub = data_publisher(self, JointState, 'leg_lengths', qos)
         self._commands_pub = data_publisher(self, Float64MultiArray, 'leg_length_commands', qos)
         self._reached_pub = None
         if self.mechanism.has_parasitic_motion:
             self._reached_pub = data_publisher(self, PoseStamped, 'reachable_pose', qos)
+        self._pose_pub = data_publisher(self, PoseStamped, 'commanded_pose', qos)
+        self._trajectory_pub = data_publisher(self, MultiDOFJointTrajectory,
+                                              'commanded_trajectory', qos)
         data_subscription(self, PoseStamped, 'target_pose', self._on_target, qos)
         data_subscription(self, TwistStamped, 'target_twist', self._on_twist, qos)
         self._reach_pub = self.create_publisher(DiagnosticArray, 'reachability', qos)
         self.create_subscription(PoseStamped, 'check_pose', self._on_check_pose, qos)
         self.create_subscription(MultiDOFJointTrajectory, 'check_trajectory',
                                  self._on_check_trajectory, qos)
+        self.create_service(Trigger, 'stop', self._on_stop)
         self.report = Reporter(self, 'inverse kinematics', status=self._publish_diagnostics,
                                suffix='; nothing commanded', counters=_COUNTERS)
+        self._messages = SetpointMessages(self._names, self._base_frame)
+        # The command stream runs while a motion does (canceled at rest).
+        self._command_timer = self.create_timer(self._config.period, self._on_command_cycle)
+        self._command_timer.cancel()
         self.parameters.timer('diagnostics_period', self._publish_diagnostics)
+
+    # --- parameters ----------------------------------------------------------------------
+
+    def _commanded_pose(self) -> tuple:
+        """Return the platform pose commanded last ``(p_BP, q_BP)`` (home before any)."""
+        if self.motion is not None:
+            sp = self.motion.setpoint
+            return sp.position, sp.quaternion
+        if self._last_pose is not None:
+            return self._last_pose[:3], self._last_pose[3:]
+        return tuple(self.geometry.home_position), tuple(self.geometry.home_quaternion)
+
+    def _check_motion_change(self, params) -> SetParametersResult:
+        """Refuse a change of the motion parameters during a motion, or one no move starts."""
+        changes = {p.name: p.value for p in params if p.name in ik_params.MOTION_NAMES}
+        if not changes:
+            return SetParametersResult(successful=True)
+        if self.prepare_to_deactivate() is not None:
+            return SetParametersResult(successful=False, reason=f'{", ".join(changes)}: '
+                                       f'{MOVE_IN_PROGRESS} (motion parameters change only '
+                                       'at rest)')
+        try:
+            config = ik_params.motion_config({**values_of(self.params), **changes},
+                                             self.mechanism)
+            if config.mode == MOVE:
+                ik_params.start_generator(config, self.mechanism, *self._commanded_pose())
+        except MotionParameterError as err:
+            return SetParametersResult(successful=False, reason=str(err))
+        return SetParametersResult(successful=True)
+
+    def apply_parameters(self, old, new) -> None:
+        """Take new motion parameters (checked at rest by the on-set callback)."""
+        if all(getattr(old, n) == getattr(new, n) for n in ik_params.MOTION_NAMES):
+            return
+        pose = self._commanded_pose()
+        if self.motion is not None:
+            sp = self.motion.setpoint
+            self._last_pose = tuple(sp.position) + tuple(sp.quaternion)
+            self._last_lengths = list(sp.actuator_positions)
+        self._config = ik_params.motion_config(values_of(new), self.mechanism)
+        self._space = self.mechanism.move_space(self._config)
+        self.motion = None
+        if self._config.mode == MOVE:
+            self.motion = ik_params.start_generator(self._config, self.mechanism, *pose)
+
+    def prepare_to_deactivate(self) -> str | None:
+        """
+        Tell whether the node may be deactivated now: None at rest, else why not.
+
+        Servo mode is always at rest (nothing moves on its own); in move mode a motion that
+        runs, or a target being planned, refuses with :data:`MOVE_IN_PROGRESS`.
+        """
+        if self.motion is None or not (self.motion.busy or self._planner.busy):
+            return None
+        return MOVE_IN_PROGRESS
+
+    # --- inputs --------------------------------------------------------------------------
 
     def _on_twist(self, msg: TwistStamped) -> None:
         if msg.header.frame_id and msg.header.frame_id != self._base_frame:
@@ -90,10 +197,14 @@ class IKNode(Node):
 
     def _on_target(self, msg: PoseStamped) -> None:
         self.report.received += 1
-        frame = msg.header.frame_id
-        if frame and frame != self._base_frame:
+        frame, config = msg.header.frame_id, self._config
+        try:
+            kind = config.frame_kind(frame, self._base_frame)
+        except ValueError:
             self.report.reject('target_pose.header.frame_id', f'target frame {quoted(frame)} '
-                               f'is not the base frame "{self._base_frame}"')
+                               f'is none of the base frame "{self._base_frame}", the work '
+                               f'frame "{config.work_frame}" and the tool frame '
+                               f'"{config.tool_frame}"')
             return
         pos, ori = msg.pose.position, msg.pose.orientation
         try:
@@ -102,15 +213,39 @@ class IKNode(Node):
         except PoseError as err:
             self.report.reject(f'target_pose.pose.{err.field}', err.reason)
             return
+        if self.motion is not None:
+            self._request_move(pose, kind)
+            return
+        if kind != BASE:
+            try:
+                pose = self._platform_pose(kind, pose)
+            except ValueError as err:
+                self.report.reject('target_pose', str(err))
+                return
+        self._servo(pose, msg.header.stamp)
+
+    def _platform_pose(self, kind: str, pose) -> tuple:
+        """Return the platform pose ``X_BP`` a work or tool target asks for (7 values)."""
+        frames = self._config.frames
+        current = frames.tool_pose(*self._commanded_pose())
+        target = self._space.target(kind, pose[:3], pose[3:], current, current[1])
+        p_BP, q_BP = frames.platform_pose(*target.reached)
+        return tuple(p_BP) + tuple(q_BP)
+
+    def _servo(self, pose, stamp) -> None:
+        """Command one target at once (servo mode)."""
         twist = self._twist
         if twist is not None and (self.get_clock().now().nanoseconds - self._twist_time_ns
                                   > int(self.params.twist_timeout * 1e9)):
             twist = None
         answer = self._solve(*pose, twist)
-        if answer.violations:
+        violations = answer.violations
+        if not violations and self._config.cartesian.active:
+            reached = answer.reached or (pose[:3], pose[3:])
+            violations = self._config.cartesian_violations(*reached)
+        if violations:
             self.report.reject('limits', 'target unreachable: ' + '; '.join(
-                map(str, answer.violations)), details={
-                f'violation.{v.leg_name}.{v.limit}': v.value for v in answer.violations})
+                map(str, violations)), details=_violation_details(violations))
             return
         if answer.rates is not None and not all(math.isfinite(v) for v in answer.rates):
             self._twist = None
@@ -119,7 +254,7 @@ class IKNode(Node):
             return
         lengths, rates = answer.commands, answer.rates
         out = JointState()
-        out.header.stamp = msg.header.stamp
+        out.header.stamp = stamp
         out.name = self._names
         out.position = lengths
         if rates is not None:
@@ -128,12 +263,100 @@ class IKNode(Node):
         self._commands_pub.publish(Float64MultiArray(data=lengths))
         if answer.reached is not None:
             position, quaternion = answer.reached
-            self._reached_pub.publish(pose_stamped(position, quaternion, msg.header.stamp,
+            self._reached_pub.publish(pose_stamped(position, quaternion, stamp,
                                                    self._base_frame))
             pose = tuple(position.tolist()) + tuple(quaternion.tolist())
         self.report.accepted += 1
         self._last_pose = pose
         self._last_lengths = lengths
+
+    # --- move mode -----------------------------------------------------------------------
+
+    def _request_move(self, pose, kind: str) -> None:
+        """Plan a move now (at rest, or without lead) or in the worker (during a motion)."""
+        lead = round(self.params.move_plan_lead * self._config.command_rate)
+        if lead <= 0 or not (self.motion.busy or self._planner.busy):
+            self._take(MoveRequest(pose[:3], pose[3:], kind, 0),
+                       self.motion.prepare(pose[:3], pose[3:], kind))
+        else:
+            self._planner.submit(self.motion, MoveRequest(pose[:3], pose[3:], kind, lead))
+        if self._command_timer.is_canceled() and (self.motion.busy or self._planner.busy):
+            self._cycle_ns = None
+            self._command_timer.reset()
+
+    def _take(self, request: MoveRequest, prepared) -> None:
+        """Adopt a prepared move, or report why not (planned too late: again, lead doubled)."""
+        plan = prepared.result
+        if not plan.accepted:
+            details = _violation_details(plan.violations)
+            if plan.first_failure_time is not None:
+                details['first_failure_time'] = plan.first_failure_time
+            self.report.reject('move', plan.reason, details=details)
+            return
+        if self.motion.adopt(prepared):
+            self.report.accepted += 1
+        elif request.lead and request.lead < MAX_LEAD_CYCLES:
+            self._planner.submit(self.motion, MoveRequest(
+                request.position, request.quaternion, request.kind, 2 * request.lead))
+        else:
+            self.report.reject('move', 'the move was planned for a cycle that has passed')
+
+    def _on_command_cycle(self) -> None:
+        """Step the motion by one command period and publish its setpoint."""
+        if self.motion is None:
+            self._command_timer.cancel()
+            return
+        done = self._planner.poll()
+        if done is not None:
+            self._take(*done)
+        if not self.motion.busy:
+            if not self._planner.busy:
+                self._command_timer.cancel()
+            return
+        sp = self.motion.step()
+        now = time.monotonic_ns()
+        if self._cycle_ns is not None:
+            gap = (now - self._cycle_ns) * 1e-9
+            self._max_gap = max(self._max_gap, gap)
+            self._late_cycles += gap > 1.5 * self._config.period
+        self._cycle_ns = now
+        stamp = self.get_clock().now().to_msg()
+        messages = self._messages
+        messages.fill(sp, stamp)
+        self._lengths_pub.publish(messages.lengths)
+        self._commands_pub.publish(messages.commands)
+        self._pose_pub.publish(messages.pose)
+        self._cycles += 1
+        if self._cycles % self.params.commanded_trajectory_decimation == 0 and \
+                self._trajectory_pub.get_subscription_count():
+            messages.fill_trajectory(sp, stamp)
+            self._trajectory_pub.publish(messages.trajectory)
+        if sp.violations:
+            self.report.reject('move', 'the motion was aborted and holds the last '
+                               'commanded pose: the next cycle would violate ' + '; '.join(
+                                   map(str, sp.violations)),
+                               details=_violation_details(sp.violations))
+        if not self.motion.busy:
+            self._cycle_ns = None
+
+    def _on_stop(self, request, response):
+        if self.motion is None:
+            response.success = True
+            response.message = 'servo mode: nothing moves on its own'
+            return response
+        self._planner.cancel()
+        plan = self.motion.stop()
+        response.success = True
+        response.message = (f'stopping: at rest in {plan.duration:.6g} s'
+                            if self.motion.busy else 'at rest')
+        if plan.reason:
+            response.message += f' ({plan.reason})'
+        return response
+
+    def destroy_node(self):
+        """Stop the planning thread, then destroy the node."""
+        self._planner.shutdown()
+        return super().destroy_node()
 
     def _on_check_pose(self, msg: PoseStamped) -> None:
         self._answer_query(msg.header, 'check_pose', lambda: ([pose_arrays(msg.pose)], None))
@@ -178,27 +401,51 @@ class IKNode(Node):
 
     def _publish_diagnostics(self) -> None:
         report = self.report
-        values = report.counter_values()
-        if self._last_lengths is not None:
+        values = {'motion_mode': self._config.mode, **report.counter_values()}
+        pose, lengths = self._last_pose, self._last_lengths
+        if self.motion is not None:
+            values.update(self._motion_values())
+            sp = self.motion.setpoint
+            pose, lengths = tuple(sp.position) + tuple(sp.quaternion), sp.actuator_positions
+        if lengths is not None:
             m = self.mechanism
-            lengths = np.array(self._last_lengths)
-            margin = np.minimum(lengths - m.actuator_min, m.actuator_max - lengths)
-            values.update(last_lengths=list(self._last_lengths),
-                          min_stroke_margin=float(margin.min()),
+            margin = np.minimum(np.subtract(lengths, m.actuator_min),
+                                np.subtract(m.actuator_max, lengths))
+            values.update(last_lengths=list(lengths), min_stroke_margin=float(margin.min()),
                           min_stroke_margin_leg=self._names[int(np.argmin(margin))],
-                          jacobian_condition_number=m.condition_number(
-                              self._last_pose[:3], self._last_pose[3:]))
+                          jacobian_condition_number=m.condition_number(pose[:3], pose[3:]))
         values.update(report.rejection_values())
         rejected, _ = report.since_last_report()
         if rejected:
             level = WARN
             message = (f'{rejected} target(s) rejected since the last report, last: '
                        f'{report.last_rejection[0]}')
+        elif self.motion is not None and self.motion.busy:
+            status = self.motion.status()
+            level, message = OK, (f'{status.state}: {status.remaining:.3f} s to rest (scale '
+                                  f'{status.scale:.3g})')
         else:
             level = OK
             message = 'tracking targets' if report.accepted else 'waiting for target_pose'
         report.publish(level, message, values)
 
+    def _motion_values(self) -> dict:
+        """Return the diagnostic values of move mode: the motion's progress, the stream."""
+        status = self.motion.status()
+        values = {'motion_state': status.state, 'move_elapsed': status.elapsed,
+                  'move_remaining': status.remaining, 'move_duration': status.duration,
+                  'move_scale': status.scale, 'command_cycles': self._cycles,
+                  'late_command_cycles': self._late_cycles,
+                  'max_command_gap': self._max_gap}
+        last = status.last_plan
+        if last is not None:
+            values.update(last_plan=f'{last.kind} {"accepted" if last.accepted else "refused"}',
+                          last_plan_duration=last.duration, last_plan_scale=last.scale)
+            if last.limiting:
+                values['last_plan_limiting'] = last.limiting
+        if status.fault:
+            values['motion_fault'] = '; '.join(map(str, status.fault))
+        return values
 
 def main(args=None) -> None:
     """Console entry point ``ik_node``."""

@@ -81,6 +81,11 @@ class MotionGenerator:
         return STOPPING if self._plan.kind == 'stop' else MOVING
 
     @property
+    def busy(self) -> bool:
+        """Tell whether a motion runs or a prepared move waits for its cycle (not at rest)."""
+        return self._plan is not None or self._pending is not None
+
+    @property
     def setpoint(self) -> Setpoint:
         """Return the setpoint commanded last."""
         return self._current

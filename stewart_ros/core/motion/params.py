@@ -29,6 +29,15 @@ FRAME_QUATERNION_TOLERANCE = 1e-6
 
 _INF = math.inf
 
+#: The actuators' speed bound, shared by ik_node (moves) and fk_node (its jump check): one
+#: spec, read-only (it describes the actuators; fk_node builds its tracker with it).
+LEG_MAX_SPEED = ParamSpec(
+    'leg_max_speed', DOUBLE_ARRAY, 'Largest speed of each actuator, m/s: one value for all '
+    'or one per actuator (.inf: no bound). ik_node (move mode) slows down a move that would '
+    'exceed it; fk_node refuses a measurement in which an actuator moved farther since the '
+    'last accepted one than this speed allows (a jump).', [1.0], low=1e-9, high=_INF,
+    read_only=True)
+
 MOTION_PARAMETERS = (
     ParamSpec('motion_mode', STRING, 'How target_pose is followed: "servo" (each target '
               'commanded at once, as today) or "move" (a smooth, jerk-limited move from the '
@@ -56,7 +65,7 @@ MOTION_PARAMETERS = (
               'z in the work frame, m (-.inf, .inf: none).', [-_INF, _INF], size=2),
     ParamSpec('cartesian_max_radius', DOUBLE, 'Largest distance of the tool origin from the '
               'work z axis (with cartesian_z_range: a cylinder), m (.inf: none).', _INF,
-              low=0.0),
+              low=0.0, high=_INF),
     ParamSpec('cartesian_max_tilt', DOUBLE, 'Largest angle between the tool z axis and the '
               'work z axis, rad (pi: none).', math.pi, low=0.0, high=math.pi),
     ParamSpec('cartesian_yaw_range', DOUBLE_ARRAY, 'Soft limits [min, max] of the tool yaw '
@@ -74,12 +83,10 @@ MOTION_PARAMETERS = (
               'in a move, rad/s^2.', 5.0, low=1e-6, high=1e4),
     ParamSpec('max_angular_jerk', DOUBLE, 'Largest angular jerk of the tool in a move (of '
               'its rotation vector), rad/s^3.', 50.0, low=1e-6, high=1e6),
-    ParamSpec('leg_max_speed', DOUBLE_ARRAY, 'Largest speed of each actuator, m/s: one value '
-              'for all or one per actuator (.inf: no bound). A move that would exceed it is '
-              'slowed down.', [1.0]),
+    LEG_MAX_SPEED,
     ParamSpec('leg_max_acceleration', DOUBLE_ARRAY, 'Largest acceleration of each actuator, '
               'm/s^2: one value for all or one per actuator (.inf: no bound). A move that '
-              'would exceed it is slowed down.', [10.0]),
+              'would exceed it is slowed down.', [10.0], low=1e-9, high=_INF),
     ParamSpec('move_min_scale', DOUBLE, 'Smallest uniform slow-down s of a move for the '
               'actuator and Cartesian speed limits (velocity, acceleration and jerk limits '
               'scaled by s, s^2, s^3); a move that needs a smaller s is refused.', 0.01,
@@ -261,3 +268,7 @@ def motion_config_from_parameters(params: dict, actuator_count: int) -> MotionCo
         leg_max_acceleration=_per_actuator('leg_max_acceleration',
                                            value['leg_max_acceleration'], actuator_count),
         min_scale=min_scale, max_duration=max_duration)
+
+
+#: The motion parameters by name.
+MOTION_SPECS = {s.name: s for s in MOTION_PARAMETERS}
