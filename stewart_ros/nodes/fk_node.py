@@ -23,6 +23,8 @@ frame) when a pose is accepted, ``fk_solutions`` (geometry_msgs/PoseArray, every
 when every mode was computed and the topic has a subscriber, ``estimated_twist``
 (geometry_msgs/TwistStamped) when the measurement carries leg velocities (``J^-1 ldot`` at
 the estimated pose), and
+``estimated_tool_pose`` (PoseStamped, frame ``work_frame``: the pose of the tool frame in
+the work frame, from ``work_frame_pose`` and ``tool_frame_pose``) when it has a subscriber,
 ``/diagnostics`` (method, status, number of modes, chosen index, distance to the next
 mode, residual, Jacobian condition number, solve time). Service ``reacquire``
 (std_srvs/Trigger) forgets the tracked pose; the next measurement re-acquires it by the
@@ -80,7 +82,13 @@ class FKNode(Node):
         self._last_receive_ns = None
         self._last = None               # last TrackResult
         self._solve_us = math.nan
+        self._frames = fk_params.make_frames(values_of(p))
         self.create_interfaces()
+
+    def apply_parameters(self, old, new) -> None:
+        """Take new work and tool frames (checked by the on-set callback)."""
+        self._frames = fk_params.make_frames(values_of(new))
+        self._tool_msg.header.frame_id = new.work_frame
 
     def create_interfaces(self) -> None:
         """Create the publishers, subscriptions, service and timers (all of them: here)."""
@@ -88,6 +96,7 @@ class FKNode(Node):
         self._pose_pub = data_publisher(self, PoseStamped, 'estimated_pose', qos)
         self._solutions_pub = data_publisher(self, PoseArray, 'fk_solutions', qos)
         self._twist_pub = data_publisher(self, TwistStamped, 'estimated_twist', qos)
+        self._tool_pub = data_publisher(self, PoseStamped, 'estimated_tool_pose', qos)
         data_subscription(self, JointState, 'joint_states', self._on_joint_states,
                           sensor_data_qos())
         self.create_service(Trigger, 'reacquire', self._on_reacquire)
@@ -100,6 +109,8 @@ class FKNode(Node):
         self._solutions_msg = PoseArray()
         self._solutions_msg.header.frame_id = self.geometry.base_frame
         self._pose_pool = []
+        self._tool_msg = PoseStamped()
+        self._tool_msg.header.frame_id = self.params.work_frame
         self.parameters.timer('diagnostics_period', self._publish_diagnostics)
 
     def _on_joint_states(self, msg: JointState) -> None:
@@ -142,6 +153,12 @@ class FKNode(Node):
             out.header.stamp = stamp
             write_pose(out.pose, result.position.tolist(), result.quaternion.tolist())
             self._pose_pub.publish(out)
+            if self._tool_pub.get_subscription_count():
+                tool = self._tool_msg
+                tool.header.stamp = stamp
+                write_pose(tool.pose, *self._frames.tool_pose(result.position.tolist(),
+                                                              result.quaternion.tolist()))
+                self._tool_pub.publish(tool)
         if result.num_modes and result.every_mode and \
                 self._solutions_pub.get_subscription_count():
             self._publish_solutions(result, stamp)
