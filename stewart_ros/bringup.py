@@ -40,12 +40,17 @@ def node_class(name: str):
     return getattr(importlib.import_module(module), cls)
 
 
-def create_nodes(names, context=None, **node_kwargs) -> list:
-    """Create the named nodes (in order); on a failure destroy those already made."""
-    nodes = []
+def create_nodes(names, context=None, cli_args=None, **node_kwargs) -> list:
+    """
+    Create the named nodes (in order); on a failure destroy those already made.
+
+    :param cli_args: node name -> its ``cli_args`` (remaps), for the nodes that have some.
+    """
+    nodes, cli_args = [], cli_args or {}
     try:
         for name in names:
-            nodes.append(node_class(name)(context=context, **node_kwargs))
+            nodes.append(node_class(name)(context=context, cli_args=cli_args.get(name),
+                                          **node_kwargs))
     except BaseException:
         for node in nodes:
             node.destroy_node()

@@ -3,6 +3,11 @@
 """
 The suite's main job: the closed loop in one process, on simulated time, and its report.
 
+Two modes. ``move`` (the demo's default; :mod:`stewart_ros.closed_loop_moves`): a few
+targets far apart, each a smooth move that ``ik_node`` streams at its command rate, with
+the feed-forward forces of the generated setpoints. ``servo`` (below): a continuous
+motion sampled at the target rate, each target commanded at once.
+
 A trajectory generator publishes target poses and twists (``target_pose``,
 ``target_twist``) and the matching setpoints (``desired_trajectory``: pose, twist and
 acceleration of one point); ``ik_node`` turns targets into length commands, ``sim_node``
@@ -36,6 +41,9 @@ from rclpy.parameter import Parameter
 from sensor_msgs.msg import JointState
 
 from stewart_ros.bringup import create_nodes, make_executor
+from stewart_ros.closed_loop_moves import (AcceptedMoves, command_profile, CommandProfile,
+                                           drive_waypoints, DYNAMICS_REMAP, MOVE_PARAMETERS,
+                                           WaypointGenerator, waypoints)
 from stewart_ros.core.params import load_params_file
 from stewart_ros.core.pose import quaternion_to_matrix, rotation_angle
 from stewart_ros.core.registry import mechanism_from_file
@@ -127,6 +135,8 @@ class Record:
     measured: set = field(default_factory=set)        # stamps (ns) of the measurements
     estimated_stamps: set = field(default_factory=set)  # stamps (ns) of the poses
     diagnostics: dict = field(default_factory=dict)   # status name -> last (level, message)
+    commanded_poses: list = field(default_factory=list)  # t, 7 values (move mode)
+    commands: list = field(default_factory=list)      # t, positions..., rates... (move mode)
 
 
 class Recorder(Node):
@@ -142,6 +152,8 @@ class Recorder(Node):
         self.create_subscription(JointState, 'leg_lengths', self._commanded, 10)
         self.create_subscription(JointState, 'leg_forces', self._forces, 10)
         self.create_subscription(DiagnosticArray, '/diagnostics', self._diag, 100)
+        self.create_subscription(PoseStamped, 'commanded_pose', self._pose(
+            self.record.commanded_poses), 100)
 
     @staticmethod
     def _pose(rows):
@@ -160,6 +172,8 @@ class Recorder(Node):
 
     def _commanded(self, msg):
         self.record.commanded.add(_stamp_ns(msg.header))
+        if len(msg.velocity):
+            self.record.commands.append((_stamp_s(msg.header), *msg.position, *msg.velocity))
 
     def _forces(self, msg):
         self.record.forces.append((_stamp_s(msg.header), *msg.effort))
@@ -217,6 +231,9 @@ class Report:
         left out (judged on the steady clock, not on simulated time), and so is sim_node's
         status (its counts are in ``limits_hit``).
     :ivar series: the raw rows, for plots (and ``rate_limit``, m/s).
+    :ivar mode: ``move`` or ``servo``.
+    :ivar commands: move mode: the commanded actuator profile against the move limits
+        (:class:`~stewart_ros.closed_loop_moves.CommandProfile`), else None.
     """
 
     mechanism: str
@@ -237,6 +254,8 @@ class Report:
     limits_hit: dict
     warnings: dict
     series: dict
+    mode: str = 'servo'
+    commands: CommandProfile | None = None
 
     def numbers(self) -> dict:
         """Return every figure of the summary (what two runs must agree on)."""
@@ -270,11 +289,13 @@ def _stats(x):
 def run_closed_loop(config, *, duration: float = 5.0, rate: float = 100.0,
                     settle: float = 0.5, motion_scale: float = 1.0,
                     executor: str = 'events', extra_params=None,
-                    handle_signals: bool = False) -> Report:
+                    handle_signals: bool = False, mode: str = 'servo') -> Report:
     """
     Run the whole loop for ``duration`` seconds of simulated time and summarise it.
 
     :param config: params file (any shipped mechanism).
+    :param mode: ``servo`` (targets sampled at ``rate`` from a continuous motion) or
+        ``move`` (a few targets far apart, moves streamed by ``ik_node``; ``rate`` unused).
     :param rate: target and setpoint rate, Hz.
     :param settle: time after the start excluded from the tracking errors, s.
     :param motion_scale: scale of the demo motion's amplitudes.
@@ -285,19 +306,28 @@ def run_closed_loop(config, *, duration: float = 5.0, rate: float = 100.0,
     :raises stewart_ros.lockstep.LockstepError: when an instant cannot be settled.
     """
     mechanism = mechanism_from_file(config)
+    moving = mode == 'move'
     params = dict(load_params_file(config))
+    params.update(MOVE_PARAMETERS if moving else {})
     params.update(extra_params or {})
     context = Context()
     rclpy.init(context=context)
     nodes, spin = [], None
     try:
         nodes = create_nodes(LOOP_NODES, context=context,
+                             cli_args={'dynamics_node': DYNAMICS_REMAP} if moving else None,
                              parameter_overrides=parameter_overrides(params) + SIM_TIME)
         loop = dict(zip(LOOP_NODES, nodes))
         g = mechanism.geometry
-        generator = TrajectoryGenerator(demo_motion(g.home_position, scale=motion_scale),
-                                        g.base_frame, context=context,
-                                        parameter_overrides=SIM_TIME)
+        if moving:
+            generator = WaypointGenerator(waypoints(g.home_position, g.home_quaternion,
+                                                    scale=motion_scale), g.base_frame,
+                                          context=context, parameter_overrides=SIM_TIME)
+            moves = AcceptedMoves(loop['ik_node'])
+        else:
+            generator = TrajectoryGenerator(demo_motion(g.home_position, scale=motion_scale),
+                                            g.base_frame, context=context,
+                                            parameter_overrides=SIM_TIME)
         recorder = Recorder(context=context, parameter_overrides=SIM_TIME)
         driver = Node('loop_clock', context=context)
         cycles = FKCycles(loop['fk_node'])
@@ -305,9 +335,14 @@ def run_closed_loop(config, *, duration: float = 5.0, rate: float = 100.0,
         spin = ResilientSpin(make_executor(executor, context), nodes)
         clock = LockstepClock(spin, nodes[:-1], driver)
         with stop_on_signals(spin) if handle_signals else nullcontext():
-            _drive(clock, generator, duration, rate)
+            if moving:
+                drive_waypoints(clock, generator, duration, START)
+            else:
+                _drive(clock, generator, duration, rate)
+        profile = command_profile(recorder.record.commands, loop['ik_node'],
+                                  moves.slowed()) if moving else None
         return _report(mechanism, duration, generator, recorder.record, settle,
-                       cycles.counts, loop)
+                       cycles.counts, loop, profile)
     finally:
         if spin is not None:
             spin.shutdown()
@@ -338,11 +373,12 @@ def _drive(clock, generator, duration: float, rate: float) -> None:
         clock.advance(t)
 
 
-def _limits(mechanism, rec: Record, generator, loop, forces) -> dict:
+def _limits(mechanism, rec: Record, generator, loop, forces, profile) -> dict:
     """Return what hit a limit, counted exactly (see :class:`Report`)."""
     names = tuple(mechanism.actuator_names)
     out = {}
-    refused = len(generator.stamps_ns - rec.commanded)
+    refused = profile.refused if profile is not None else \
+        len(generator.stamps_ns - rec.commanded)
     if refused:
         out['ik_node'] = f'{refused} target(s) refused (unreachable or invalid)'
     sim = loop['sim_node']
@@ -361,10 +397,13 @@ def _limits(mechanism, rec: Record, generator, loop, forces) -> dict:
     return out
 
 
-def _report(mechanism, duration, generator, rec: Record, settle, cycles, loop) -> Report:
+def _report(mechanism, duration, generator, rec: Record, settle, cycles, loop,
+            profile=None) -> Report:
     sent = generator.sent
     targets = [(t, *s.position, *s.quaternion) for t, s in sent]
     reference = rec.reached if mechanism.has_parasitic_motion else targets
+    if profile is not None:             # the moves' setpoints, as streamed
+        reference = rec.commanded_poses
     dp, da = _errors(rec.estimated, reference, settle)
     n = len(mechanism.actuator_names)
     js = np.array([r for r in rec.joint_states if len(r) == 1 + 2 * n]).reshape(-1, 1 + 2 * n)
@@ -390,10 +429,12 @@ def _report(mechanism, duration, generator, rec: Record, settle, cycles, loop) -
                                  mechanism.actuator_max.tolist())),
         peak_rate=float(np.abs(js[:, 1 + n:]).max()) if len(js) else np.nan,
         peak_force=float(np.abs(forces[:, 1:]).max()) if len(forces) else np.nan,
-        limits_hit=_limits(mechanism, rec, generator, loop, forces),
+        limits_hit=_limits(mechanism, rec, generator, loop, forces, profile),
         warnings={k: m for k, (level, m) in rec.diagnostics.items()
                   if DiagnosticStatus.WARN[0] <= level <= DiagnosticStatus.ERROR[0]
                   and k != loop['sim_node'].diagnostics_name},
         series={'targets': targets, 'reference': reference, 'estimated': rec.estimated,
                 'joint_states': js.tolist(), 'forces': forces.tolist(),
-                'rate_limit': float(loop['sim_node'].bank.params.max_rate)})
+                'rate_limit': float(loop['sim_node'].bank.params.max_rate),
+                'commands': rec.commands},
+        mode='servo' if profile is None else 'move', commands=profile)

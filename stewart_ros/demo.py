@@ -3,13 +3,16 @@
 """
 ``stewart_demo``: the closed loop in one process, a summary, and plots.
 
-Trajectory generator -> ``ik_node`` -> ``sim_node`` (simulated actuators) -> ``fk_node``
--> estimated pose, with ``dynamics_node`` computing the feed-forward forces and
-``marker_node`` drawing the mechanism, on simulated time in lock-step (the same numbers on
-every run, on an idle or a loaded machine); see :mod:`stewart_ros.closed_loop`. Prints the
-tracking error, the status of every FK cycle, actuator ranges against their strokes, peak
-rates and forces, and the limits hit (targets refused, actuators at their rate limit or at
-a hard stop, forces over the limit); writes PNG plots to ``--out``.
+Targets -> ``ik_node`` -> ``sim_node`` (simulated actuators) -> ``fk_node`` -> estimated
+pose, with ``dynamics_node`` computing the feed-forward forces and ``marker_node`` drawing
+the mechanism, on simulated time in lock-step (the same numbers on every run, on an idle or
+a loaded machine); see :mod:`stewart_ros.closed_loop`. By default (``--mode move``) a few
+targets far apart, each a smooth move that ``ik_node`` streams at 1 kHz within the leg
+speed and acceleration limits; ``--mode servo``: a continuous motion sampled at ``--rate``,
+each target commanded at once. Prints the tracking error, the status of every FK cycle,
+actuator ranges against their strokes, peak rates and forces (move mode: the commanded
+peaks against the limits of the moves), and the limits hit (targets refused, actuators at
+their rate limit or at a hard stop, forces over the limit); writes PNG plots to ``--out``.
 """
 
 import argparse
@@ -48,6 +51,14 @@ def print_report(report, config, out=None) -> None:
               f'{smax * 1e3:.1f}] mm', file=out)
     print(f'  peak actuator speed {report.peak_rate * 1e3:.1f} mm/s, peak feed-forward force '
           f'{report.peak_force:.2f} N', file=out)
+    c = report.commands
+    if c is not None:
+        slowed = ', '.join(f'{scale:.2f} by {limiting}' for scale, limiting in c.slowed)
+        print(f'  moves: {c.moves} started, {c.refused} refused, {len(c.slowed)} slowed down'
+              + (f' ({slowed})' if slowed else ''), file=out)
+        print(f'  commanded legs: peak speed {c.peak_speed * 1e3:.1f} mm/s (limit '
+              f'{c.speed_limit * 1e3:.1f}), peak acceleration {c.peak_acceleration * 1e3:.0f} '
+              f'mm/s^2 (limit {c.acceleration_limit * 1e3:.0f})', file=out)
     for name, message in sorted(report.limits_hit.items()):
         print(f'  limit hit: {name}: {message}', file=out)
     if not report.limits_hit:
@@ -67,7 +78,11 @@ def _run(argv) -> int:
                         help='params file (default: the shipped hexapod.yaml)')
     parser.add_argument('--duration', type=float, default=6.0,
                         help='simulated seconds (default 6)')
-    parser.add_argument('--rate', type=float, default=100.0, help='target rate, Hz')
+    parser.add_argument('--mode', choices=('move', 'servo'), default='move',
+                        help='move: a few targets far apart, streamed as smooth moves '
+                        '(default); servo: a continuous motion, each target at once')
+    parser.add_argument('--rate', type=float, default=100.0,
+                        help='target rate of servo mode, Hz')
     parser.add_argument('--scale', type=float, default=1.0, help='motion amplitude factor')
     parser.add_argument('--out', type=Path, default=Path('demo_output'),
                         help='folder for the plots (default ./demo_output)')
@@ -78,7 +93,7 @@ def _run(argv) -> int:
     try:
         report = run_closed_loop(config, duration=args.duration, rate=args.rate,
                                  motion_scale=args.scale, executor=args.executor,
-                                 handle_signals=True)
+                                 handle_signals=True, mode=args.mode)
     except ConfigError as err:
         print(f'stewart_demo: {err}', file=sys.stderr)
         return 2

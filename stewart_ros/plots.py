@@ -40,6 +40,33 @@ def _actuator_plot(plt, report, t, values, ylabel, title, path, limits=None, mar
     return path
 
 
+def _command_plot(plt, report, rows, path):
+    """Commanded actuator positions, rates and accelerations of move mode, with the limits."""
+    n, c = len(report.actuator_names), report.commands
+    t = rows[:, 0] - rows[0, 0]
+    rates = rows[:, 1 + n:]
+    acc = np.gradient(rates, rows[:, 0], axis=0)
+    fig, axes = plt.subplots(3, 1, figsize=(8, 8), sharex=True)
+    for values, ax, label, limit in ((rows[:, 1:1 + n] * 1e3, axes[0], 'position [mm]', None),
+                                     (rates * 1e3, axes[1], 'rate [mm/s]', c.speed_limit),
+                                     (acc * 1e3, axes[2], 'acceleration [mm/s^2]',
+                                      c.acceleration_limit)):
+        for i, name in enumerate(report.actuator_names):
+            ax.plot(t, values[:, i], '.', ms=1.5, label=name)
+        if limit is not None:
+            for bound in (-limit * 1e3, limit * 1e3):
+                ax.axhline(bound, color='k', ls=':', lw=0.8)
+        ax.set_ylabel(label)
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=8, ncol=n, markerscale=6)
+    axes[0].set_title('ik_node move mode: commanded actuator profiles (dotted: the limits)')
+    axes[2].set_xlabel('t [s] (while moving)')
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return path
+
+
 def plot_report(report, folder) -> list:
     """Write pose tracking, actuator positions and forces plots; return their paths."""
     plt = _pyplot()
@@ -78,6 +105,9 @@ def plot_report(report, folder) -> list:
             'measured actuator positions, their strokes (dotted), x: at the rate limit',
             folder / 'actuators.png', limits=np.asarray(report.actuator_limits) * 1e3,
             marked=marked))
+    commands = np.asarray(report.series.get('commands') or [])
+    if len(commands) and report.commands is not None:
+        paths.append(_command_plot(plt, report, commands, folder / 'commands.png'))
     forces = np.asarray(report.series['forces'])
     if len(forces):
         paths.append(_actuator_plot(

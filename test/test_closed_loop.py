@@ -126,3 +126,22 @@ def test_the_readme_shows_what_the_demo_prints(capfd):
         for want, got in zip(NUMBER.findall(line), NUMBER.findall(matches[0])):
             digits = len(want.split('.')[1]) if '.' in want else 0
             assert abs(float(want) - float(got)) <= 1.5 * 10 ** -digits, (line, matches[0])
+
+
+@pytest.mark.parametrize('config', CONFIGS)
+def test_move_mode_streams_smooth_moves_within_the_leg_limits(config):
+    """The demo's default: targets far apart, each a move streamed at 1 kHz by ik_node."""
+    report = run_closed_loop(CONFIG_DIR / config, duration=3.0, mode='move')
+    c = report.commands
+    assert report.mode == 'move' and report.targets == 2
+    assert c.moves == 2 and c.refused == 0 and report.limits_hit == {}
+    # the commanded legs keep the move limits, and the limits are what shaped the moves
+    assert 0.5 * c.speed_limit < c.peak_speed <= c.speed_limit * (1 + 1e-6)
+    assert c.peak_acceleration <= c.acceleration_limit * (1 + 1e-6)
+    assert c.slowed and all(0.0 < s < 1.0 for s, _ in c.slowed)
+    rows = np.asarray(report.series['commands'])
+    n = len(report.actuator_names)
+    assert len(rows) > 1000 and np.all(rows[-1, 1 + n:] == 0.0)     # the last move ended
+    assert set(report.fk_status) == {'ok'}
+    assert report.position_error_rms < POSITION_RMS and report.angle_error_rms < ANGLE_RMS
+    assert report.peak_force > 0.0

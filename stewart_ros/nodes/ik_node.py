@@ -85,11 +85,11 @@ class IKNode(Node):
         self._twist_time_ns = 0
         self._last_pose = self._last_lengths = None
         # The motion layer: frames, soft limits; in move mode the generator, at home.
-        self._config = ik_params.motion_config(values_of(self.params), self.mechanism)
-        self._space = self.mechanism.move_space(self._config)
+        self.motion_config = ik_params.motion_config(values_of(self.params), self.mechanism)
+        self._space = self.mechanism.move_space(self.motion_config)
         self.motion = None
-        if self._config.mode == MOVE:
-            self.motion = ik_params.start_generator(self._config, self.mechanism)
+        if self.motion_config.mode == MOVE:
+            self.motion = ik_params.start_generator(self.motion_config, self.mechanism)
         self._planner = BackgroundPlanner()
         self._cycles = self._late_cycles = 0
         self._cycle_ns = None           # steady time of the last cycle of a running stream
@@ -119,7 +119,7 @@ class IKNode(Node):
                                suffix='; nothing commanded', counters=_COUNTERS)
         self._messages = SetpointMessages(self._names, self._base_frame)
         # The command stream runs while a motion does (canceled at rest).
-        self._command_timer = self.create_timer(self._config.period, self._on_command_cycle)
+        self._command_timer = self.create_timer(self.motion_config.period, self._on_command_cycle)
         self._command_timer.cancel()
         self.parameters.timer('diagnostics_period', self._publish_diagnostics)
 
@@ -161,11 +161,11 @@ class IKNode(Node):
             sp = self.motion.setpoint
             self._last_pose = tuple(sp.position) + tuple(sp.quaternion)
             self._last_lengths = list(sp.actuator_positions)
-        self._config = ik_params.motion_config(values_of(new), self.mechanism)
-        self._space = self.mechanism.move_space(self._config)
+        self.motion_config = ik_params.motion_config(values_of(new), self.mechanism)
+        self._space = self.mechanism.move_space(self.motion_config)
         self.motion = None
-        if self._config.mode == MOVE:
-            self.motion = ik_params.start_generator(self._config, self.mechanism, *pose)
+        if self.motion_config.mode == MOVE:
+            self.motion = ik_params.start_generator(self.motion_config, self.mechanism, *pose)
 
     def prepare_to_deactivate(self) -> str | None:
         """
@@ -197,7 +197,7 @@ class IKNode(Node):
 
     def _on_target(self, msg: PoseStamped) -> None:
         self.report.received += 1
-        frame, config = msg.header.frame_id, self._config
+        frame, config = msg.header.frame_id, self.motion_config
         try:
             kind = config.frame_kind(frame, self._base_frame)
         except ValueError:
@@ -226,7 +226,7 @@ class IKNode(Node):
 
     def _platform_pose(self, kind: str, pose) -> tuple:
         """Return the platform pose ``X_BP`` a work or tool target asks for (7 values)."""
-        frames = self._config.frames
+        frames = self.motion_config.frames
         current = frames.tool_pose(*self._commanded_pose())
         target = self._space.target(kind, pose[:3], pose[3:], current, current[1])
         p_BP, q_BP = frames.platform_pose(*target.reached)
@@ -240,9 +240,9 @@ class IKNode(Node):
             twist = None
         answer = self._solve(*pose, twist)
         violations = answer.violations
-        if not violations and self._config.cartesian.active:
+        if not violations and self.motion_config.cartesian.active:
             reached = answer.reached or (pose[:3], pose[3:])
-            violations = self._config.cartesian_violations(*reached)
+            violations = self.motion_config.cartesian_violations(*reached)
         if violations:
             self.report.reject('limits', 'target unreachable: ' + '; '.join(
                 map(str, violations)), details=_violation_details(violations))
@@ -274,7 +274,7 @@ class IKNode(Node):
 
     def _request_move(self, pose, kind: str) -> None:
         """Plan a move now (at rest, or without lead) or in the worker (during a motion)."""
-        lead = round(self.params.move_plan_lead * self._config.command_rate)
+        lead = round(self.params.move_plan_lead * self.motion_config.command_rate)
         if lead <= 0 or not (self.motion.busy or self._planner.busy):
             self._take(MoveRequest(pose[:3], pose[3:], kind, 0),
                        self.motion.prepare(pose[:3], pose[3:], kind))
@@ -318,7 +318,7 @@ class IKNode(Node):
         if self._cycle_ns is not None:
             gap = (now - self._cycle_ns) * 1e-9
             self._max_gap = max(self._max_gap, gap)
-            self._late_cycles += gap > 1.5 * self._config.period
+            self._late_cycles += gap > 1.5 * self.motion_config.period
         self._cycle_ns = now
         stamp = self.get_clock().now().to_msg()
         messages = self._messages
@@ -401,7 +401,7 @@ class IKNode(Node):
 
     def _publish_diagnostics(self) -> None:
         report = self.report
-        values = {'motion_mode': self._config.mode, **report.counter_values()}
+        values = {'motion_mode': self.motion_config.mode, **report.counter_values()}
         pose, lengths = self._last_pose, self._last_lengths
         if self.motion is not None:
             values.update(self._motion_values())
