@@ -29,6 +29,7 @@ SUITES = {
     'motion': 'hexapod.yaml',
     'nodes': 'hexapod.yaml',
     'soak': 'hexapod.yaml',
+    'move_soak': 'hexapod.yaml',
     'rate': 'hexapod.yaml',
 }
 

@@ -18,10 +18,11 @@ twist is known, stamp of the target); a 3-PRS publishes the pose reached on
 ``reachable_pose`` (PoseStamped). ``motion_mode`` move: each target starts a smooth,
 jerk-limited move from the commanded state, pre-checked against every limit, streamed at
 ``command_rate`` while it runs (stamps of the node clock): positions and rates on
-``leg_lengths`` and ``leg_length_commands``, the platform pose on ``commanded_pose``
-(PoseStamped, base frame) and the pose, twist and acceleration on
-``commanded_trajectory`` (trajectory_msgs/MultiDOFJointTrajectory, one point: remap
-dynamics_node's desired_trajectory onto it for feed-forward forces). Service ``stop``
+``leg_lengths`` and ``leg_length_commands``; when they have subscribers, the platform pose
+on ``commanded_pose`` (PoseStamped, base frame) and the pose, twist and acceleration on
+``commanded_trajectory`` (trajectory_msgs/MultiDOFJointTrajectory, one point, every
+``commanded_trajectory_decimation`` cycles: remap dynamics_node's desired_trajectory onto
+it for feed-forward forces). Service ``stop``
 (std_srvs/Trigger) brings a motion to rest within the limits; the progress of a move is on
 ``/diagnostics``.
 
@@ -325,7 +326,8 @@ class IKNode(Node):
         messages.fill(sp, stamp)
         self._lengths_pub.publish(messages.lengths)
         self._commands_pub.publish(messages.commands)
-        self._pose_pub.publish(messages.pose)
+        if self._pose_pub.get_subscription_count():
+            self._pose_pub.publish(messages.pose)
         self._cycles += 1
         if self._cycles % self.params.commanded_trajectory_decimation == 0 and \
                 self._trajectory_pub.get_subscription_count():
