@@ -12,7 +12,6 @@ import numpy as np
 from numpy.testing import assert_allclose
 from scipy.spatial.transform import Rotation
 from sensor_msgs.msg import JointState
-from trajectory_msgs.msg import MultiDOFJointTrajectory
 
 from stewart_ros.core.hexapod import ik
 from stewart_ros.nodes.dynamics_node import DynamicsNode
@@ -22,6 +21,7 @@ from support.motion_cases import homogeneous
 from support.ros_harness import overrides, RosHarness
 from test_ik_move_node import (HEXAPOD, HEXAPOD_FILE, pose_msg, positions, quat, quaternions,
                                Rig, status_values)
+from trajectory_msgs.msg import MultiDOFJointTrajectory
 
 WORK = (0.02, -0.01, 0.3, *Rotation.from_euler('z', 0.4).as_quat())
 TOOL = (0.01, 0.02, 0.05, *Rotation.from_euler('x', 0.1).as_quat())
@@ -53,8 +53,8 @@ def test_servo_targets_in_the_work_and_tool_frames():
         # the platform frame is still the base frame's: unchanged servo behaviour
         target.publish(pose_msg(HEXAPOD.home_position, (0.0, 0.0, 0.0, 1.0), 'base'))
         assert ros.wait_for(lambda: len(lengths) == 3)
-        assert_allclose(lengths[2].position, ik.leg_lengths(HEXAPOD, HEXAPOD.home_position,
-                                                             np.eye(3)), atol=1e-12)
+        home = ik.leg_lengths(HEXAPOD, HEXAPOD.home_position, np.eye(3))
+        assert_allclose(lengths[2].position, home, atol=1e-12)
 
 
 def test_servo_refuses_a_target_outside_a_cartesian_soft_limit():

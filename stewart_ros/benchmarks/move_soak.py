@@ -34,6 +34,8 @@ from std_srvs.srv import Trigger
 
 from stewart_ros.benchmarks.timing import Row
 from stewart_ros.core.params import load_params_file
+from stewart_ros.nodes.ik_node import IKNode
+from stewart_ros.nodes.spin import make_executor
 from stewart_ros.parameters import parameter_overrides
 
 RATE = 1000.0
@@ -42,7 +44,7 @@ DISTANCE = 0.03
 
 
 def _bare_node(context):
-    """A node whose 1 kHz timer publishes one constant command per tick (the baseline)."""
+    """Return a node whose 1 kHz timer publishes one constant command per tick (baseline)."""
     node = rclpy.create_node('bare_timer', context=context)
     pub = node.create_publisher(Float64MultiArray, 'leg_length_commands', QoSProfile(
         depth=1000, reliability=ReliabilityPolicy.RELIABLE))
@@ -53,8 +55,6 @@ def _bare_node(context):
 
 def _serve(config: str, duration: float, ready, stop, bare: bool = False) -> None:
     """Run ik_node in move mode (or the bare timer) until ``stop`` is set (a child process)."""
-    from stewart_ros.nodes.ik_node import IKNode
-    from stewart_ros.nodes.spin import make_executor
     params = dict(load_params_file(config))
     params.update(motion_mode='move', command_rate=RATE, diagnostics_period=0.5,
                   qos_depth=1000, max_linear_velocity=DISTANCE / (duration + 5.0),

@@ -449,6 +449,7 @@ class IKNode(Node):
             values['motion_fault'] = '; '.join(map(str, status.fault))
         return values
 
+
 def main(args=None) -> None:
     """Console entry point ``ik_node``."""
     exit_with(run(IKNode, args))

@@ -9,7 +9,7 @@ Cartesian soft limits, the bounds of a move) and two of the move mode's stream.
 """
 
 from stewart_ros.core.motion.moves import MotionError, MotionGenerator
-from stewart_ros.core.motion.params import (MOTION_PARAMETERS, motion_config_from_parameters,
+from stewart_ros.core.motion.params import (motion_config_from_parameters, MOTION_PARAMETERS,
                                             MotionConfig, MotionParameterError, MOVE)
 from stewart_ros.core.params import DOUBLE, INTEGER, ParamSpec, Problem
 

@@ -19,9 +19,9 @@ from array import array
 from geometry_msgs.msg import PoseStamped, Transform, Twist
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
-from trajectory_msgs.msg import MultiDOFJointTrajectory, MultiDOFJointTrajectoryPoint
 
 from stewart_ros.nodes.conversions import write_pose
+from trajectory_msgs.msg import MultiDOFJointTrajectory, MultiDOFJointTrajectoryPoint
 
 
 def _write_twist(msg: Twist, values) -> None:
