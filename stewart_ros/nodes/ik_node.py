@@ -32,7 +32,6 @@ and reports the leg and limit on ``/diagnostics``.
 """
 
 import math
-import time
 
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseStamped, TwistStamped
@@ -52,8 +51,9 @@ from stewart_ros.nodes import ik_params
 from stewart_ros.nodes.conversions import (invalid_query_status, MessageError, POINT_FIELDS,
                                            pose_arrays, pose_stamped, quoted,
                                            reachability_status, trajectory_arrays)
+from stewart_ros.nodes.ik_moves import MOVE_IN_PROGRESS, MoveMode, violation_details
 from stewart_ros.nodes.main import exit_with, run
-from stewart_ros.nodes.move_planner import BackgroundPlanner, MoveRequest
+from stewart_ros.nodes.move_planner import BackgroundPlanner
 from stewart_ros.nodes.qos import command_qos, data_publisher, data_subscription
 from stewart_ros.nodes.reporting import OK, Reporter, WARN
 from stewart_ros.nodes.setpoint_messages import SetpointMessages
@@ -62,17 +62,9 @@ from trajectory_msgs.msg import MultiDOFJointTrajectory
 
 _COUNTERS = {'received': 'targets_received', 'accepted': 'targets_accepted',
              'rejected': 'targets_rejected'}
-#: Why ``prepare_to_deactivate`` refuses, and motion parameters cannot change, during a move.
-MOVE_IN_PROGRESS = 'a move is in progress; call stop and deactivate at rest'
-#: A re-plan whose pre-check outlasts this many command cycles of lead is refused.
-MAX_LEAD_CYCLES = 100_000
 
 
-def _violation_details(violations) -> dict:
-    return {f'violation.{v.leg_name}.{v.limit}': v.value for v in violations}
-
-
-class IKNode(Node):
+class IKNode(MoveMode, Node):
     """Inverse-kinematics node of a parallel manipulator (hexapod or 3-PRS)."""
 
     def __init__(self, **kwargs):
@@ -168,17 +160,6 @@ class IKNode(Node):
         if self.motion_config.mode == MOVE:
             self.motion = ik_params.start_generator(self.motion_config, self.mechanism, *pose)
 
-    def prepare_to_deactivate(self) -> str | None:
-        """
-        Tell whether the node may be deactivated now: None at rest, else why not.
-
-        Servo mode is always at rest (nothing moves on its own); in move mode a motion that
-        runs, or a target being planned, refuses with :data:`MOVE_IN_PROGRESS`.
-        """
-        if self.motion is None or not (self.motion.busy or self._planner.busy):
-            return None
-        return MOVE_IN_PROGRESS
-
     # --- inputs --------------------------------------------------------------------------
 
     def _on_twist(self, msg: TwistStamped) -> None:
@@ -246,7 +227,7 @@ class IKNode(Node):
             violations = self.motion_config.cartesian_violations(*reached)
         if violations:
             self.report.reject('limits', 'target unreachable: ' + '; '.join(
-                map(str, violations)), details=_violation_details(violations))
+                map(str, violations)), details=violation_details(violations))
             return
         if answer.rates is not None and not all(math.isfinite(v) for v in answer.rates):
             self._twist = None
@@ -270,90 +251,6 @@ class IKNode(Node):
         self.report.accepted += 1
         self._last_pose = pose
         self._last_lengths = lengths
-
-    # --- move mode -----------------------------------------------------------------------
-
-    def _request_move(self, pose, kind: str) -> None:
-        """Plan a move now (at rest, or without lead) or in the worker (during a motion)."""
-        lead = round(self.params.move_plan_lead * self.motion_config.command_rate)
-        if lead <= 0 or not (self.motion.busy or self._planner.busy):
-            self._take(MoveRequest(pose[:3], pose[3:], kind, 0),
-                       self.motion.prepare(pose[:3], pose[3:], kind))
-        else:
-            self._planner.submit(self.motion, MoveRequest(pose[:3], pose[3:], kind, lead))
-        if self._command_timer.is_canceled() and (self.motion.busy or self._planner.busy):
-            self._cycle_ns = None
-            self._command_timer.reset()
-
-    def _take(self, request: MoveRequest, prepared) -> None:
-        """Adopt a prepared move, or report why not (planned too late: again, lead doubled)."""
-        plan = prepared.result
-        if not plan.accepted:
-            details = _violation_details(plan.violations)
-            if plan.first_failure_time is not None:
-                details['first_failure_time'] = plan.first_failure_time
-            self.report.reject('move', plan.reason, details=details)
-            return
-        if self.motion.adopt(prepared):
-            self.report.accepted += 1
-        elif request.lead and request.lead < MAX_LEAD_CYCLES:
-            self._planner.submit(self.motion, MoveRequest(
-                request.position, request.quaternion, request.kind, 2 * request.lead))
-        else:
-            self.report.reject('move', 'the move was planned for a cycle that has passed')
-
-    def _on_command_cycle(self) -> None:
-        """Step the motion by one command period and publish its setpoint."""
-        if self.motion is None:
-            self._command_timer.cancel()
-            return
-        done = self._planner.poll()
-        if done is not None:
-            self._take(*done)
-        if not self.motion.busy:
-            if not self._planner.busy:
-                self._command_timer.cancel()
-            return
-        sp = self.motion.step()
-        now = time.monotonic_ns()
-        if self._cycle_ns is not None:
-            gap = (now - self._cycle_ns) * 1e-9
-            self._max_gap = max(self._max_gap, gap)
-            self._late_cycles += gap > 1.5 * self.motion_config.period
-        self._cycle_ns = now
-        stamp = self.get_clock().now().to_msg()
-        messages = self._messages
-        messages.fill(sp, stamp)
-        self._lengths_pub.publish(messages.lengths)
-        self._commands_pub.publish(messages.commands)
-        if self._pose_pub.get_subscription_count():
-            self._pose_pub.publish(messages.pose)
-        self._cycles += 1
-        if self._cycles % self.params.commanded_trajectory_decimation == 0 and \
-                self._trajectory_pub.get_subscription_count():
-            messages.fill_trajectory(sp, stamp)
-            self._trajectory_pub.publish(messages.trajectory)
-        if sp.violations:
-            self.report.reject('move', 'the motion was aborted and holds the last '
-                               'commanded pose: the next cycle would violate ' + '; '.join(
-                                   map(str, sp.violations)),
-                               details=_violation_details(sp.violations))
-        if not self.motion.busy:
-            self._cycle_ns = None
-
-    def _on_stop(self, request, response):
-        if self.motion is None:
-            response.success = True
-            response.message = 'servo mode: nothing moves on its own'
-            return response
-        self._planner.cancel()
-        plan = self.motion.stop()
-        response.success = True
-        response.message = (f'stopping: at rest in {plan.duration:.6g} s'
-                            if self.motion.busy else 'at rest')
-        if plan.reason:
-            response.message += f' ({plan.reason})'
-        return response
 
     def destroy_node(self):
         """Stop the planning thread, then destroy the node."""
@@ -430,24 +327,6 @@ class IKNode(Node):
             level = OK
             message = 'tracking targets' if report.accepted else 'waiting for target_pose'
         report.publish(level, message, values)
-
-    def _motion_values(self) -> dict:
-        """Return the diagnostic values of move mode: the motion's progress, the stream."""
-        status = self.motion.status()
-        values = {'motion_state': status.state, 'move_elapsed': status.elapsed,
-                  'move_remaining': status.remaining, 'move_duration': status.duration,
-                  'move_scale': status.scale, 'command_cycles': self._cycles,
-                  'late_command_cycles': self._late_cycles,
-                  'max_command_gap': self._max_gap}
-        last = status.last_plan
-        if last is not None:
-            values.update(last_plan=f'{last.kind} {"accepted" if last.accepted else "refused"}',
-                          last_plan_duration=last.duration, last_plan_scale=last.scale)
-            if last.limiting:
-                values['last_plan_limiting'] = last.limiting
-        if status.fault:
-            values['motion_fault'] = '; '.join(map(str, status.fault))
-        return values
 
 
 def main(args=None) -> None:
