@@ -21,6 +21,7 @@ whose 1 kHz timer publishes one constant ``leg_length_commands`` per tick (what 
 machine's scheduling allows a Python timer, whatever the node computes).
 """
 
+from contextlib import contextmanager
 import multiprocessing
 import time
 
@@ -90,42 +91,16 @@ def _spin_until(executor, predicate, timeout: float) -> bool:
     return predicate()
 
 
-def _bare_rate(config, duration: float) -> float:
-    """Rate (Hz) at which a probe receives the bare 1 kHz timer's messages."""
+@contextmanager
+def _session(config, duration: float, bare: bool):
+    """
+    Start the server process and a probe counting its ``leg_length_commands``.
+
+    Yields ``(executor, probe node, received)`` (``received[0]``: messages so far).
+    """
     spawn = multiprocessing.get_context('spawn')
     ready, stop = spawn.Event(), spawn.Event()
-    server = spawn.Process(target=_serve, args=(str(config), duration, ready, stop, True))
-    server.start()
-    context = Context()
-    rclpy.init(context=context)
-    probe = rclpy.create_node('move_soak_baseline', context=context)
-    executor = rclpy.executors.SingleThreadedExecutor(context=context)
-    executor.add_node(probe)
-    try:
-        received = [0]
-        probe.create_subscription(Float64MultiArray, 'leg_length_commands',
-                                  lambda _: received.__setitem__(0, received[0] + 1),
-                                  QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE))
-        if not (ready.wait(60.0) and _spin_until(executor, lambda: received[0] > 0, 30.0)):
-            raise RuntimeError('the bare timer did not come up')
-        t0, n0 = time.monotonic(), received[0]
-        _spin_until(executor, lambda: False, duration)
-        return (received[0] - n0) / (time.monotonic() - t0)
-    finally:
-        stop.set()
-        server.join(30.0)
-        probe.destroy_node()
-        executor.shutdown()
-        rclpy.try_shutdown(context=context)
-
-
-def run(config, quick: bool = False) -> list:
-    """Soak ``ik_node``'s move stream; return the rows."""
-    duration = 3.0 if quick else 120.0
-    baseline = _bare_rate(config, duration)
-    spawn = multiprocessing.get_context('spawn')
-    ready, stop = spawn.Event(), spawn.Event()
-    server = spawn.Process(target=_serve, args=(str(config), duration, ready, stop))
+    server = spawn.Process(target=_serve, args=(str(config), duration, ready, stop, bare))
     server.start()
     context = Context()
     rclpy.init(context=context)
@@ -137,37 +112,59 @@ def run(config, quick: bool = False) -> list:
         probe.create_subscription(Float64MultiArray, 'leg_length_commands',
                                   lambda _: received.__setitem__(0, received[0] + 1),
                                   QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE))
-        diagnostics = []
-        probe.create_subscription(DiagnosticArray, '/diagnostics', diagnostics.append, 100)
-        target = probe.create_publisher(PoseStamped, 'target_pose', 10)
-        client = probe.create_client(Trigger, 'stop')
-        if not (ready.wait(60.0) and _spin_until(
-                executor, lambda: target.get_subscription_count() and client.service_is_ready()
-                and probe.count_publishers('leg_length_commands'), 30.0)):
-            raise RuntimeError('ik_node did not come up')
-        home = load_params_file(config)['home_pose']
-        msg = PoseStamped()
-        msg.header.frame_id = ''
-        msg.pose.position.x = float(home[0]) + DISTANCE
-        msg.pose.position.y, msg.pose.position.z = float(home[1]), float(home[2])
-        msg.pose.orientation.w = 1.0
-        target.publish(msg)
-        _spin_until(executor, lambda: received[0] > 0, 10.0)
-        t0, n0 = time.monotonic(), received[0]
-        _spin_until(executor, lambda: False, duration)
-        rate = (received[0] - n0) / (time.monotonic() - t0)
-        future = client.call_async(Trigger.Request())
-        _spin_until(executor, future.done, 10.0)
-        _spin_until(executor, lambda: _values(diagnostics).get('motion_state') == 'idle'
-                    and int(_values(diagnostics).get('command_cycles', -1)) == received[0],
-                    5.0)
-        values = _values(diagnostics)
+        if not ready.wait(60.0):
+            raise RuntimeError('the node process did not come up')
+        yield executor, probe, received
     finally:
         stop.set()
         server.join(30.0)
         probe.destroy_node()
         executor.shutdown()
         rclpy.try_shutdown(context=context)
+
+
+def _rate_over(executor, received, duration: float) -> float:
+    """Spin for ``duration`` s; return the rate (Hz) of the messages received meanwhile."""
+    t0, n0 = time.monotonic(), received[0]
+    _spin_until(executor, lambda: False, duration)
+    return (received[0] - n0) / (time.monotonic() - t0)
+
+
+def _bare_rate(config, duration: float) -> float:
+    """Rate (Hz) at which a probe receives the bare 1 kHz timer's messages."""
+    with _session(config, duration, True) as (executor, _, received):
+        if not _spin_until(executor, lambda: received[0] > 0, 30.0):
+            raise RuntimeError('the bare timer did not come up')
+        return _rate_over(executor, received, duration)
+
+
+def run(config, quick: bool = False) -> list:
+    """Soak ``ik_node``'s move stream; return the rows."""
+    duration = 3.0 if quick else 120.0
+    baseline = _bare_rate(config, duration)
+    with _session(config, duration, False) as (executor, probe, received):
+        diagnostics = []
+        probe.create_subscription(DiagnosticArray, '/diagnostics', diagnostics.append, 100)
+        target = probe.create_publisher(PoseStamped, 'target_pose', 10)
+        client = probe.create_client(Trigger, 'stop')
+        if not _spin_until(executor, lambda: target.get_subscription_count()
+                           and client.service_is_ready()
+                           and probe.count_publishers('leg_length_commands'), 30.0):
+            raise RuntimeError('ik_node did not come up')
+        home = load_params_file(config)['home_pose']
+        msg = PoseStamped()
+        msg.pose.position.x = float(home[0]) + DISTANCE
+        msg.pose.position.y, msg.pose.position.z = float(home[1]), float(home[2])
+        msg.pose.orientation.w = 1.0
+        target.publish(msg)
+        _spin_until(executor, lambda: received[0] > 0, 10.0)
+        rate = _rate_over(executor, received, duration)
+        future = client.call_async(Trigger.Request())
+        _spin_until(executor, future.done, 10.0)
+        _spin_until(executor, lambda: _values(diagnostics).get('motion_state') == 'idle'
+                    and int(_values(diagnostics).get('command_cycles', -1)) == received[0],
+                    5.0)
+        values = _values(diagnostics)
     cycles = int(values.get('command_cycles', 0))
     label = f'ik_node move stream @ {RATE:.0f} Hz, {duration:.0f} s'
     return [Row(f'{label}: rate', rate, 'Hz', 0.999 * RATE, 'bare 1 kHz rclpy timer', baseline,
