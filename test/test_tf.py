@@ -25,9 +25,7 @@ from scipy.spatial.transform import Rotation
 from sensor_msgs.msg import JointState
 
 from stewart_ros.core.hexapod.params import geometry_from_file
-from stewart_ros.core.motion.params import MOTION_PARAMETERS
 from stewart_ros.core.tracking import TrackStatus
-from stewart_ros.nodes import fk_params
 from stewart_ros.nodes import tf as node_tf
 from stewart_ros.nodes.fk_node import FKNode
 from stewart_ros.nodes.marker_node import MarkerNode
@@ -41,7 +39,6 @@ HEXAPOD = geometry_from_file(HEXAPOD_FILE)
 TF2_ROS = importlib.util.find_spec('tf2_ros') is not None
 NO_TF2_REASON = ('tf2_ros is not importable here: the ROS 2 Jazzy wheels on PyPI do not '
                  'include tf2_ros/tf2_msgs (a ROS installation has them)')
-TOOL_SPECS = tuple(s for s in MOTION_PARAMETERS if s.name in ('tool_frame', 'tool_frame_pose'))
 
 
 class FakeTF2:
@@ -144,8 +141,10 @@ def test_transform_stamped_holds_the_pose_of_the_child_in_the_parent():
 
 def test_each_ok_estimate_is_broadcast_as_base_to_platform(ros, fake_tf2):
     start(ros)
-    assert [topic for topic, node in fake_tf2.created] == ['/tf']
-    assert fake_tf2.created[0][1] is ros.node
+    # The pose on /tf; the tool frame (declared with a default: the platform's own pose)
+    # once on /tf_static.
+    assert [topic for topic, node in fake_tf2.created] == ['/tf', '/tf_static']
+    assert {node for _, node in fake_tf2.created} == {ros.node}
     poses = list(path(6))
     for k, (p, q) in enumerate(poses):
         measure(ros, p, q, sec=20, nanosec=10_000_000 * k)
@@ -167,7 +166,9 @@ def test_each_ok_estimate_is_broadcast_as_base_to_platform(ros, fake_tf2):
         assert_allclose(leg_lengths(HEXAPOD, position, quaternion),
                         leg_lengths(HEXAPOD, p, q), atol=1e-9)
     assert [stamp_of(t.header) for t in sent] == [(20, 10_000_000 * k) for k in range(6)]
-    assert fake_tf2.on('/tf_static') == []      # no tool parameters on fk_node
+    (tool,) = fake_tf2.on('/tf_static')           # the default tool frame: the platform's
+    assert (tool.header.frame_id, tool.child_frame_id) == ('platform', 'tool')
+    assert [v.tolist() for v in transform_arrays(tool)] == [[0.0] * 3, [0.0, 0.0, 0.0, 1.0]]
     assert ros.wait_for(lambda: tf_value(ros) == 'broadcasting base -> platform')
 
 
@@ -238,13 +239,7 @@ def test_without_tf2_ros_the_node_says_so_and_has_no_tf_topic(ros):
     assert ros.node.tf.sent == 0
 
 
-@pytest.fixture
-def tool_parameters(monkeypatch):
-    """Declare the tool frame parameters on fk_node, as the motion layer does."""
-    monkeypatch.setattr(fk_params, 'PARAMETERS', fk_params.PARAMETERS + TOOL_SPECS)
-
-
-def test_the_tool_frame_is_a_static_transform_on_the_platform(ros, fake_tf2, tool_parameters):
+def test_the_tool_frame_is_a_static_transform_on_the_platform(ros, fake_tf2):
     # The tool 0.1 m above the platform, turned 90 degrees about its z axis; the quaternion
     # given off unit norm by 1e-7 (the node sends it normalised).
     q_PT = Rotation.from_euler('z', 90, degrees=True).as_quat() * (1 + 1e-7)
@@ -278,7 +273,7 @@ def test_the_tool_frame_is_a_static_transform_on_the_platform(ros, fake_tf2, too
 
 @pytest.mark.parametrize('frame', ['platform', 'base'])
 def test_a_tool_frame_named_as_the_platform_or_base_is_not_broadcast(ros, fake_tf2,
-                                                                     tool_parameters, frame):
+                                                                     frame):
     start(ros, tool_frame=frame, tool_frame_pose=[0.0, 0.0, 0.1, 0.0, 0.0, 0.0, 1.0])
     assert fake_tf2.on('/tf_static') == []
     measure(ros, *next(path(1)), sec=5, nanosec=0)
@@ -286,7 +281,7 @@ def test_a_tool_frame_named_as_the_platform_or_base_is_not_broadcast(ros, fake_t
 
 
 @pytest.mark.skipif(not TF2_ROS, reason=NO_TF2_REASON)
-def test_the_broadcast_reaches_a_tf2_listener(ros, tool_parameters):
+def test_the_broadcast_reaches_a_tf2_listener(ros):
     import rclpy.time
     import tf2_ros
 

@@ -16,7 +16,6 @@ from stewart_ros.core.motion.targets import platform_target, TargetError
 from stewart_ros.core.params import ConfigError, LENGTH_BOUND, load_params_file
 from stewart_ros.core.pose import PoseError, validate_pose
 from stewart_ros.nodes.gate import check_parameters, UNKNOWN_HINT
-from stewart_ros.nodes.specs import node_parameter_modules
 
 
 #: Exit status after the reader of the output went away (128 + SIGPIPE).
@@ -136,18 +135,13 @@ def add_frame_options(parser, *, targets: bool = False) -> None:
                         'tool_frame_pose of the params file, else identity)')
 
 
-def _declared_by_a_node() -> set:
-    return {s.name for m in node_parameter_modules().values() for s in m.PARAMETERS}
-
-
 def load_motion(args):
     """
     Return ``(mechanism, motion config)`` of ``--config`` and the frame options.
 
     The motion parameters of the file (frames, Cartesian soft limits, ...:
-    :data:`~stewart_ros.core.motion.params.MOTION_PARAMETERS`) are read as a node that
-    declares them reads them, whether or not a node of the suite declares them yet; the
-    rest of the file goes through the IK node's start-up gate. ``--work-frame-pose`` and
+    :data:`~stewart_ros.core.motion.params.MOTION_PARAMETERS`) are read as ``ik_node``
+    reads them, after the whole file has passed its start-up gate. ``--work-frame-pose`` and
     ``--tool-frame-pose`` replace the file's frames. Prints why not and returns None when
     anything is invalid.
     """
@@ -156,8 +150,7 @@ def load_motion(args):
     except ConfigError as err:
         fail(str(err))
         return None
-    own = MOTION_PARAMETER_NAMES - _declared_by_a_node()
-    checked = _gate(args.config, {k: v for k, v in params.items() if k not in own}, 'ik_node')
+    checked = _gate(args.config, params, 'ik_node')
     if checked is None:
         return None
     values = {k: v for k, v in params.items() if k in MOTION_PARAMETER_NAMES}

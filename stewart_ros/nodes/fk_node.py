@@ -23,6 +23,8 @@ frame) when a pose is accepted, ``fk_solutions`` (geometry_msgs/PoseArray, every
 when every mode was computed and the topic has a subscriber, ``estimated_twist``
 (geometry_msgs/TwistStamped) when the measurement carries leg velocities (``J^-1 ldot`` at
 the estimated pose), and
+``estimated_tool_pose`` (PoseStamped, frame ``work_frame``: the pose of the tool frame in
+the work frame, from ``work_frame_pose`` and ``tool_frame_pose``) when it has a subscriber,
 ``/diagnostics`` (method, status, number of modes, chosen index, distance to the next
 mode, residual, Jacobian condition number, solve time, TF state). With ``publish_tf`` and
 where tf2_ros can be imported, broadcasts each estimate of status ok as the transform
@@ -86,7 +88,15 @@ class FKNode(Node):
         self._last = None               # last TrackResult
         self._solve_us = math.nan
         self.tf = None                  # TFBroadcast, made with the interfaces
+        self._frames = fk_params.make_frames(values_of(p))
         self.create_interfaces()
+
+    def apply_parameters(self, old, new) -> None:
+        """Take new work and tool frames (checked by the on-set callback); re-send TF's."""
+        self._frames = fk_params.make_frames(values_of(new))
+        self._tool_msg.header.frame_id = new.work_frame
+        if self.tf is not None:
+            self.tf.send_tool()
 
     def create_interfaces(self) -> None:
         """Create the publishers, subscriptions, service and timers (all of them: here)."""
@@ -94,6 +104,7 @@ class FKNode(Node):
         self._pose_pub = data_publisher(self, PoseStamped, 'estimated_pose', qos)
         self._solutions_pub = data_publisher(self, PoseArray, 'fk_solutions', qos)
         self._twist_pub = data_publisher(self, TwistStamped, 'estimated_twist', qos)
+        self._tool_pub = data_publisher(self, PoseStamped, 'estimated_tool_pose', qos)
         data_subscription(self, JointState, 'joint_states', self._on_joint_states,
                           sensor_data_qos())
         self.create_service(Trigger, 'reacquire', self._on_reacquire)
@@ -108,6 +119,8 @@ class FKNode(Node):
         self._pose_pool = []
         self.tf = TFBroadcast(self, self.params.publish_tf, self.geometry.base_frame,
                               self.geometry.platform_frame)
+        self._tool_msg = PoseStamped()
+        self._tool_msg.header.frame_id = self.params.work_frame
         self.parameters.timer('diagnostics_period', self._publish_diagnostics)
 
     def _on_joint_states(self, msg: JointState) -> None:
@@ -153,6 +166,12 @@ class FKNode(Node):
             self._pose_pub.publish(out)
             if result.status is TrackStatus.OK:     # never an ambiguous pose on TF
                 self.tf.send(stamp, position, quaternion)
+            if self._tool_pub.get_subscription_count():
+                tool = self._tool_msg
+                tool.header.stamp = stamp
+                write_pose(tool.pose, *self._frames.tool_pose(result.position.tolist(),
+                                                              result.quaternion.tolist()))
+                self._tool_pub.publish(tool)
         if result.num_modes and result.every_mode and \
                 self._solutions_pub.get_subscription_count():
             self._publish_solutions(result, stamp)
@@ -197,11 +216,6 @@ class FKNode(Node):
         lin, ang = out.twist.linear, out.twist.angular
         lin.x, lin.y, lin.z, ang.x, ang.y, ang.z = (float(v) for v in twist)
         self._twist_pub.publish(out)
-
-    def apply_parameters(self, old, new) -> None:
-        """Re-send the static tool transform when the tool frame parameters changed."""
-        if self.tf is not None:
-            self.tf.send_tool()
 
     def _on_reacquire(self, request, response):
         self.tracker.reset()

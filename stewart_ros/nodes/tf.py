@@ -11,7 +11,8 @@ A node that has the parameter ``publish_tf`` (``fk_node``) keeps one :class:`TFB
   measurement's stamp, as ``estimated_pose``; a measurement without a stamp (zero) is
   stamped with its arrival on the node clock, since TF drops repeated stamps;
 * ``platform_frame -> tool_frame`` on ``/tf_static`` (``tool_frame_pose``, the pose of T in
-  P), only where the node declares the tool parameters: sent once, and again when they
+  P; fk_node declares it, identity by default; a node without the tool parameters sends
+  none): sent once, and again when they
   change (a static transform is latched: a listener that starts later gets it too).
 
 Both topics are absolute, as TF listeners and RViz expect (remap ``/tf:=tf`` and
