@@ -24,7 +24,8 @@ from std_srvs.srv import Trigger
 from stewart_ros.core import prs3
 from stewart_ros.core.hexapod import ik
 from stewart_ros.core.hexapod.params import geometry_from_file
-from stewart_ros.nodes.ik_node import IKNode, MOVE_IN_PROGRESS
+from stewart_ros.nodes.ik_moves import MOVE_IN_PROGRESS
+from stewart_ros.nodes.ik_node import IKNode
 from support.mechanisms import CONFIG_DIR
 from support.motion_cases import homogeneous
 from support.ros_harness import RosHarness

@@ -77,6 +77,24 @@ def test_servo_refuses_a_target_outside_a_cartesian_soft_limit():
         assert ros.wait_for(lambda: lengths)
 
 
+def test_reachability_queries_name_the_cartesian_soft_limits():
+    with RosHarness() as ros:
+        ros.add(IKNode, HEXAPOD_FILE, cartesian_max_tilt=0.05)
+        check = ros.probe.create_publisher(PoseStamped, 'check_pose', 10)
+        answers = ros.collect(DiagnosticArray, 'reachability')
+        assert ros.wait_for_subscribers(check)
+        # A tilt of 0.08 rad (by hand: the angle between the tool z axis and W's z axis)
+        # is beyond the limit; 0.04 rad is within; both are within the strokes.
+        for rotvec in ([0.08, 0.0, 0.0], [0.04, 0.0, 0.0]):
+            tilt = np.arccos(Rotation.from_rotvec(rotvec).apply([0.0, 0.0, 1.0])[2])
+            assert np.isclose(tilt, rotvec[0])
+            check.publish(pose_msg((0.0, 0.0, 0.58), quat(rotvec)))
+        assert ros.wait_for(lambda: len(answers) == 2)
+        beyond, within = ({kv.key: kv.value for kv in a.status[0].values} for a in answers)
+        assert 'violation.cartesian.tilt' in beyond, beyond
+        assert not any(k.startswith('violation.') for k in within), within
+
+
 def test_fk_node_publishes_the_tool_pose_in_the_work_frame():
     with RosHarness() as ros:
         ros.add(FKNode, HEXAPOD_FILE, work_frame_pose=list(WORK), tool_frame_pose=list(TOOL),

@@ -8,13 +8,20 @@ move mode runs (the node is the one class that uses it): a target becomes a prep
 (in the callback at rest, in the :class:`~stewart_ros.nodes.move_planner.BackgroundPlanner`
 during a motion), the command timer adopts it and publishes each setpoint
 (:class:`~stewart_ros.nodes.setpoint_messages.SetpointMessages`), ``stop`` brings the
-motion to rest. It uses the node's ``motion`` (the generator; None in servo mode),
-``motion_config``, ``params``, ``report``, its publishers and ``_command_timer``.
+motion to rest; the motion parameters change only at rest (``_check_motion_change``, the
+node's on-set check, and ``apply_parameters``). It uses the node's ``motion`` (the
+generator; None in servo mode), ``motion_config``, ``params``, ``report``, its publishers
+and ``_command_timer``.
 """
 
 import time
 
+from rcl_interfaces.msg import SetParametersResult
+
+from stewart_ros.core.motion.params import MotionParameterError, MOVE
+from stewart_ros.nodes import ik_params
 from stewart_ros.nodes.move_planner import MoveRequest
+from stewart_ros.nodes.snapshot import values_of
 
 #: Why ``prepare_to_deactivate`` refuses, and motion parameters cannot change, during a move.
 MOVE_IN_PROGRESS = 'a move is in progress; call stop and deactivate at rest'
@@ -29,6 +36,48 @@ def violation_details(violations) -> dict:
 
 class MoveMode:
     """The move-mode half of ``ik_node`` (a mixin of :class:`~rclpy.node.Node`)."""
+
+    def _commanded_pose(self) -> tuple:
+        """Return the platform pose commanded last ``(p_BP, q_BP)`` (home before any)."""
+        if self.motion is not None:
+            sp = self.motion.setpoint
+            return sp.position, sp.quaternion
+        if self._last_pose is not None:
+            return self._last_pose[:3], self._last_pose[3:]
+        return tuple(self.geometry.home_position), tuple(self.geometry.home_quaternion)
+
+    def _check_motion_change(self, params) -> SetParametersResult:
+        """Refuse a change of the motion parameters during a motion, or one no move starts."""
+        changes = {p.name: p.value for p in params if p.name in ik_params.MOTION_NAMES}
+        if not changes:
+            return SetParametersResult(successful=True)
+        if self.prepare_to_deactivate() is not None:
+            return SetParametersResult(successful=False, reason=f'{", ".join(changes)}: '
+                                       f'{MOVE_IN_PROGRESS} (motion parameters change only '
+                                       'at rest)')
+        try:
+            config = ik_params.motion_config({**values_of(self.params), **changes},
+                                             self.mechanism)
+            if config.mode == MOVE:
+                ik_params.start_generator(config, self.mechanism, *self._commanded_pose())
+        except MotionParameterError as err:
+            return SetParametersResult(successful=False, reason=str(err))
+        return SetParametersResult(successful=True)
+
+    def apply_parameters(self, old, new) -> None:
+        """Take new motion parameters (checked at rest by the on-set callback)."""
+        if all(getattr(old, n) == getattr(new, n) for n in ik_params.MOTION_NAMES):
+            return
+        pose = self._commanded_pose()
+        if self.motion is not None:
+            sp = self.motion.setpoint
+            self._last_pose = tuple(sp.position) + tuple(sp.quaternion)
+            self._last_lengths = list(sp.actuator_positions)
+        self.motion_config = ik_params.motion_config(values_of(new), self.mechanism)
+        self._space = self.mechanism.move_space(self.motion_config)
+        self.motion = None
+        if self.motion_config.mode == MOVE:
+            self.motion = ik_params.start_generator(self.motion_config, self.mechanism, *pose)
 
     def prepare_to_deactivate(self) -> str | None:
         """

@@ -36,22 +36,18 @@ import math
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseStamped, TwistStamped
 import numpy as np
-from rcl_interfaces.msg import SetParametersResult
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 from std_srvs.srv import Trigger
 
 from stewart_ros.core.motion.frames import BASE
-from stewart_ros.core.motion.params import MotionParameterError, MOVE
-from stewart_ros.core.pose import checked_pose, PoseError, validate_pose
-from stewart_ros.core.reachability import check_poses
-from stewart_ros.core.trajectory import check_increasing, SampleError
+from stewart_ros.core.motion.params import MOVE
+from stewart_ros.core.pose import checked_pose, PoseError
 from stewart_ros.nodes import ik_params
-from stewart_ros.nodes.conversions import (invalid_query_status, MessageError, POINT_FIELDS,
-                                           pose_arrays, pose_stamped, quoted,
-                                           reachability_status, trajectory_arrays)
-from stewart_ros.nodes.ik_moves import MOVE_IN_PROGRESS, MoveMode, violation_details
+from stewart_ros.nodes.conversions import pose_stamped, quoted
+from stewart_ros.nodes.ik_moves import MoveMode, violation_details
+from stewart_ros.nodes.ik_queries import ReachabilityQueries
 from stewart_ros.nodes.main import exit_with, run
 from stewart_ros.nodes.move_planner import BackgroundPlanner
 from stewart_ros.nodes.qos import command_qos, data_publisher, data_subscription
@@ -64,7 +60,7 @@ _COUNTERS = {'received': 'targets_received', 'accepted': 'targets_accepted',
              'rejected': 'targets_rejected'}
 
 
-class IKNode(MoveMode, Node):
+class IKNode(MoveMode, ReachabilityQueries, Node):
     """Inverse-kinematics node of a parallel manipulator (hexapod or 3-PRS)."""
 
     def __init__(self, **kwargs):
@@ -115,50 +111,6 @@ class IKNode(MoveMode, Node):
         self._command_timer = self.create_timer(self.motion_config.period, self._on_command_cycle)
         self._command_timer.cancel()
         self.parameters.timer('diagnostics_period', self._publish_diagnostics)
-
-    # --- parameters ----------------------------------------------------------------------
-
-    def _commanded_pose(self) -> tuple:
-        """Return the platform pose commanded last ``(p_BP, q_BP)`` (home before any)."""
-        if self.motion is not None:
-            sp = self.motion.setpoint
-            return sp.position, sp.quaternion
-        if self._last_pose is not None:
-            return self._last_pose[:3], self._last_pose[3:]
-        return tuple(self.geometry.home_position), tuple(self.geometry.home_quaternion)
-
-    def _check_motion_change(self, params) -> SetParametersResult:
-        """Refuse a change of the motion parameters during a motion, or one no move starts."""
-        changes = {p.name: p.value for p in params if p.name in ik_params.MOTION_NAMES}
-        if not changes:
-            return SetParametersResult(successful=True)
-        if self.prepare_to_deactivate() is not None:
-            return SetParametersResult(successful=False, reason=f'{", ".join(changes)}: '
-                                       f'{MOVE_IN_PROGRESS} (motion parameters change only '
-                                       'at rest)')
-        try:
-            config = ik_params.motion_config({**values_of(self.params), **changes},
-                                             self.mechanism)
-            if config.mode == MOVE:
-                ik_params.start_generator(config, self.mechanism, *self._commanded_pose())
-        except MotionParameterError as err:
-            return SetParametersResult(successful=False, reason=str(err))
-        return SetParametersResult(successful=True)
-
-    def apply_parameters(self, old, new) -> None:
-        """Take new motion parameters (checked at rest by the on-set callback)."""
-        if all(getattr(old, n) == getattr(new, n) for n in ik_params.MOTION_NAMES):
-            return
-        pose = self._commanded_pose()
-        if self.motion is not None:
-            sp = self.motion.setpoint
-            self._last_pose = tuple(sp.position) + tuple(sp.quaternion)
-            self._last_lengths = list(sp.actuator_positions)
-        self.motion_config = ik_params.motion_config(values_of(new), self.mechanism)
-        self._space = self.mechanism.move_space(self.motion_config)
-        self.motion = None
-        if self.motion_config.mode == MOVE:
-            self.motion = ik_params.start_generator(self.motion_config, self.mechanism, *pose)
 
     # --- inputs --------------------------------------------------------------------------
 
@@ -256,47 +208,6 @@ class IKNode(MoveMode, Node):
         """Stop the planning thread, then destroy the node."""
         self._planner.shutdown()
         return super().destroy_node()
-
-    def _on_check_pose(self, msg: PoseStamped) -> None:
-        self._answer_query(msg.header, 'check_pose', lambda: ([pose_arrays(msg.pose)], None))
-
-    def _on_check_trajectory(self, msg: MultiDOFJointTrajectory) -> None:
-        def poses():
-            arrays = trajectory_arrays(msg.points, 'check_trajectory.points')
-            try:
-                check_increasing(arrays.times)
-            except SampleError as err:
-                raise MessageError(f'check_trajectory.points[{err.index}].'
-                                   f'{POINT_FIELDS[err.field]}', err.reason) from err
-            return list(zip(arrays.positions, arrays.quaternions)), arrays.times
-        self._answer_query(msg.header, 'check_trajectory', poses)
-
-    def _answer_query(self, header, topic: str, extract) -> None:
-        # extract() -> ([(position, quaternion), ...], times or None)
-        name, hardware_id = f'{self.get_name()}: {topic}', self.geometry.platform_frame
-        try:
-            if header.frame_id and header.frame_id != self._base_frame:
-                raise MessageError(f'{topic}.header.frame_id', f'{quoted(header.frame_id)} is '
-                                   f'not the base frame "{self._base_frame}"')
-            poses, times = extract()
-            if not poses:
-                raise MessageError(f'{topic}.points', 'no points to check')
-            checked = []
-            for k, (p, q) in enumerate(poses):
-                try:
-                    checked.append(validate_pose(
-                        p, q, norm_tolerance=self.params.quaternion_tolerance))
-                except PoseError as err:
-                    raise MessageError(f'{topic}[{k}].{err.field}', err.reason) from err
-            answer = check_poses(self.mechanism, [p for p, _ in checked],
-                                 [q for _, q in checked], times)
-        except MessageError as err:
-            status = invalid_query_status(err, name, hardware_id)
-        else:
-            status = reachability_status(answer, name, hardware_id)
-        out = DiagnosticArray(status=[status])
-        out.header.stamp = header.stamp
-        self._reach_pub.publish(out)
 
     def _publish_diagnostics(self) -> None:
         report = self.report
