@@ -283,3 +283,38 @@ def test_an_integer_for_a_float_is_that_float_as_the_nodes_read_it(tmp_path, cap
     code, data, _ = run(capsys, 'ik', '--config', path, '--pose', 0.1, 0.1, 0.3,
                         *IDENTITY[3:])
     assert code == 0 and data['within_limits'] is True
+
+
+@pytest.mark.parametrize('degrees', [50.0, 70.0, 89.0])
+def test_3prs_points_a_tool_turned_sideways_along_its_axis_not_its_mirror_image(capsys,
+                                                                                degrees):
+    # A tool turned about the platform y axis, asked for exactly as it stands at the home
+    # orientation: the level platform points it there. Solving only the x and y components
+    # of the axis equation also admits the axis mirrored in the horizontal plane.
+    turn = Rotation.from_rotvec([0.0, math.radians(degrees), 0.0])
+    tool = [0.0, 0.0, 0.05] + list(turn.as_quat())
+    target = [0.0, 0.0, 0.5] + list(turn.as_quat())
+    code, data, err = run(capsys, 'ik', '--config', PRS3, '--pose', *target, '--frame', 'work',
+                          '--tool-frame-pose', *tool)
+    assert code == 0, err
+    reached = matrix(data['platform_pose']) @ matrix(tool)
+    assert_allclose(reached[:3, 2], turn.as_matrix()[:, 2], atol=1e-9)
+    assert_allclose(matrix(data['platform_pose'])[:3, :3], np.eye(3), atol=1e-9)
+
+
+def test_3prs_tool_targets_answered_point_the_tool_axis_where_asked(capsys):
+    """Seeded tool frames and targets: every answer (exit 0 or 1) points the axis as asked."""
+    rng = np.random.default_rng(7)
+    answered = 0
+    for _ in range(40):
+        tool = [0.0, 0.0, 0.05] + list(Rotation.from_rotvec(rng.uniform(-1.4, 1.4, 3)).as_quat())
+        turn = Rotation.from_rotvec(rng.uniform(-0.3, 0.3, 3)) * Rotation.from_quat(tool[3:])
+        code, data, err = run(capsys, 'ik', '--config', PRS3, '--pose', 0.0, 0.0, 0.5,
+                              *turn.as_quat(), '--frame', 'work', '--tool-frame-pose', *tool)
+        if data is None:
+            assert code == 1 and 'cannot point its tool z axis' in err
+            continue
+        answered += 1
+        reached = matrix(data['platform_pose']) @ matrix(tool)
+        assert_allclose(reached[:3, 2], turn.as_matrix()[:, 2], atol=1e-9)
+    assert answered >= 30

@@ -94,10 +94,15 @@ class Prs3Space:
         n = np.array(rotate(f.work_quaternion, rotate(q_WT, (0.0, 0.0, 1.0))))
         u = np.array(self._tool_z)
         x = np.array([-math.asin(max(-1.0, min(1.0, n[1]))), math.atan2(n[0], n[2])])
+        # R u is parallel to n where its components along two axes normal to n vanish (two
+        # components of R u - n would also vanish at n mirrored in their plane).
+        side = np.cross(n, np.eye(3)[int(np.argmin(np.abs(n)))])
+        side /= np.linalg.norm(side)
+        normal = np.array([side, np.cross(n, side)])
 
         def residual(angles):
             R = euler_to_matrix(parasitic_yaw(*angles), *angles)
-            return (R @ u - n)[:2], R
+            return normal @ (R @ u), R
 
         for _ in range(30):
             F, R = residual(x)
