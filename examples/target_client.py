@@ -160,6 +160,14 @@ def _pose(row: dict, where: str) -> tuple:
     return (values['x'], values['y'], values['z']) + q
 
 
+def _cells(line: str, where: str) -> list:
+    """Split one line of a targets file (a quote left open ends there: it is an error)."""
+    try:
+        return next(csv.reader([line], skipinitialspace=True, strict=True))
+    except csv.Error as err:
+        raise TargetsError(f'{where}: not a CSV line ({err})') from None
+
+
 def read_targets(path: str) -> list:
     """
     Read a targets file: CSV, a header line, one target pose (of P in B) per line.
@@ -188,8 +196,8 @@ def read_targets(path: str) -> list:
              if line.strip() and not line.lstrip().startswith('#')]
     if not lines:
         raise TargetsError(f'{path}: no header line')
-    rows = csv.reader([line for _, line in lines], skipinitialspace=True)
-    header = [name.strip().lower() for name in next(rows)]
+    rows = [_cells(line, f'{path}, line {number}') for number, line in lines]
+    header = [name.strip().lower() for name in rows[0]]
     columns = sorted(set(header) - {'label'})
     if len(set(header)) != len(header) or columns not in (sorted(QUATERNION_COLUMNS),
                                                           sorted(RPY_COLUMNS)):
@@ -197,7 +205,7 @@ def read_targets(path: str) -> list:
                            f'expected {",".join(QUATERNION_COLUMNS)} or '
                            f'{",".join(RPY_COLUMNS)} (and optionally label)')
     targets = []
-    for (number, _), cells in zip(lines[1:], rows):
+    for (number, _), cells in zip(lines[1:], rows[1:]):
         where = f'{path}, line {number}'
         if len(cells) != len(header):
             raise TargetsError(f'{where}: {len(cells)} values, the header has {len(header)}')

@@ -297,8 +297,12 @@ def test_sigint_while_waiting_for_the_suite_ends_it_cleanly():
     (b'x,y,z,roll,pitch,yaw\n0,0,abc,0,0,0\n', "column z: 'abc' is not a number"),
     (b'\x89PNG\r\n\x1a\n\xff\xfe', 'not a UTF-8 text file'),
     (b'x,y,z\x00,roll', 'not a text file'),
+    (b'x,y,z,qx,qy,qz,qw\n0,0,0.55,0,0,0,' + b'1' * 200_000 + b'\n', 'line 2: not a CSV line'),
+    (b'x,y,z,qx,qy,qz,qw,label\n0,0,0.55,0,0,0,1,"up\n0,0,0.56,0,0,0,1,down\n',
+     'line 2: not a CSV line'),
 ], ids=['nan', '1e308', 'zero-quaternion', 'short-row', 'bad-header', 'duplicate-columns',
-        'no-header', 'no-target', 'not-a-number', 'binary', 'nul'])
+        'no-header', 'no-target', 'not-a-number', 'binary', 'nul', 'huge-field',
+        'open-quote'])
 def test_a_bad_targets_file_is_refused_before_anything_is_sent(tmp_path, content, message):
     path = tmp_path / 'targets.csv'
     path.write_bytes(content)
