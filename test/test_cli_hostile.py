@@ -271,3 +271,16 @@ def test_other_entry_points_end_quietly_on_a_closed_pipe(command):
                              executable='/bin/bash', env=dict(os.environ, PYTHONUNBUFFERED='0'))
     assert 'Traceback' not in process.stderr and 'BrokenPipe' not in process.stderr, \
         process.stderr
+
+
+@pytest.mark.parametrize('argv, fragment', [
+    (['check-config', '/dev/zero'], '/dev/zero: larger than'),
+    (['check-pose', '--config', '/dev/zero', '--pose', '0', '0', '0.55', '0', '0', '0', '1'],
+     '/dev/zero: larger than'),
+])
+def test_an_endless_input_file_is_refused_not_read_forever(argv, fragment):
+    # A process of its own: reading an endless stream whole would never end (timeout).
+    done = subprocess.run([sys.executable, '-m', 'stewart_ros.cli', *argv], cwd=ROOT,
+                          capture_output=True, text=True, timeout=60)
+    assert done.returncode == 2 and fragment in done.stderr, done.stderr
+    assert 'Traceback' not in done.stderr

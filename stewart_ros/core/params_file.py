@@ -26,6 +26,10 @@ import re
 
 import yaml
 
+#: Largest params file read, bytes (an endless stream such as /dev/zero is refused, not
+#: read until memory runs out).
+MAX_FILE_BYTES = 16_000_000
+
 #: Section name of the parameters every node reads.
 ALL_NODES = '/**'
 
@@ -286,9 +290,11 @@ def read_params_file(path) -> ParamsFile:
     """
     try:
         with open(path, 'rb') as f:
-            data = f.read()
+            data = f.read(MAX_FILE_BYTES + 1)
     except OSError as err:
         raise ParamsFileError(f'{path}: cannot read: {err.strerror or err}') from err
+    if len(data) > MAX_FILE_BYTES:
+        raise ParamsFileError(f'{path}: larger than {MAX_FILE_BYTES} bytes: not a params file')
     try:
         return _Walker(path).run(_parser(data))
     except yaml.MarkedYAMLError as err:
