@@ -277,6 +277,10 @@ def test_other_entry_points_end_quietly_on_a_closed_pipe(command):
     (['check-config', '/dev/zero'], '/dev/zero: larger than'),
     (['check-pose', '--config', '/dev/zero', '--pose', '0', '0', '0.55', '0', '0', '0', '1'],
      '/dev/zero: larger than'),
+    (['check-trajectory', '--config', str(HEXAPOD), '--trajectory', '/dev/zero'],
+     '/dev/zero: line 1: longer than'),
+    (['dynamics', '--config', str(HEXAPOD), '--trajectory', '/dev/zero'],
+     '/dev/zero: line 1: longer than'),
 ])
 def test_an_endless_input_file_is_refused_not_read_forever(argv, fragment):
     # A process of its own: reading an endless stream whole would never end (timeout).

@@ -38,6 +38,11 @@ _GROUPS = (('t',), ('px', 'py', 'pz'), ('qx', 'qy', 'qz', 'qw'), ('vx', 'vy', 'v
 _GROUP_OF = {name: group[0] for group in _GROUPS for name in group}
 
 
+#: Longest line read, characters (an endless stream such as /dev/zero is refused, not read
+#: until memory runs out; a field longer than the csv module's limit is refused before).
+MAX_LINE_CHARS = 1_000_000
+
+
 class TrajectoryFileError(ValueError):
     """
     A trajectory file that cannot be used.
@@ -97,6 +102,17 @@ def _group(header, rows, names, path, required=False):
     return rows[:, [header.index(n) for n in names]]
 
 
+def _bounded_lines(f, path):
+    """Yield the lines of a text file, refusing one longer than :data:`MAX_LINE_CHARS`."""
+    number = 0
+    while line := f.readline(MAX_LINE_CHARS + 1):
+        number += 1
+        if len(line) > MAX_LINE_CHARS:
+            raise TrajectoryFileError(path, f'longer than {MAX_LINE_CHARS} characters',
+                                      line=number)
+        yield line
+
+
 def read_trajectory(path, *,
                     quaternion_tolerance: float = QUATERNION_NORM_TOLERANCE) -> TrajectoryTable:
     """
@@ -107,7 +123,7 @@ def read_trajectory(path, *,
     table = []                        # (line number, fields) of each non-comment row
     try:
         with open(path, newline='', encoding='utf-8') as f:
-            reader = csv.reader(f)
+            reader = csv.reader(_bounded_lines(f, path))
             for row in reader:
                 if row and not row[0].startswith('#'):
                     table.append((reader.line_num, row))
