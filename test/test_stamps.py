@@ -120,3 +120,18 @@ def test_each_message_can_raise_the_largest_lead_by_the_tolerance_at_most():
     # ...but one that leads the latest by more than the tolerance is refused.
     jump = c.step(S + 7 * MS + 4 * 90 * MS + 150 * MS, S + 7 * MS)
     assert jump.action == REFUSE and 'earlier than any message' in jump.reason
+
+
+@pytest.mark.parametrize('first_stamp', [S + 1000 * S, 1, -5 * S], ids=['future', 'past',
+                                                                         'negative'])
+def test_a_hostile_first_stamp_locks_the_stream_out_for_resync_after_at_most(first_stamp):
+    # The first message sets the reference lead; honest stamps after a far-off first one
+    # are refused (not later, or leading too far) only until the stream starts anew.
+    c = clock()
+    assert c.step(first_stamp, S).action == USE
+    steps = feed(c, [(S + k * MS, S + k * MS) for k in range(1, 700)])
+    actions = [s.action for s in steps]
+    restart = actions.index(RESTART)
+    assert set(actions[:restart]) == {REFUSE} and 500 <= restart + 1 <= 502
+    assert actions[restart + 1:] == [USE] * (len(actions) - restart - 1)
+    assert all(s.dt == pytest.approx(1e-3) for s in steps[restart + 1:])
