@@ -122,8 +122,8 @@ def test_each_message_can_raise_the_largest_lead_by_the_tolerance_at_most():
     assert jump.action == REFUSE and 'earlier than any message' in jump.reason
 
 
-@pytest.mark.parametrize('first_stamp', [S + 1000 * S, 1, -5 * S], ids=['future', 'past',
-                                                                         'negative'])
+@pytest.mark.parametrize('first_stamp', [S + 1000 * S, 1, -5 * S],
+                         ids=['future', 'past', 'negative'])
 def test_a_hostile_first_stamp_locks_the_stream_out_for_resync_after_at_most(first_stamp):
     # The first message sets the reference lead; honest stamps after a far-off first one
     # are refused (not later, or leading too far) only until the stream starts anew.
