@@ -33,10 +33,10 @@ from rclpy.qos import QoSProfile, ReliabilityPolicy
 from std_msgs.msg import Float64MultiArray
 from std_srvs.srv import Trigger
 
+from stewart_ros.benchmarks.soak import serve_until_stopped
 from stewart_ros.benchmarks.timing import Row
 from stewart_ros.core.params import load_params_file
 from stewart_ros.nodes.ik_node import IKNode
-from stewart_ros.nodes.spin import make_executor
 from stewart_ros.parameters import parameter_overrides
 
 RATE = 1000.0
@@ -60,20 +60,8 @@ def _serve(config: str, duration: float, ready, stop, bare: bool = False) -> Non
     params.update(motion_mode='move', command_rate=RATE, diagnostics_period=0.5,
                   qos_depth=1000, max_linear_velocity=DISTANCE / (duration + 5.0),
                   move_max_duration=3600.0)
-    context = Context()
-    rclpy.init(context=context)
-    node = _bare_node(context) if bare else IKNode(
-        context=context, parameter_overrides=parameter_overrides(params))
-    executor = make_executor('events', context)
-    executor.add_node(node)
-    ready.set()
-    try:
-        while not stop.is_set():
-            executor.spin_once(timeout_sec=0.05)
-    finally:
-        node.destroy_node()
-        executor.shutdown()
-        rclpy.try_shutdown(context=context)
+    serve_until_stopped(lambda context: [_bare_node(context) if bare else IKNode(
+        context=context, parameter_overrides=parameter_overrides(params))], ready, stop)
 
 
 def _values(inbox) -> dict:

@@ -195,15 +195,18 @@ def soak(factories, inputs, outputs, *, duration: float, warmup: float, rate: fl
         return load.offer(rate, int(rate * duration), warmup=int(rate * warmup))
 
 
-def _serve_together(config: str, count: int, depth, ready, stop) -> None:
-    """Run the three nodes of :func:`together_case` on one events executor until ``stop``."""
+def serve_until_stopped(make_nodes, ready, stop) -> None:
+    """
+    Spin ``make_nodes(context)`` on one events executor until ``stop`` (in a child process).
+
+    :param ready: event set once the nodes spin; ``stop``: event that ends the spin.
+    """
     from rclpy.context import Context
 
-    factories, _, _ = together_case(Path(config), count, depth)
     context = Context()
     rclpy.init(context=context)
     executor = make_executor('events', context)
-    nodes = [make(context) for make in factories]
+    nodes = make_nodes(context)
     for node in nodes:
         executor.add_node(node)
     ready.set()
@@ -215,7 +218,13 @@ def _serve_together(config: str, count: int, depth, ready, stop) -> None:
             executor.remove_node(node)
             node.destroy_node()
         executor.shutdown()
-        rclpy.shutdown(context=context)
+        rclpy.try_shutdown(context=context)
+
+
+def _serve_together(config: str, count: int, depth, ready, stop) -> None:
+    """Run the three nodes of :func:`together_case` on one events executor until ``stop``."""
+    factories, _, _ = together_case(Path(config), count, depth)
+    serve_until_stopped(lambda context: [make(context) for make in factories], ready, stop)
 
 
 def soak_nodes_process(config, *, duration: float, warmup: float, rate: float = RATE,
