@@ -8,6 +8,8 @@ For users without ``ros2 launch``: ``stewart_bringup --params-file config/hexapo
 executor: the events executor when rclpy has it (the fastest; every node of the suite
 publishes from its own callbacks only, as it requires), else a single-threaded one.
 Arguments after ``--ros-args`` go to rclpy (remaps, ``-p name:=value``, log levels).
+``--managed`` runs every node managed (:mod:`stewart_ros.nodes.lifecycle`), as
+``managed: true`` in the params file does for the nodes it applies to.
 The spin is resilient (:mod:`stewart_ros.nodes.spin`): an exception in one callback is
 logged and the nodes go on; SIGINT and SIGTERM stop it between callbacks (exit code 0).
 """
@@ -21,8 +23,10 @@ from rclpy.executors import ExternalShutdownException
 from rclpy.signals import SignalHandlerOptions
 
 from stewart_ros.nodes.declare import StartupError
+from stewart_ros.nodes.lifecycle import managed_class
 # make_executor lives with the spin now; it stays importable from here (benchmarks, tests).
 from stewart_ros.nodes.spin import make_executor, spin_until_stopped  # noqa: F401
+from stewart_ros.nodes.start_parameters import wants_managed
 
 #: Node name -> "module:class" of every node the suite provides.
 NODES = {
@@ -40,12 +44,21 @@ def node_class(name: str):
     return getattr(importlib.import_module(module), cls)
 
 
-def create_nodes(names, context=None, **node_kwargs) -> list:
-    """Create the named nodes (in order); on a failure destroy those already made."""
+def create_nodes(names, context=None, *, managed: bool = False, **node_kwargs) -> list:
+    """
+    Create the named nodes (in order); on a failure destroy those already made.
+
+    :param managed: create every node managed (unconfigured); otherwise a node is managed
+        when its start-up parameters say ``managed: true``
+        (:func:`~stewart_ros.nodes.start_parameters.wants_managed`).
+    """
     nodes = []
     try:
         for name in names:
-            nodes.append(node_class(name)(context=context, **node_kwargs))
+            cls = node_class(name)
+            if managed or wants_managed(name, context=context, **node_kwargs):
+                cls = managed_class(cls)
+            nodes.append(cls(context=context, **node_kwargs))
     except BaseException:
         for node in nodes:
             node.destroy_node()
@@ -66,6 +79,8 @@ def main(argv=None) -> int:
     parser.add_argument('--nodes', nargs='+', default=['ik_node', 'fk_node'],
                         choices=list(NODES), help='nodes to run (default: ik_node fk_node)')
     parser.add_argument('--executor', choices=('events', 'single'), default='events')
+    parser.add_argument('--managed', action='store_true',
+                        help='run every node managed (lifecycle): each starts unconfigured')
     args = parser.parse_args(argv)
     ros_args = ros_args or ['--ros-args']
     rclpy.init(args=['stewart_bringup'] + ros_args + ['--params-file', args.params_file],
@@ -73,9 +88,11 @@ def main(argv=None) -> int:
     logger = rclpy.logging.get_logger('stewart_bringup')
 
     def make_nodes():
-        nodes = create_nodes(args.nodes)
-        logger.info(f'running {", ".join(args.nodes)} ({args.executor} executor); '
-                    'Ctrl-C or SIGTERM stops')
+        nodes = create_nodes(args.nodes, managed=args.managed)
+        managed = [n.get_name() for n in nodes if hasattr(n, 'lifecycle_state')]
+        logger.info(f'running {", ".join(args.nodes)} ({args.executor} executor'
+                    f'{"; managed, unconfigured: " + ", ".join(managed) if managed else ""}'
+                    '); Ctrl-C or SIGTERM stops')
         return nodes
     try:
         spin_until_stopped(make_nodes, executor=args.executor)

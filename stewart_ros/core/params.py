@@ -120,6 +120,12 @@ ALLOW_UNKNOWN_PARAMETER = ParamSpec(
     'naming the nearest known name, so that a misspelled limit cannot go unnoticed.', False,
     read_only=True)
 
+MANAGED_PARAMETER = ParamSpec(
+    'managed', BOOL, 'Run the node as a managed (lifecycle) node: it starts unconfigured and '
+    'reads, checks and applies its parameters when configured, commands only while active '
+    '(docs/nodes.md#managed-nodes). Read from the command line and the params file before '
+    'the node is created.', False, read_only=True)
+
 #: Parameters that rclpy itself declares on every node.
 ROS_PARAMETERS = (
     ParamSpec('use_sim_time', BOOL, 'Use the /clock topic as the node clock (rclpy).', False),

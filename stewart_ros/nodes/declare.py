@@ -45,6 +45,19 @@ class StartupError(RuntimeError):
         self.logger_name = node.get_logger().name if node is not None else None
 
 
+def startup_failure(err: Exception) -> str:
+    """
+    Return the text of the line that says why a node cannot start with its parameters.
+
+    The unmanaged start logs it as FATAL and exits, a managed node's failed configure as
+    an error (the node stays up).
+
+    :param err: a :class:`StartupError`, or rclpy's ``ParameterException`` (rclpy itself
+        refusing a value, ``use_sim_time: 1``).
+    """
+    return str(err) if isinstance(err, StartupError) else f'invalid parameter: {err}'
+
+
 def descriptor(spec) -> ParameterDescriptor:
     """Build the ROS parameter descriptor of a ParamSpec (description, range, read-only)."""
     d = ParameterDescriptor(description=spec.description, read_only=spec.read_only,

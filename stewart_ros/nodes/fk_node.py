@@ -60,6 +60,9 @@ _COUNTERS = {'received': 'measurements_received', 'accepted': 'poses_published',
 class FKNode(Node):
     """Forward-kinematics node of a parallel manipulator (hexapod or 3-PRS)."""
 
+    #: Managed and inactive, the tracker follows the measurements; no estimate goes out.
+    INACTIVE_INPUTS = ('joint_states',)
+
     def __init__(self, **kwargs):
         super().__init__('fk_node', **kwargs)
         self.mechanism, self.parameters = declare_node(self, fk_params)

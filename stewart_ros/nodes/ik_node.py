@@ -43,6 +43,10 @@ _COUNTERS = {'received': 'targets_received', 'accepted': 'targets_accepted',
 class IKNode(Node):
     """Inverse-kinematics node of a parallel manipulator (hexapod or 3-PRS)."""
 
+    #: Managed and inactive, the reachability queries are answered, no target is taken.
+    INACTIVE_INPUTS = ('check_pose', 'check_trajectory')
+    INACTIVE_OUTPUTS = ('reachability',)
+
     def __init__(self, **kwargs):
         super().__init__('ik_node', **kwargs)
         self.mechanism, self.parameters = declare_node(self, ik_params)

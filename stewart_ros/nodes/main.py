@@ -8,6 +8,7 @@ Every node module ends with ``def main(args=None): exit_with(run(NodeClass, args
 start-up refusal (:class:`~stewart_ros.nodes.declare.StartupError`) are one FATAL line
 under the node's name (exit code 1), SIGINT and SIGTERM stop the spin cleanly (exit code
 0), and no exception in a callback ends the node (:mod:`stewart_ros.nodes.spin`).
+``-p managed:=true`` (or ``managed: true`` in the params file) starts the node managed.
 """
 
 import re
@@ -20,9 +21,11 @@ from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.signals import SignalHandlerOptions
 
 from stewart_ros.core.params_file import ParamsFileError, read_params_file
-from stewart_ros.nodes.declare import StartupError
+from stewart_ros.nodes.declare import startup_failure, StartupError
+from stewart_ros.nodes.lifecycle import managed_class
 from stewart_ros.nodes.specs import default_node_name, usage
 from stewart_ros.nodes.spin import spin_until_stopped
+from stewart_ros.nodes.start_parameters import wants_managed
 
 
 def wants_help(argv) -> bool:
@@ -77,13 +80,19 @@ def init_or_fatal(args, name: str, **options) -> bool:
 
 
 def _create(node_class, name: str):
-    """Construct the node, or log why it cannot start (one FATAL line) and return None."""
+    """
+    Construct the node, or log why it cannot start (one FATAL line) and return None.
+
+    With ``managed: true`` among its start-up parameters (:func:`wants_managed`) the node
+    is the managed variant of its class (:mod:`stewart_ros.nodes.lifecycle`), created
+    unconfigured.
+    """
     try:
-        return node_class()
+        return (managed_class(node_class) if wants_managed(name) else node_class)()
     except StartupError as err:
-        rclpy.logging.get_logger(err.logger_name or name).fatal(str(err))
+        rclpy.logging.get_logger(err.logger_name or name).fatal(startup_failure(err))
     except ParameterException as err:      # refused by rclpy itself (use_sim_time: 1)
-        rclpy.logging.get_logger(name).fatal(f'invalid parameter: {err}')
+        rclpy.logging.get_logger(name).fatal(startup_failure(err))
     return None
 
 

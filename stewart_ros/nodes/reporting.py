@@ -136,7 +136,18 @@ class Reporter:
         return {'last_rejection_field': field, 'last_rejection': reason, **self.details}
 
     def publish(self, level: int, message: str, values: dict) -> None:
-        """Publish the node's status; ``values`` become KeyValue pairs (str of each value)."""
+        """
+        Publish the node's status; ``values`` become KeyValue pairs (str of each value).
+
+        A managed node's status also carries its lifecycle values
+        (:meth:`~stewart_ros.nodes.lifecycle.ManagedNodeMixin.lifecycle_values`), and its
+        message starts with the state when the node is not active.
+        """
+        lifecycle = getattr(self._node, 'lifecycle_values', None)
+        if lifecycle is not None:
+            values = {**lifecycle(), **values}
+            if values['lifecycle_state'] != 'active':
+                message = f'{values["lifecycle_state"]}: {message}'
         status = DiagnosticStatus(level=level, name=self.name, message=message,
                                   hardware_id=self._hardware_id,
                                   values=[KeyValue(key=k, value=_text(v))

@@ -14,12 +14,12 @@ import pkgutil
 import sys
 import textwrap
 
-from stewart_ros.core.params import ALLOW_UNKNOWN_PARAMETER
+from stewart_ros.core.params import ALLOW_UNKNOWN_PARAMETER, MANAGED_PARAMETER
 from stewart_ros.core.registry import DEFAULT_MECHANISM, MECHANISMS, parameter_specs
 import stewart_ros.nodes as nodes_package
 
 #: Parameters every node declares whatever its mechanism.
-SUITE_PARAMETERS = (ALLOW_UNKNOWN_PARAMETER,)
+SUITE_PARAMETERS = (ALLOW_UNKNOWN_PARAMETER, MANAGED_PARAMETER)
 
 
 def node_parameter_modules() -> dict:

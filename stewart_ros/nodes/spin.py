@@ -17,7 +17,8 @@ the exception type and the place that raised it), and the callback counts as don
 service answers with its default response; the parameter services answer every parameter
 (:mod:`stewart_ros.nodes.parameter_requests`). An exception that still escapes the
 executor (raised while taking a message, or by an entity created after the last check) is
-caught around ``spin_once`` and logged the same way. The loop calls ``spin_once`` with a
+caught around ``spin_once`` and logged the same way; the entities a service creates (a
+lifecycle transition) are guarded as soon as it returns. The loop calls ``spin_once`` with a
 timeout rather than ``spin()``: the events executor's ``spin()`` does not return on
 shutdown in this rclpy release.
 
@@ -120,7 +121,7 @@ def _entities(node):
         yield service, f'the callback of service {service.srv_name}', True
 
 
-def _guarded(callback, node, where, service, errors, stopped):
+def _guarded(callback, node, where, service, errors, stopped, after=None):
     @functools.wraps(callback)          # keeps the signature rclpy inspects
     def guarded(*args):
         try:
@@ -132,6 +133,9 @@ def _guarded(callback, node, where, service, errors, stopped):
                 errors.report(node.get_logger(), where, err)
             # A service answers with the response it was given (its defaults).
             return args[-1] if service else None
+        finally:
+            if after is not None:
+                after()
     guarded.stewart_guarded = True
     return guarded
 
@@ -169,8 +173,10 @@ class ResilientSpin:
         wrapped = 0
         for entity, where, service in _entities(node):
             if not getattr(entity.callback, 'stewart_guarded', False):
+                # A service may create entities (a lifecycle transition): guarded at once.
+                after = functools.partial(self.guard, node) if service else None
                 entity.callback = _guarded(entity.callback, node, where, service, self.errors,
-                                           self._stopped)
+                                           self._stopped, after)
                 wrapped += 1
         return wrapped
 

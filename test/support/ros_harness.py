@@ -53,9 +53,9 @@ class RosHarness:
         rclpy.shutdown(context=self.context)
         return False
 
-    def add(self, node_class, params_file=None, **extra):
+    def add(self, node_class, params_file=None, *, namespace=None, **extra):
         """Create a node of ``node_class`` in this context with the given parameters."""
-        node = node_class(context=self.context,
+        node = node_class(context=self.context, namespace=namespace,
                           parameter_overrides=overrides(params_file, **extra))
         self.executor.add_node(node)
         self.nodes.append(node)
