@@ -24,9 +24,28 @@ A node module reads, top to bottom: its docstring (the ``--help`` text: topics a
 behaviour); ``__init__``: ``super().__init__(name, **kwargs)``, ``declare_node``, the core
 objects built from ``self.params``, the state between messages, then
 ``create_interfaces()``, the one place that creates its publishers, subscriptions,
-services, ``self.report`` and timers (a managed variant calls it when it configures,
-after ``self.parameters.swap(self.parameters.read())``); ``apply_parameters(old, new)``
+services, ``self.report`` and timers; ``apply_parameters(old, new)``
 when the node derives objects from values that may change; one callback per input (check
 the message, call the core, publish; a refusal is ``self.report.reject(field, reason)``);
 ``_publish_diagnostics()``; ``main()``.
+
+Managed (lifecycle) variants (:mod:`.lifecycle`, ``managed:=true``, ``stewart_bringup
+--managed``) are made from the node class, not written: their configure step runs the
+node's ``__init__`` unchanged, so everything it creates must be created there (or in
+``create_interfaces()``). What a node class may declare for them:
+
+* ``INACTIVE_INPUTS``: the topics whose messages the node takes while inactive (queries;
+  ``fk_node``'s measurements); every other subscription drops its messages while the node
+  is not active, so no command input changes its state then.
+* ``INACTIVE_OUTPUTS``: the topics it publishes while inactive (answers to queries, never
+  a command, a force, an estimate or anything else a controller acts on); every other
+  publisher is a lifecycle publisher, which drops what is published while the node is not
+  active. So a timer made in ``create_interfaces()`` may run in every state: what it
+  publishes on a command topic goes out only while active. A callback that would start
+  something (a move) can ask ``getattr(self, 'commanding', True)``: false while a managed
+  node is not active.
+* ``prepare_to_deactivate(self) -> str | None``: called first by the deactivate
+  transition. A text refuses it (logged, the transition fails, the node stays active and
+  commanding), e.g. ``'a move is in progress; call stop and deactivate at rest'``; None
+  lets it proceed, and the node stops commanding at once.
 """
