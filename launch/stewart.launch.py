@@ -4,7 +4,8 @@
 Launch the stewart_ros nodes with one params file (for a ROS 2 installation with launch).
 
 ``ros2 launch stewart_ros stewart.launch.py params_file:=/path/to/params.yaml
-nodes:=ik_node,fk_node,dynamics_node namespace:=hexapod``
+nodes:=ik_node,fk_node,dynamics_node namespace:=hexapod [managed:=true]``; with
+``managed:=true`` every node starts managed (lifecycle), unconfigured.
 """
 
 import os
@@ -26,8 +27,11 @@ def _nodes(context):
     if unknown:
         raise RuntimeError(f'unknown node(s) {unknown}; choose from {list(SUITE)}')
     namespace = LaunchConfiguration('namespace').perform(context)
+    parameters = [params_file]
+    if LaunchConfiguration('managed').perform(context).lower() == 'true':
+        parameters.append({'managed': True})
     return [Node(package='stewart_ros', executable=name, name=name, namespace=namespace,
-                 parameters=[params_file], output='screen')
+                 parameters=parameters, output='screen')
             for name in SUITE if name in names]
 
 
@@ -42,5 +46,7 @@ def generate_launch_description():
                               description='comma-separated nodes to start'),
         DeclareLaunchArgument('namespace', default_value='',
                               description='namespace of every node'),
+        DeclareLaunchArgument('managed', default_value='false',
+                              description='true: every node managed (lifecycle), unconfigured'),
         OpaqueFunction(function=_nodes),
     ])

@@ -258,6 +258,9 @@ def test_parameters_set_while_unconfigured_are_checked_at_configure_and_kept_by_
         assert lifecycle.state(path) == 'unconfigured'
         assert list(node.get_parameter('leg_max_length').value) == [0.4] * 6
         assert lifecycle.set_parameters(path, leg_max_length=[0.72] * 6)[0].successful
+        assert lifecycle.set_parameters(path, leg_max_lenght=[0.72] * 6)[0].successful
+        assert not lifecycle.change(path, 'configure'), 'a misspelled name is refused'
+        assert lifecycle.set_parameters(path, leg_max_lenght=None)[0].successful  # removed
         assert lifecycle.change(path, 'configure')
         assert node.params.leg_max_length == (0.72,) * 6
         assert not lifecycle.set_parameters(path, leg_max_length=[0.8] * 6)[0].successful, \

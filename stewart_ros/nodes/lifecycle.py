@@ -48,11 +48,11 @@ import functools
 from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.exceptions import ParameterException
 from rclpy.lifecycle import LifecycleNodeMixin, TransitionCallbackReturn
-from rclpy.lifecycle.publisher import LifecyclePublisher
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 
 from stewart_ros.core.params import MANAGED_PARAMETER
+from stewart_ros.nodes.configure_step import ConfigureStep, forget_parameter
 from stewart_ros.nodes.declare import startup_failure, StartupError
 from stewart_ros.nodes.specs import default_node_name
 from stewart_ros.nodes.spin import describe_exception
@@ -63,9 +63,6 @@ FAILURE = TransitionCallbackReturn.FAILURE
 DIAGNOSTICS = '/diagnostics'
 #: Parameters that rclpy declares and keeps itself, in every state.
 RCLPY_PARAMETERS = frozenset({'use_sim_time'})
-_ENTITIES = (('_publishers', 'destroy_publisher'), ('_subscriptions', 'destroy_subscription'),
-             ('_services', 'destroy_service'), ('_timers', 'destroy_timer'),
-             ('_clients', 'destroy_client'), ('_guards', 'destroy_guard_condition'))
 
 
 class _NodeOnce(Node):
@@ -75,61 +72,6 @@ class _NodeOnce(Node):
         if not getattr(self, '_node_created', False):
             self._node_created = True
             super().__init__(node_name, **kwargs)
-
-
-def _forget_parameter(node, name: str) -> None:
-    """Undeclare a parameter, read-only or not (rclpy refuses read-only ones)."""
-    node._descriptors[name].read_only = False
-    node.undeclare_parameter(name)
-
-
-class _Built:
-    """What one configure step created: entities, parameters, callbacks, attributes."""
-
-    def __init__(self, node):
-        self._node = node
-        self._before = self._now()
-
-    def _now(self) -> dict:
-        node = self._node
-        return {'entities': {kind: list(getattr(node, kind)) for kind, _ in _ENTITIES},
-                'parameters': set(node._parameters),
-                'callbacks': [list(node._pre_set_parameters_callbacks),
-                              list(node._on_set_parameters_callbacks),
-                              list(node._post_set_parameters_callbacks)],
-                'attributes': set(vars(node))}
-
-    def close(self) -> None:
-        """Record what was created since (call once, when the step ends)."""
-        after, before = self._now(), self._before
-        self.entities = [(destroy, e) for kind, destroy in _ENTITIES
-                         for e in after['entities'][kind] if e not in before['entities'][kind]]
-        self.parameters = after['parameters'] - before['parameters']
-        self.callbacks = [[c for c in now if c not in then]
-                          for now, then in zip(after['callbacks'], before['callbacks'])]
-        self.attributes = after['attributes'] - before['attributes']
-
-    def destroy(self) -> None:
-        """Destroy what the step created, lifecycle publishers first (they command)."""
-        node = self._node
-        self.entities.sort(key=lambda item: not isinstance(item[1], LifecyclePublisher))
-        for destroy, entity in self.entities:
-            if isinstance(entity, LifecyclePublisher):
-                node.destroy_lifecycle_publisher(entity)
-            else:
-                getattr(node, destroy)(entity)
-        for name in self.parameters:
-            if node.has_parameter(name):
-                _forget_parameter(node, name)
-        pre, on, post = self.callbacks
-        for callback in pre:
-            node.remove_pre_set_parameters_callback(callback)
-        for callback in on:
-            node.remove_on_set_parameters_callback(callback)
-        for callback in post:
-            node.remove_post_set_parameters_callback(callback)
-        for name in self.attributes:
-            vars(node).pop(name, None)
 
 
 class ManagedNodeMixin(LifecycleNodeMixin):
@@ -225,7 +167,7 @@ class ManagedNodeMixin(LifecycleNodeMixin):
         for name in list(self._parameters):
             if name not in RCLPY_PARAMETERS:
                 given[name] = self._parameters[name]
-                _forget_parameter(self, name)
+                forget_parameter(self, name)
         self._allow_undeclared_parameters = False
         kept = {n: p for n, p in self._parameter_overrides.items() if n in RCLPY_PARAMETERS}
         self._parameter_overrides = {**kept, **given}
@@ -260,7 +202,7 @@ class ManagedNodeMixin(LifecycleNodeMixin):
     def on_configure(self, state) -> TransitionCallbackReturn:
         """Run the node's start-up on the parameters set now; refuse as its start-up does."""
         self._lifecycle_given = self._take_given()
-        built = self._lifecycle_built = _Built(self)
+        built = self._lifecycle_built = ConfigureStep(self)
         self._lifecycle_building = True
         refusal = None
         try:
@@ -274,10 +216,8 @@ class ManagedNodeMixin(LifecycleNodeMixin):
             built.close()
         if refusal is not None:
             self.get_logger().error(refusal)
-            self._teardown()
-            self._expose_given()
-            self.get_logger().info('still unconfigured: set the parameters and configure '
-                                   'again')
+            self._unbuilt('unconfigured', 'still unconfigured: set the parameters and '
+                          'configure again')
             return FAILURE
         self._configured_values = {n: p.value for n, p in self._parameters.items()}
         return self._entered('inactive', 'configured: inactive (queries answered, nothing '
@@ -305,26 +245,24 @@ class ManagedNodeMixin(LifecycleNodeMixin):
     def on_cleanup(self, state) -> TransitionCallbackReturn:
         """Destroy what configure created; the parameters are settable again."""
         self._lifecycle_given = self._carried_values()
-        self._teardown()
-        self._expose_given()
-        self._lifecycle_label = 'unconfigured'
-        self.get_logger().info('cleaned up: unconfigured')
-        return SUCCESS
+        return self._unbuilt('unconfigured', 'cleaned up: unconfigured')
 
     def on_shutdown(self, state) -> TransitionCallbackReturn:
         """Destroy what configure created (from any state): finalized."""
-        self._lifecycle_active = False
-        self._teardown()
-        self._lifecycle_label = 'finalized'
-        self.get_logger().info('shut down: finalized')
-        return SUCCESS
+        return self._unbuilt('finalized', 'shut down: finalized')
 
     def on_error(self, state) -> TransitionCallbackReturn:
         """After an exception in a transition: back to unconfigured, nothing left built."""
+        return self._unbuilt('unconfigured', 'error in a transition: back to unconfigured')
+
+    def _unbuilt(self, label: str, text: str) -> TransitionCallbackReturn:
+        """Stop commanding, destroy what configure created, settle in ``label``."""
         self._lifecycle_active = False
         self._teardown()
-        self._expose_given()
-        self._lifecycle_label = 'unconfigured'
+        if label == 'unconfigured':
+            self._expose_given()
+        self._lifecycle_label = label
+        self.get_logger().info(text)
         return SUCCESS
 
     def _entered(self, label: str, text: str) -> TransitionCallbackReturn:
