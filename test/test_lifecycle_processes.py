@@ -27,7 +27,7 @@ from stewart_ros.bringup import NODES
 from stewart_ros.core.params import load_params_file
 from support.lifecycle import LifecycleClient
 from support.mechanisms import CONFIG_DIR
-from support.node_processes import NodeProcess, UNCLEAN
+from support.node_processes import NodeProcess, unclean_end
 from support.ros_harness import RosHarness
 
 CONFIG = CONFIG_DIR / 'hexapod.yaml'
@@ -38,14 +38,6 @@ ROUND_TRIPS = 300
 LATENCY_RATIO = 2.0
 #: What every node has in the graph besides its own topics.
 ROS_TOPICS = {'/rosout', '/parameter_events'}
-
-
-def _clean(process, code) -> str:
-    """Return '' for a clean end (exit 0, nothing unclean printed), else the reason."""
-    text = process.output()
-    if code == 0 and not UNCLEAN.search(text):
-        return ''
-    return f'{process.name}: exit code {code}:\n{text[-3000:]}'
 
 
 def _target(z: float, stamp_ns: int) -> PoseStamped:
@@ -84,7 +76,7 @@ def test_bringup_managed_starts_unconfigured_and_stops_cleanly_in_every_state():
             states = {name: lifecycle.state(f'/lc_bringup/{name}') for name in NODES}
         assert set(states.values()) == {'unconfigured', 'inactive', 'active', 'finalized'}
         assert process.alive()
-        verdict = _clean(process, process.stop(signal.SIGINT, timeout=10.0))
+        verdict = unclean_end(process, process.stop(signal.SIGINT, timeout=10.0))
     finally:
         process.stop(signal.SIGKILL)
     assert not verdict, verdict
@@ -115,7 +107,7 @@ def test_a_node_started_managed_stops_cleanly_on_sigint_in_each_state(tmp_path):
                 assert lifecycle.state(f'/lc_{state}/ik_node') == state
         for process in processes.values():
             process.process.send_signal(signal.SIGINT)
-        verdicts = {state: _clean(p, p.stop(None, timeout=10.0))
+        verdicts = {state: unclean_end(p, p.stop(None, timeout=10.0))
                     for state, p in processes.items()}
     finally:
         for process in processes.values():
@@ -159,7 +151,7 @@ def test_configure_fails_on_a_bad_params_file_as_the_start_up_does_then_succeeds
             assert ros.wait_for_subscribers(target)
             target.publish(_target(0.55, 1))
             assert ros.wait_for(lambda: lengths), 'configured after the fix: no command'
-        verdict = _clean(managed, managed.stop(signal.SIGINT))
+        verdict = unclean_end(managed, managed.stop(signal.SIGINT))
     finally:
         for process in (plain, managed):
             process.stop(signal.SIGKILL)

@@ -24,7 +24,7 @@ from rclpy.node import Node
 
 from stewart_ros.bringup import NODES
 from support.mechanisms import CONFIG_DIR
-from support.node_processes import NodeProcess, UNCLEAN
+from support.node_processes import NodeProcess, UNCLEAN, unclean_end
 
 CONFIG = CONFIG_DIR / 'hexapod.yaml'
 CYCLES = 50
@@ -38,14 +38,6 @@ def _bringup(k):
     return NodeProcess('stewart_bringup', [
         '--params-file', str(CONFIG), '--nodes', *NODES, '--ros-args', '-r',
         f'__ns:=/cycle_{k}'], tag=f'shutdown_cycle_{k % (2 * PARALLEL)}')
-
-
-def _verdict(process, code):
-    """Return '' for a clean end, else what was wrong and the output's tail."""
-    text = process.output()
-    if code == 0 and not UNCLEAN.search(text):
-        return ''
-    return f'exit code {code} (None: killed after the timeout):\n{text[-4000:]}'
 
 
 def test_bringup_of_every_node_stops_cleanly_on_sigint_at_a_random_moment():
@@ -64,7 +56,7 @@ def test_bringup_of_every_node_stops_cleanly_on_sigint_at_a_random_moment():
             process.process.send_signal(signal.SIGINT)
         for process in batch:
             code = process.stop(None, timeout=10.0)
-            verdict = _verdict(process, code)
+            verdict = unclean_end(process, code)
             if verdict:
                 failures.append(verdict)
     elapsed = time.monotonic() - t0
@@ -104,7 +96,7 @@ def test_each_node_stops_cleanly_on_a_signal(signum):
             time.sleep(rng.uniform(0.0, 0.3))
             assert process.alive(), process.output()[-2000:]
             process.process.send_signal(signum)
-        verdicts = {name: _verdict(p, p.stop(None, timeout=10.0))
+        verdicts = {name: unclean_end(p, p.stop(None, timeout=10.0))
                     for name, p in processes.items()}
     finally:
         for process in processes.values():

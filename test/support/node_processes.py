@@ -95,3 +95,11 @@ class NodeProcess:
                     self.process.wait(timeout=timeout)
                 return None
         return self.process.returncode
+
+
+def unclean_end(process: NodeProcess, code) -> str:
+    """Return '' for a clean end (exit code 0, nothing unclean printed), else what was wrong."""
+    text = process.output()
+    if code == 0 and not UNCLEAN.search(text):
+        return ''
+    return f'{process.name}: exit code {code} (None: killed after the timeout):\n{text[-4000:]}'
