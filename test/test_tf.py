@@ -20,6 +20,7 @@ from geometry_msgs.msg import PoseStamped
 import numpy as np
 from numpy.testing import assert_allclose
 import pytest
+from rclpy.lifecycle import TransitionCallbackReturn
 from rclpy.parameter import Parameter
 from scipy.spatial.transform import Rotation
 from sensor_msgs.msg import JointState
@@ -28,14 +29,16 @@ from stewart_ros.core.hexapod.params import geometry_from_file
 from stewart_ros.core.tracking import TrackStatus
 from stewart_ros.nodes import tf as node_tf
 from stewart_ros.nodes.fk_node import FKNode
+from stewart_ros.nodes.lifecycle import managed_class
 from stewart_ros.nodes.marker_node import MarkerNode
 from support.mechanisms import CONFIG_DIR
 from support.messages import joint_state
-from support.ros_harness import RosHarness
+from support.ros_harness import overrides, RosHarness
 from visualization_msgs.msg import MarkerArray
 
 HEXAPOD_FILE = CONFIG_DIR / 'hexapod.yaml'
 HEXAPOD = geometry_from_file(HEXAPOD_FILE)
+ManagedFKNode = managed_class(FKNode)
 TF2_ROS = importlib.util.find_spec('tf2_ros') is not None
 NO_TF2_REASON = ('tf2_ros is not importable here: the ROS 2 Jazzy wheels on PyPI do not '
                  'include tf2_ros/tf2_msgs (a ROS installation has them)')
@@ -334,3 +337,19 @@ def test_markers_are_drawn_in_the_base_frame_of_the_tf_tree(ros, fake_tf2, frame
     distances = np.linalg.norm(outline[:, None, :] - joints[None, :, :], axis=2)
     assert_allclose(distances.min(axis=1), 0.0, atol=1e-9)
     assert set(distances[:-1].argmin(axis=1)) == set(range(6))
+
+
+def test_a_managed_fk_node_sends_the_static_tool_frame_again_when_activated(ros, fake_tf2):
+    # Inactive, the lifecycle publisher of /tf_static drops the latched transform sent at
+    # configure; activation sends it again.
+    node = ManagedFKNode(context=ros.context, parameter_overrides=overrides(HEXAPOD_FILE))
+    ros.executor.add_node(node)
+    ros.nodes.append(node)
+    assert fake_tf2.on('/tf_static') == []          # unconfigured: nothing exists
+    assert node.trigger_configure() == TransitionCallbackReturn.SUCCESS
+    assert len(fake_tf2.on('/tf_static')) == 1
+    assert node.trigger_activate() == TransitionCallbackReturn.SUCCESS
+    first, again = fake_tf2.on('/tf_static')
+    assert (again.header.frame_id, again.child_frame_id) == ('platform', 'tool')
+    assert transform_arrays(again)[0].tolist() == transform_arrays(first)[0].tolist()
+

@@ -67,6 +67,9 @@ _COUNTERS = {'received': 'measurements_received', 'accepted': 'poses_published',
 class FKNode(Node):
     """Forward-kinematics node of a parallel manipulator (hexapod or 3-PRS)."""
 
+    #: Managed and inactive, the tracker follows the measurements; no estimate goes out.
+    INACTIVE_INPUTS = ('joint_states',)
+
     def __init__(self, **kwargs):
         super().__init__('fk_node', **kwargs)
         self.mechanism, self.parameters = declare_node(self, fk_params)
@@ -97,6 +100,11 @@ class FKNode(Node):
         self._tool_msg.header.frame_id = new.work_frame
         if self.tf is not None:
             self.tf.send_tool()
+
+    def on_activated(self) -> None:
+        """Managed: send the static tool transform again (dropped while inactive)."""
+        if self.tf is not None:
+            self.tf.resend_tool()
 
     def create_interfaces(self) -> None:
         """Create the publishers, subscriptions, service and timers (all of them: here)."""

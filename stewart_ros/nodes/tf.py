@@ -134,6 +134,11 @@ class TFBroadcast:
         self._dynamic.sendTransform(out)
         self.sent += 1
 
+    def resend_tool(self) -> None:
+        """Broadcast the static tool transform again (a managed node dropped it inactive)."""
+        self._tool = None
+        self.send_tool()
+
     def send_tool(self) -> None:
         """Broadcast the static transform platform -> tool when it exists and changed."""
         if not self.active:
