@@ -352,4 +352,3 @@ def test_a_managed_fk_node_sends_the_static_tool_frame_again_when_activated(ros,
     first, again = fake_tf2.on('/tf_static')
     assert (again.header.frame_id, again.child_frame_id) == ('platform', 'tool')
     assert transform_arrays(again)[0].tolist() == transform_arrays(first)[0].tolist()
-

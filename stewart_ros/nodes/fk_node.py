@@ -102,7 +102,7 @@ class FKNode(Node):
             self.tf.send_tool()
 
     def on_activated(self) -> None:
-        """Managed: send the static tool transform again (dropped while inactive)."""
+        """Send the static tool transform again (a managed node dropped it while inactive)."""
         if self.tf is not None:
             self.tf.resend_tool()
 
