@@ -48,4 +48,9 @@ node's ``__init__`` unchanged, so everything it creates must be created there (o
   transition. A text refuses it (logged, the transition fails, the node stays active and
   commanding), e.g. ``'a move is in progress; call stop and deactivate at rest'``; None
   lets it proceed, and the node stops commanding at once.
+* ``on_activated(self)``: called when the node becomes active (send again what a lifecycle
+  publisher dropped while inactive: ``fk_node``'s latched static tool transform).
+* ``release(self)``: called at cleanup and shutdown before the entities are destroyed, for
+  what the node runs beyond them (``ik_node``'s planning thread); its ``destroy_node``
+  calls it too.
 """

@@ -208,9 +208,15 @@ class IKNode(MoveMode, ReachabilityQueries, Node):
         self._last_pose = pose
         self._last_lengths = lengths
 
+    def release(self) -> None:
+        """Stop the planning thread (when destroyed, or when a managed node cleans up)."""
+        planner = getattr(self, '_planner', None)      # a managed node: once configured
+        if planner is not None:
+            planner.shutdown()
+
     def destroy_node(self):
         """Stop the planning thread, then destroy the node."""
-        self._planner.shutdown()
+        self.release()
         return super().destroy_node()
 
     def _publish_diagnostics(self) -> None:

@@ -34,8 +34,9 @@ States (``docs/nodes.md#managed-nodes``):
 * **deactivate**: ``prepare_to_deactivate()`` first, if the node has it (a text refuses the
   transition: logged, FAILURE, the node stays active; None lets it proceed), then inputs and
   lifecycle publishers stop at once, in the same callback.
-* **cleanup**: every entity, parameter, parameter callback and attribute the configure step
-  created is destroyed; the values (with the changes made at runtime) are settable again.
+* **cleanup**: the node's ``release()`` runs if it has one (a worker thread stops), then
+  every entity, parameter, parameter callback and attribute the configure step created is
+  destroyed; the values (with the changes made at runtime) are settable again.
 * **shutdown** (from any state; also when the node is destroyed, SIGINT included): as
   cleanup, to finalized.
 
@@ -283,6 +284,9 @@ class ManagedNodeMixin(LifecycleNodeMixin):
     def _teardown(self) -> None:
         built, self._lifecycle_built = self._lifecycle_built, None
         if built is not None:
+            release = getattr(self, 'release', None)
+            if release is not None:         # what the node runs beyond entities (threads)
+                release()
             built.destroy()
 
     def destroy_node(self):
