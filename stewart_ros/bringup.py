@@ -19,13 +19,12 @@ import importlib
 import sys
 
 import rclpy
-from rclpy.executors import ExternalShutdownException
 from rclpy.signals import SignalHandlerOptions
 
-from stewart_ros.nodes.declare import StartupError
 from stewart_ros.nodes.lifecycle import managed_class
+from stewart_ros.nodes.main import serve
 # make_executor lives with the spin now; it stays importable from here (benchmarks, tests).
-from stewart_ros.nodes.spin import make_executor, spin_until_stopped  # noqa: F401
+from stewart_ros.nodes.spin import make_executor  # noqa: F401
 from stewart_ros.nodes.start_parameters import wants_managed
 
 #: Node name -> "module:class" of every node the suite provides.
@@ -96,16 +95,7 @@ def main(argv=None) -> int:
                     f'{"; managed, unconfigured: " + ", ".join(managed) if managed else ""}'
                     '); Ctrl-C or SIGTERM stops')
         return nodes
-    try:
-        spin_until_stopped(make_nodes, executor=args.executor)
-    except StartupError as err:
-        logger.fatal(str(err))
-        return 1
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        rclpy.try_shutdown()
-    return 0
+    return serve(make_nodes, executor=args.executor, logger=logger)
 
 
 if __name__ == '__main__':

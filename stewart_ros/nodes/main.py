@@ -123,9 +123,22 @@ def run(node_class, args=None) -> int:
         if node is None:
             raise _NotStarted()
         return [node]
+    return serve(make_nodes)
+
+
+def serve(make_nodes, *, executor: str = 'single', logger=None) -> int:
+    """
+    Spin ``make_nodes()`` until SIGINT, SIGTERM or shutdown; shut rclpy down; the exit code.
+
+    :returns: 0 after a stop; 1 when the nodes could not start (a
+        :class:`~stewart_ros.nodes.declare.StartupError` is logged as FATAL on ``logger``).
+    """
     try:
-        spin_until_stopped(make_nodes)
+        spin_until_stopped(make_nodes, executor=executor)
     except _NotStarted:
+        return 1
+    except StartupError as err:
+        (logger or rclpy.logging.get_logger('stewart_ros')).fatal(str(err))
         return 1
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
