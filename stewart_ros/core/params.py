@@ -303,6 +303,29 @@ def check_values(params: dict, specs) -> tuple:
     return values, problems
 
 
+def build_from_file(path, specs, build, *, mechanism: str | None = None):
+    """
+    Load a params file, check its values of ``specs`` and return ``build(values)``.
+
+    :param specs: the ParamSpecs, or ``specs(params)`` choosing them from the file's values.
+    :param build: ``build(values)``, raising ValueError (GeometryError...) with the reason.
+    :param mechanism: the ``mechanism`` the file must describe (None: whichever it names).
+    :raises ConfigError: with the file name: every problem of the values at once, or why
+        the file describes another mechanism, or why ``build`` refused them.
+    """
+    params = load_params_file(path)
+    given = params.get('mechanism', MECHANISM_PARAMETER.default)
+    if mechanism is not None and given != mechanism:
+        raise ConfigError(f'{path}: mechanism: expected {mechanism!r}, got {given!r}')
+    values, problems = check_values(params, specs(params) if callable(specs) else specs)
+    if problems:
+        raise ConfigError(f'{path}: ' + '; '.join(problems))
+    try:
+        return build(values)
+    except ValueError as err:
+        raise ConfigError(f'{path}: {err}') from err
+
+
 def check_types(params: dict, specs) -> list:
     """Problems a ROS node would refuse at start-up: wrong types, sizes and ranges."""
     return check_values(params, specs)[1]

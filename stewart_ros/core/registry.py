@@ -10,7 +10,7 @@ under ``stewart_ros/core/`` with an adapter class, and one line in :data:`MECHAN
 """
 
 from stewart_ros.core.hexapod.mechanism import StewartMechanism
-from stewart_ros.core.params import check_values, ConfigError, load_params_file
+from stewart_ros.core.params import build_from_file, ConfigError
 from stewart_ros.core.prs3.mechanism import Prs3Mechanism
 
 #: The ``mechanism`` parameter's values and the adapter class of each, the default first.
@@ -59,12 +59,6 @@ def mechanism_from_file(path):
 
     :raises ConfigError: with the file name and every problem found.
     """
-    params = load_params_file(path)
-    specs = parameter_specs(params.get('mechanism', DEFAULT_MECHANISM))
-    values, problems = check_values(params, specs)
-    if problems:
-        raise ConfigError(f'{path}: ' + '; '.join(problems))
-    try:
-        return mechanism_from_parameters(values)
-    except ValueError as err:
-        raise ConfigError(f'{path}: {err}') from err
+    return build_from_file(
+        path, lambda params: parameter_specs(params.get('mechanism', DEFAULT_MECHANISM)),
+        mechanism_from_parameters)

@@ -5,10 +5,9 @@
 import math
 
 from stewart_ros.core.hexapod.geometry import make_stewart_geometry, StewartGeometry
-from stewart_ros.core.params import (check_values, ConfigError, DOUBLE, DOUBLE_ARRAY,
-                                     factory_arguments, LENGTH_BOUND, load_params_file,
-                                     MECHANISM_PARAMETER, ParamSpec, STRING, STRING_ARRAY)
-from stewart_ros.core.validation import GeometryError
+from stewart_ros.core.params import (build_from_file, DOUBLE, DOUBLE_ARRAY, factory_arguments,
+                                     LENGTH_BOUND, MECHANISM_PARAMETER, ParamSpec, STRING,
+                                     STRING_ARRAY)
 
 GEOMETRY_PARAMETERS = (
     MECHANISM_PARAMETER,
@@ -57,14 +56,5 @@ def stewart_geometry_from_parameters(params: dict) -> StewartGeometry:
 
 def geometry_from_file(path) -> StewartGeometry:
     """Load and validate the geometry of a params file (what ``stewart --config`` does)."""
-    params = load_params_file(path)
-    values, problems = check_values(params, GEOMETRY_PARAMETERS)
-    if problems:
-        raise ConfigError(f'{path}: ' + '; '.join(problems))
-    mechanism = params.get('mechanism', 'stewart')
-    if mechanism != 'stewart':
-        raise ConfigError(f'{path}: mechanism: unknown mechanism {mechanism!r}')
-    try:
-        return stewart_geometry_from_parameters(values)
-    except GeometryError as err:
-        raise ConfigError(f'{path}: {err}') from err
+    return build_from_file(path, GEOMETRY_PARAMETERS, stewart_geometry_from_parameters,
+                           mechanism='stewart')

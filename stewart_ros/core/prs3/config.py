@@ -10,10 +10,9 @@ so nodes can declare them with descriptors and ``stewart check-config`` can type
 
 import math
 
-from stewart_ros.core.params import (check_values, ConfigError, DOUBLE, DOUBLE_ARRAY,
-                                     factory_arguments, GRAVITY_BOUND, INERTIA_BOUND, LENGTH_BOUND,
-                                     load_params_file, MECHANISM_PARAMETER, ParamSpec, STRING,
-                                     STRING_ARRAY)
+from stewart_ros.core.params import (build_from_file, DOUBLE, DOUBLE_ARRAY, factory_arguments,
+                                     GRAVITY_BOUND, INERTIA_BOUND, LENGTH_BOUND, ParamSpec,
+                                     STRING, STRING_ARRAY)
 from stewart_ros.core.prs3.geometry import make_prs3_geometry, Prs3Geometry
 from stewart_ros.core.validation import GeometryError
 
@@ -77,14 +76,5 @@ def prs3_geometry_from_file(path) -> Prs3Geometry:
     :raises ConfigError: with the file name and every reason (also when the file describes
         another mechanism).
     """
-    params = load_params_file(path)
-    mechanism = params.get('mechanism', MECHANISM_PARAMETER.default)
-    if mechanism != MECHANISM:
-        raise ConfigError(f'{path}: mechanism: expected {MECHANISM!r}, got {mechanism!r}')
-    values, problems = check_values(params, PRS3_PARAMETERS)
-    if problems:
-        raise ConfigError(f'{path}: ' + '; '.join(problems))
-    try:
-        return prs3_geometry_from_parameters(values)
-    except GeometryError as err:
-        raise ConfigError(f'{path}: {err}') from err
+    return build_from_file(path, PRS3_PARAMETERS, prs3_geometry_from_parameters,
+                           mechanism=MECHANISM)
