@@ -9,7 +9,8 @@ Cartesian soft limits, the bounds of a move) and two of the move mode's stream.
 """
 
 from stewart_ros.core.motion.moves import MotionError, MotionGenerator
-from stewart_ros.core.motion.params import (motion_config_from_parameters, MOTION_PARAMETERS,
+from stewart_ros.core.motion.params import (motion_config_from_parameters,
+                                            MOTION_PARAMETER_NAMES, MOTION_PARAMETERS,
                                             MotionConfig, MotionParameterError, MOVE)
 from stewart_ros.core.params import DOUBLE, INTEGER, ParamSpec, Problem
 
@@ -37,7 +38,7 @@ PARAMETERS = (
 )
 
 #: Names of the parameters that may change only while no motion runs (the rest: any time).
-MOTION_NAMES = frozenset(s.name for s in MOTION_PARAMETERS)
+MOTION_NAMES = MOTION_PARAMETER_NAMES
 
 
 def motion_config(values: dict, mechanism) -> MotionConfig:

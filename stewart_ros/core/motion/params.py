@@ -273,10 +273,6 @@ def motion_config_from_parameters(params: dict, actuator_count: int) -> MotionCo
         min_scale=min_scale, max_duration=max_duration)
 
 
-#: Names of the motion parameters.
-MOTION_PARAMETER_NAMES = frozenset(s.name for s in MOTION_PARAMETERS)
-
-
 def motion_config_from_file_values(params: dict, actuator_count: int) -> MotionConfig:
     """
     Build :class:`MotionConfig` from a params file's values, typed as rcl types them.
@@ -296,5 +292,6 @@ def motion_config_from_file_values(params: dict, actuator_count: int) -> MotionC
     return motion_config_from_parameters(values, actuator_count)
 
 
-#: The motion parameters by name.
+#: The motion parameters by name, and their names.
 MOTION_SPECS = {s.name: s for s in MOTION_PARAMETERS}
+MOTION_PARAMETER_NAMES = frozenset(MOTION_SPECS)
