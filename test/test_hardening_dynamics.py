@@ -45,6 +45,19 @@ def reference_forces(kind, P, Q):
                                                        np.zeros(6)) for p, q in zip(P, Q)])
 
 
+def assert_forces_agree(actual, expected):
+    """
+    Check forces against the reference to 1e-9 of each sample's largest force (+ 1e-9 N).
+
+    The forces come from a linear solve, so each one is exact only to rounding of the
+    largest: at absurd inputs (an acceleration of 1e308) a force that cancels to 1e290 next
+    to others of 1e306 is rounding noise, whose bits differ between BLAS kernels.
+    """
+    actual, expected = np.atleast_2d(actual), np.atleast_2d(expected)
+    scale = np.max(np.abs(expected), axis=-1, keepdims=True)
+    assert np.all(np.abs(actual - expected) <= 1e-9 * scale + 1e-9), (actual, expected)
+
+
 class Platform:
     """One dynamics_node in its own namespace with its output captured."""
 
@@ -298,12 +311,12 @@ def judge_trajectory(pl, msg, wrench=None, cache=None):
                 cache[id(msg)] = expected
         expected = cache[id(msg)] if cache is not None else expected
         assert expected is not None, 'answered where the reference model refuses'
-        assert_allclose(answers[0].effort, expected[0], rtol=1e-9, atol=1e-9)
+        assert_forces_agree(answers[0].effort, expected[0])
         assert (answers[0].header.stamp.sec, answers[0].header.stamp.nanosec) == (
             msg.header.stamp.sec, msg.header.stamp.nanosec)
         if len(P) > 1:
             legs = messages(out, 'leg_trajectory')[0]
-            assert_allclose([p.effort for p in legs.points], expected, rtol=1e-9, atol=1e-9)
+            assert_forces_agree([p.effort for p in legs.points], expected)
         return True
     assert node.report.rejected == rejected + 1, 'nothing published and no refusal counted'
     field, reason = node.report.last_rejection
