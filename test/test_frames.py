@@ -10,7 +10,7 @@ from scipy.spatial.transform import Rotation
 
 from stewart_ros.core.motion.frames import (BASE, Frames, frames_from_values, pose_from_values,
                                             TOOL, WORK)
-from stewart_ros.core.pose import PoseError
+from stewart_ros.core.pose import PoseError, quaternion_to_matrix, rotation_angle
 from stewart_ros.core.rotation_vectors import (angular_motion, angular_motions,
                                                quaternions_from_rotation_vectors)
 from support.motion_cases import homogeneous
@@ -181,3 +181,17 @@ def test_frame_parameters_are_checked():
             pose_from_values('work_frame_pose', bad, norm_tolerance=1e-6)
         assert err.value.field == 'work_frame_pose'
         assert str(err.value).startswith('work_frame_pose: ')
+
+
+def test_rotation_angle_resolves_small_and_near_half_turn_angles():
+    """Against scipy's magnitude: relative 1e-9 from 1e-12 rad up to pi - 1e-6."""
+    rng = np.random.default_rng(5)
+    for angle in (1e-12, 3e-9, 1e-6, 0.3, 2.0, math.pi - 1e-6):
+        axis = rng.normal(size=3)
+        turn = Rotation.from_rotvec(angle * axis / np.linalg.norm(axis))
+        a = Rotation.random(random_state=rng)
+        b = a * turn
+        got = rotation_angle(a.as_matrix(), b.as_matrix())
+        assert got == pytest.approx(angle, rel=1e-9, abs=1e-15)
+        assert rotation_angle(quaternion_to_matrix(a.as_quat()),
+                              quaternion_to_matrix(a.as_quat())) < 1e-15

@@ -19,6 +19,8 @@ from stewart_ros.core.motion.moves import IDLE, MotionGenerator
 from stewart_ros.core.motion.params import motion_config_from_parameters
 from stewart_ros.core.prs3.fast import fast_kinematics
 from stewart_ros.core.prs3.fast_motion import fast_motion
+from stewart_ros.core.prs3.move_space import point_axis
+from stewart_ros.core.prs3.orientation import euler_to_matrix, parasitic_yaw
 from stewart_ros.core.registry import mechanism_from_file
 from support.mechanisms import CONFIG_DIR
 from support.motion_cases import homogeneous, make_generator, run
@@ -195,7 +197,14 @@ def test_hostile_targets_are_refused_without_an_exception():
                      ((0.0, 0.0, 5.0), (0.0, 0.0, 0.0, 1.0))):
             with np.errstate(all='ignore'):
                 plan = gen.start(p, q, frame)
-            assert not plan.accepted and plan.violations, (frame, p, q)
+            # a turned-over tool axis is no axis the platform points while up; the rest is
+            # out of the sliders' reach
+            turned_over = frame != BASE and q[3] == 0.0
+            assert not plan.accepted, (frame, p, q)
+            if turned_over:
+                assert 'without turning its platform over' in plan.reason, plan.reason
+            else:
+                assert plan.violations, (frame, p, q)
             assert gen.state == IDLE and gen.step() == home
 
 
@@ -212,3 +221,40 @@ def test_array_kinematics_of_large_tilts_agree_with_the_single_sample():
         np.testing.assert_allclose([c[k] for c in q], one[1], atol=1e-15)
         np.testing.assert_allclose([c[k] for c in p], one[0], atol=1e-15)
     assert min(traces) < -0.75 < max(traces)
+
+
+@pytest.mark.parametrize('axis', [(1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.6, 0.8, 0.0)])
+def test_a_tool_axis_tilted_far_on_the_platform_is_reached_by_the_level_platform(axis):
+    """A tool mounted at up to 3 rad to the platform: its own axis is reached level."""
+    for angle in (0.3, 1.0, 1.4, 1.6, 2.1, 2.6, 3.0):
+        turn = Rotation.from_rotvec(angle * np.array(axis))
+        gen = generator(tool_frame_pose=[0.0, 0.0, 0.05, *turn.as_quat()])
+        plan = gen.start(gen.setpoint.tool_position, tuple(turn.as_quat()), WORK)
+        assert plan.accepted, (angle, axis, plan.reason)
+        last = run(gen)[-1]
+        # the least tilted platform that points it: the level one (no parasitic yaw there)
+        np.testing.assert_allclose(Rotation.from_quat(last.quaternion).as_matrix(), np.eye(3),
+                                   atol=1e-9)
+        reached = homogeneous(last.tool_position, last.tool_quaternion)
+        np.testing.assert_allclose(reached[:3, 2], turn.as_matrix()[:, 2], atol=1e-12)
+
+
+def test_point_axis_finds_the_least_tilted_platform_of_known_solutions():
+    """Axes turned by constrained orientations: found, pointing, never more tilted."""
+    rng = np.random.default_rng(11)
+    for _ in range(200):
+        psi, theta = rng.uniform(-0.5, 0.5, 2)
+        R = euler_to_matrix(parasitic_yaw(psi, theta), psi, theta)
+        u = Rotation.random(random_state=rng).apply([0.0, 0.0, 1.0])
+        n = R @ u
+        found = point_axis(u, n)
+        assert found is not None, (psi, theta, u)
+        (psi2, theta2), R2 = found
+        assert abs(psi2) < np.pi / 2 and abs(theta2) < np.pi / 2
+        np.testing.assert_allclose(R2 @ u, n, atol=1e-11)
+        np.testing.assert_allclose(
+            R2, euler_to_matrix(parasitic_yaw(psi2, theta2), psi2, theta2),
+            atol=1e-15)
+        assert R2[2, 2] >= R[2, 2] - 1e-12
+    # the platform z axis cannot point down while the platform is up
+    assert point_axis(np.array([0.0, 0.0, 1.0]), np.array([0.0, 0.0, -1.0])) is None

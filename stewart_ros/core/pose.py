@@ -200,9 +200,15 @@ def pose_distance_rows(p_a, R_a, p_b, R_b, length_scale: float) -> float:
 
 
 def rotation_angle(R_a: Rotation3, R_b: Rotation3) -> float:
-    """Angle (rad, in [0, pi]) of the relative rotation R_a^T R_b."""
-    c = (np.trace(R_a.T @ R_b) - 1.0) / 2.0
-    return float(np.arccos(np.clip(c, -1.0, 1.0)))
+    """
+    Angle (rad, in [0, pi]) of the relative rotation ``M = R_a^T R_b``.
+
+    From both its cosine, ``(tr M - 1) / 2``, and its sine, half the length of the skew
+    part of ``M``: the cosine alone resolves no angle below about 2e-8 rad (``sqrt(eps)``).
+    """
+    M = np.asarray(R_a).T @ np.asarray(R_b)
+    s = 0.5 * math.hypot(M[2, 1] - M[1, 2], M[0, 2] - M[2, 0], M[1, 0] - M[0, 1])
+    return math.atan2(s, 0.5 * (M[0, 0] + M[1, 1] + M[2, 2] - 1.0))
 
 
 def transform_points(position: Vector3, R: Rotation3, points: FloatArray) -> FloatArray:

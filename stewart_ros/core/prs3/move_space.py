@@ -92,32 +92,12 @@ class Prs3Space:
     def _tool_coordinates(self, p_WT, q_WT) -> tuple:
         f = self.frames
         n = np.array(rotate(f.work_quaternion, rotate(q_WT, (0.0, 0.0, 1.0))))
-        u = np.array(self._tool_z)
-        x = np.array([-math.asin(max(-1.0, min(1.0, n[1]))), math.atan2(n[0], n[2])])
-        # R u is parallel to n where its components along two axes normal to n vanish (two
-        # components of R u - n would also vanish at n mirrored in their plane).
-        side = np.cross(n, np.eye(3)[int(np.argmin(np.abs(n)))])
-        side /= np.linalg.norm(side)
-        normal = np.array([side, np.cross(n, side)])
-
-        def residual(angles):
-            R = euler_to_matrix(parasitic_yaw(*angles), *angles)
-            return normal @ (R @ u), R
-
-        for _ in range(30):
-            F, R = residual(x)
-            if np.max(np.abs(F)) < 1e-14:
-                break
-            h = 1e-7
-            J = np.column_stack([(residual(x + h * e)[0] - F) / h for e in np.eye(2)])
-            if not abs(np.linalg.det(J)) > 1e-12:
-                break                   # a singular step: no tilts point the axis there
-            x = x - np.linalg.solve(J, F)
-        F, R = residual(x)
-        if not (np.max(np.abs(F)) < 1e-12 and (R @ u) @ n > 0.0):
+        tilts = point_axis(np.array(self._tool_z), n)
+        if tilts is None:
             raise ValueError(f'the 3-PRS cannot point its tool z axis along {n.tolist()} '
-                             '(base frame)')
-        psi, theta = float(x[0]), float(x[1])
+                             '(base frame) without turning its platform over')
+        x, R = tilts
+        psi, theta = x
         b = self.geometry.platform_radius
         px, py = 0.5 * b * (R[0, 0] - R[1, 1]), -b * R[1, 0]          # parasitic, eqs. 21-22
         e = self._work_z
@@ -170,3 +150,74 @@ class Prs3Space:
             within &= (d >= lo + margin) & (d <= hi - margin)
         tool = self.frames.tool_motion(p, q, twist, acc)
         return Samples(within, *(rows(x) for x in tool), rows(rates), rows(accs))
+
+
+def point_axis(u, n, *, tolerance: float = 1e-12):
+    """
+    Tilts ``(psi, theta)`` of the least tilted platform that turns its axis ``u`` onto ``n``.
+
+    ``R_BP(psi, theta) u = n`` with the parasitic yaw of the constraints: two equations in
+    two tilts, solved by Newton from three starts (the tilts that point the platform z axis
+    along ``n``, the level platform, and those of the least rotation taking ``u`` to ``n``),
+    since one start alone misses solutions far from it (a tool axis tilted on the platform).
+    Of the solutions with the platform up (its z axis above the horizon,
+    ``R[2, 2] > 0``), the least tilted (largest ``R[2, 2]``) is taken.
+
+    :param u: unit axis in the platform frame.
+    :param n: unit direction in the base frame.
+    :param tolerance: largest error of ``R u`` normal to ``n`` of a solution.
+    :returns: ``((psi, theta), R_BP)``, or None when no platform that is up points it.
+    """
+    # R u is parallel to n where its components along two axes normal to n vanish (two
+    # components of R u - n would also vanish at n mirrored in their plane).
+    side = np.cross(n, np.eye(3)[int(np.argmin(np.abs(n)))])
+    side /= np.linalg.norm(side)
+    normal = np.array([side, np.cross(n, side)])
+
+    def residual(angles):
+        R = euler_to_matrix(parasitic_yaw(*angles), *angles)
+        return normal @ (R @ u), R
+
+    def tilts_of(axis):           # the tilts whose platform z axis is ``axis`` (yaw aside)
+        return np.array([-math.asin(max(-1.0, min(1.0, axis[1]))),
+                         math.atan2(axis[0], axis[2])])
+
+    turn = np.cross(u, n)
+    sin, cos = float(np.linalg.norm(turn)), float(u @ n)
+    if sin > 1e-12:               # the least rotation taking u to n, applied to z
+        k = turn / sin
+        z = np.array([0.0, 0.0, 1.0])
+        least = cos * z + sin * np.cross(k, z) + (1.0 - cos) * (k @ z) * k
+    else:
+        least = np.array([0.0, 0.0, 1.0 if cos > 0.0 else -1.0])
+    best = None
+    for x in (tilts_of(n), np.zeros(2), tilts_of(least)):
+        for _ in range(30):
+            F, R = residual(x)
+            if np.max(np.abs(F)) < 0.01 * tolerance:
+                break
+            h = 1e-7
+            J = np.column_stack([(residual(x + h * e)[0] - F) / h for e in np.eye(2)])
+            if not abs(np.linalg.det(J)) > 1e-12:
+                break                   # a singular step: no tilts point the axis there
+            step = np.linalg.solve(J, F)
+            x = x - step * min(1.0, 0.5 / max(float(np.max(np.abs(step))), 1e-300))
+        F, R = residual(x)
+        if (np.max(np.abs(F)) < tolerance and (R @ u) @ n > 0.0 and R[2, 2] > 0.0
+                and (best is None or R[2, 2] > best[1][2, 2])):
+            best = (_level_tilts(float(x[0]), float(x[1])), R)
+    return best
+
+
+def _level_tilts(psi: float, theta: float) -> tuple:
+    """
+    Return the tilts in (-pi/2, pi/2) of an orientation whose platform is up.
+
+    With ``cos psi cos theta > 0``, Newton may have returned angles a turn away, or
+    ``(pi - psi, theta + pi)`` (the same rotation, yaw included).
+    """
+    psi, theta = math.remainder(psi, 2.0 * math.pi), math.remainder(theta, 2.0 * math.pi)
+    if math.cos(psi) < 0.0:
+        psi, theta = math.remainder(math.pi - psi, 2.0 * math.pi), math.remainder(
+            theta + math.pi, 2.0 * math.pi)
+    return psi, theta
