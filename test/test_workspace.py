@@ -74,3 +74,17 @@ def test_workspace_cli_small_grid_parallel(tmp_path, capsys):
     assert out['volume_estimate'] > 0.0
     assert all((tmp_path / name).stat().st_size > 1000 for name in
                ('slice_z+0.5300.png', 'orientation_range.png'))
+
+
+def test_workspace_volume_is_the_trapezoid_rule_over_uneven_heights_in_any_order(capsys):
+    import json
+    from stewart_ros.cli import main
+    heights = [0.57, 0.53, 0.54]
+    assert main(['workspace', '--config', str(CONFIG_DIR / 'hexapod.yaml'), '--points', '15',
+                 '--z', *map(str, heights), '--jobs', '1', '--no-plots']) == 0
+    out = json.loads(capsys.readouterr().out)
+    grid = np.linspace(-out['extent'], out['extent'], 15)
+    z = sorted(heights)
+    areas = [position_slice(HEXAPOD, h, HEXAPOD.home_quaternion, grid, grid).area for h in z]
+    assert out['volume_estimate'] == pytest.approx(np.trapezoid(areas, z), rel=1e-12)
+    assert out['volume_estimate'] > 0.0

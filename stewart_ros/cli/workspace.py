@@ -96,6 +96,19 @@ def _progress(iterable, total):
     return tqdm(iterable, total=total, desc='slices', unit='slice')
 
 
+def volume_between(slices) -> float:
+    """
+    Reachable volume between the lowest and the highest slice, m^3 (trapezoid rule).
+
+    Heights may come in any order and spacing; slices at one height count once.
+    """
+    by_height = {}
+    for s in slices:
+        by_height.setdefault(s.level, s.area)
+    z = sorted(by_height)
+    return float(sum(0.5 * (by_height[a] + by_height[b]) * (b - a) for a, b in zip(z, z[1:])))
+
+
 def _summary(s) -> dict:
     cond = s.condition[s.reachable]
     return {'z': s.level, 'axes': list(s.axes), 'reachable_fraction': float(s.reachable.mean()),
@@ -181,8 +194,7 @@ def run(args) -> int:
     if motion.cartesian.active:
         result['cartesian_limits'] = cartesian_summary(motion.cartesian)
     if len(slices) > 1 and slices[0].axes == ('x', 'y'):      # slices of positions
-        dz = np.diff(sorted(heights)).mean()
-        result['volume_estimate'] = float(sum(s.area for s in slices) * dz)
+        result['volume_estimate'] = volume_between(slices)
     orientation = mechanism.orientation_range(g.home_position, admissible(motion))
     if orientation is not None:
         result['orientation_range_at_home'] = {
