@@ -190,8 +190,15 @@ def point_axis(u, n, *, tolerance: float = 1e-12):
         least = cos * z + sin * np.cross(k, z) + (1.0 - cos) * (k @ z) * k
     else:
         least = np.array([0.0, 0.0, 1.0 if cos > 0.0 else -1.0])
+    # The platform z axis keeps its angle to u, so it lies on a cone about n: no solution is
+    # less tilted than the angle of n to the vertical less that of u to the platform z axis.
+    # A solution that tilt is the answer, and the other starts are not tried.
+    up = math.cos(abs(math.acos(max(-1.0, min(1.0, float(n[2]))))
+                      - math.acos(max(-1.0, min(1.0, float(u[2]))))))
     best = None
     for x in (tilts_of(n), np.zeros(2), tilts_of(least)):
+        if best is not None and best[1][2, 2] >= up - 1e-12:
+            break
         for _ in range(30):
             F, R = residual(x)
             if np.max(np.abs(F)) < 0.01 * tolerance:
