@@ -5,6 +5,7 @@
 import copy
 import math
 import time
+import warnings
 
 from geometry_msgs.msg import WrenchStamped
 import numpy as np
@@ -195,6 +196,24 @@ def test_bad_input_publishes_nothing_is_diagnosed_and_survived(platforms, kind, 
         assert not messages(pl.out, topic), topic
     if any(pub == 'wrench' for pub, _ in steps):
         pl.ros.spin_for(0.15)            # let the wrench time out (wrench_timeout 0.1 s)
+    pl.expect_alive()
+
+
+@pytest.mark.parametrize('kind', sorted(CONFIGS))
+def test_overflowing_setpoint_is_refused_without_numpy_warnings(platforms, kind):
+    # A one-point trajectory (the setpoint stream) takes its own path; the 1e308 rates
+    # overflow in the model, which is refused, not printed on stderr (and not raised
+    # where warnings are errors).
+    pl = platforms[kind]
+    pl.out.clear()
+    msg = trajectory_msg(pl.P[:1], pl.Q[:1], np.full((1, 6), BIG), np.zeros((1, 6)))
+    with warnings.catch_warnings():
+        warnings.simplefilter('error', RuntimeWarning)
+        pl.trajectory.publish(msg)
+        assert pl.ros.wait_for(lambda: 'dynamics' in warned_fields(pl.out), timeout=3.0), \
+            warned_fields(pl.out)
+    for topic in ('leg_forces', 'leg_force_commands', 'leg_trajectory'):
+        assert not messages(pl.out, topic), topic
     pl.expect_alive()
 
 

@@ -137,12 +137,12 @@ class DynamicsNode(Node):
         if not msg.points:
             self.report.reject('desired_trajectory.points', 'the trajectory has no points')
             return
-        if len(msg.points) == 1 and self._single_point(msg, msg.points[0]):
-            self.report.accepted += 1
-            return
-        # Every value and every result is checked for finiteness: numpy's overflow warnings
-        # for hostile values (1e308) would only be noise on stderr.
+        # Every value and every result is checked for finiteness (on both paths): numpy's
+        # overflow warnings for hostile values (1e308) would only be noise on stderr.
         with np.errstate(over='ignore', invalid='ignore', divide='ignore'):
+            if len(msg.points) == 1 and self._single_point(msg, msg.points[0]):
+                self.report.accepted += 1
+                return
             self._trajectory(msg)
 
     def _single_point(self, msg, point) -> bool:
