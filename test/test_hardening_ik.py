@@ -112,6 +112,10 @@ CASES = {
         [1e300, -1e300, 1e300], IDENTITY))], 'limits'),
     'turned_over': (('hexapod', 'prs3'), [('target', lambda m: pose_msg(
         m.geometry.home_position, [1.0, 0.0, 0.0, 0.0]))], 'limits'),
+    'turned_over_with_twist': (('hexapod', 'prs3'), [
+        ('twist', lambda m: twist_msg([0, 0, 0.1, 0, 0, 0])),
+        ('target', lambda m: pose_msg(m.geometry.home_position, [1.0, 0.0, 0.0, 0.0]))],
+        'limits'),
     'singular_pose': (('hexapod',), [('target', lambda m: pose_msg(
         m.geometry.home_position, _q('z', math.pi / 2)))], 'limits'),
     'zero_length_leg_with_twist': (('hexapod',), [

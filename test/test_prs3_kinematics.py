@@ -411,3 +411,9 @@ def test_turned_over_platform_gets_its_quaternion_not_a_division_by_zero(psi, th
     result = solve_ik(geometry_with(), 0.2, psi, theta)
     assert abs(np.linalg.norm(result.quaternion) - 1.0) < 1e-12
     assert_allclose(Rotation.from_quat(result.quaternion).as_matrix(), result.R, atol=1e-12)
+    # With rates: the same pose; where the yaw atan2(sin psi sin theta, cos psi + cos theta)
+    # is 0 / 0 it has no derivative, and the slider rates are no numbers (not an exception).
+    moving = solve_ik(geometry_with(), 0.2, psi, theta, x_dot=(0.1, 0.2, -0.1))
+    assert_allclose(moving.sliders, result.sliders, rtol=0, atol=0)
+    defined = math.hypot(math.sin(psi) * math.sin(theta), math.cos(psi) + math.cos(theta)) > 0
+    assert np.all(np.isfinite(moving.rates)) == defined

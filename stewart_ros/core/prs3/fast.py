@@ -69,8 +69,11 @@ class Prs3FastKinematics:
         px, py = 0.5 * b * (r00 - r11), -b * r10
         if jacobian:
             s = n * n + d * d
-            f_p = (cp * st * d + n * sp) / s
-            f_t = (sp * ct * d + n * st) / s
+            if s > 0.0:
+                f_p = (cp * st * d + n * sp) / s
+                f_t = (sp * ct * d + n * st) / s
+            else:       # turned over, (psi, theta) = (pi, 0) or (0, pi): the yaw is 0 / 0
+                f_p = f_t = math.nan
             # Angular velocity per unit psi_dot and theta_dot (E columns with the yaw rate).
             e2 = (st * cp, -sp, ct * cp)
             w_cols = ((ct + e2[0] * f_p, e2[1] * f_p, -st + e2[2] * f_p),
