@@ -9,6 +9,8 @@ other two coordinates and the yaw follow from the constraints; the plan reports 
 the reached tool pose is from the requested one.
 """
 
+import warnings
+
 import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
@@ -197,6 +199,18 @@ def test_hostile_targets_are_refused_without_an_exception():
                 plan = gen.start(p, q, frame)
             assert not plan.accepted and plan.violations, (frame, p, q)
             assert gen.state == IDLE and gen.step() == home
+
+
+def test_a_far_platform_target_reports_its_distance_without_numpy_warnings():
+    """The x and y of a target are parasitic: 1e200 m away, only height and tilts move."""
+    gen = generator()
+    home = gen.setpoint
+    for x, distance in ((1e200, 1e200), (1.7e308, 1.7e308), (-1e154, 1e154)):
+        with warnings.catch_warnings():
+            warnings.simplefilter('error', RuntimeWarning)
+            plan = gen.prepare((x, 0.0, home.position[2]), home.quaternion, BASE).result
+        assert plan.accepted and plan.duration == 0.0
+        assert plan.tool_error[0] == pytest.approx(distance, rel=1e-15)
 
 
 def test_array_kinematics_of_large_tilts_agree_with_the_single_sample():

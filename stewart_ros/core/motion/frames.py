@@ -25,6 +25,7 @@ shape (N, 3) and (N, 4).
 """
 
 from dataclasses import dataclass
+import math
 
 import numpy as np
 
@@ -208,7 +209,7 @@ def frames_from_values(work_frame_pose=IDENTITY_POSE, tool_frame_pose=IDENTITY_P
 
 
 def pose_error(position_a, quaternion_a, position_b, quaternion_b) -> tuple:
-    """Distance (m) and rotation angle (rad) between two poses."""
-    d = float(np.linalg.norm(np.subtract(position_a, position_b)))
+    """Distance (m) and rotation angle (rad) between two poses (inf beyond 1.8e308 m)."""
+    d = math.dist(position_a, position_b)       # scaled: no overflow of the squares
     return d, rotation_angle(quaternion_to_matrix(np.asarray(quaternion_a, dtype=float)),
                              quaternion_to_matrix(np.asarray(quaternion_b, dtype=float)))
