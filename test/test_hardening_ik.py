@@ -5,6 +5,7 @@
 import copy
 import math
 import time
+import warnings
 
 from diagnostic_msgs.msg import DiagnosticStatus
 from geometry_msgs.msg import PoseStamped, TwistStamped
@@ -228,6 +229,27 @@ def test_bad_reachability_query_is_an_invalid_query_naming_the_field(platforms, 
     assert status.level == DiagnosticStatus.ERROR and 'invalid query' in status.message
     assert values(status)['invalid_field'] == field
     assert not messages(platform.out, 'leg_lengths')
+    platform.expect_alive()
+
+
+@pytest.mark.parametrize('kind', sorted(CONFIGS))
+def test_query_of_a_turned_over_pose_is_unreachable_without_numpy_warnings(platforms, kind):
+    # A 3-PRS turned over is where its parasitic yaw has no derivative (0 / 0).
+    platform = platforms[kind]
+    home = platform.mechanism.geometry.home_position
+    queries = {'check_pose': pose_msg(home, [1.0, 0.0, 0.0, 0.0]),
+               'check_trajectory': trajectory_msg([home] * 2, [IDENTITY, [0.0, 1.0, 0.0, 0.0]])}
+    platform.out.clear()
+    with warnings.catch_warnings():
+        warnings.simplefilter('error', RuntimeWarning)
+        for topic, msg in queries.items():
+            platform.pubs[topic].publish(msg)
+            platform.ros.spin_for(0.02)
+        assert platform.ros.wait_for(lambda: len(_answers(platform)) == 2)
+    for status in _answers(platform):
+        assert status.level == DiagnosticStatus.ERROR, status.message
+        assert 'invalid query' not in status.message
+        assert any(k.startswith('violation.') for k in values(status)), values(status)
     platform.expect_alive()
 
 

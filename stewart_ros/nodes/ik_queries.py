@@ -13,6 +13,7 @@ commanded. It uses the node's ``mechanism``, ``motion_config``, ``params``, ``ge
 
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseStamped
+import numpy as np
 
 from stewart_ros.core.pose import PoseError, validate_pose
 from stewart_ros.core.reachability import check_poses
@@ -57,8 +58,11 @@ class ReachabilityQueries:
                         p, q, norm_tolerance=self.params.quaternion_tolerance))
                 except PoseError as err:
                     raise MessageError(f'{topic}[{k}].{err.field}', err.reason) from err
-            answer = check_poses(self.mechanism, [p for p, _ in checked],
-                                 [q for _, q in checked], times, motion=self.motion_config)
+            # numpy's warnings on hostile poses (a 3-PRS turned over: 0 / 0 in its yaw's
+            # derivatives) would only be noise on stderr; the limits answer such a pose.
+            with np.errstate(over='ignore', invalid='ignore', divide='ignore'):
+                answer = check_poses(self.mechanism, [p for p, _ in checked],
+                                     [q for _, q in checked], times, motion=self.motion_config)
         except MessageError as err:
             status = invalid_query_status(err, name, hardware_id)
         else:
