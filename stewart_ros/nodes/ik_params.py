@@ -46,11 +46,17 @@ def motion_config(values: dict, mechanism) -> MotionConfig:
     Build the motion configuration the parameters describe, as ``ik_node`` does.
 
     :param values: every parameter of the node (coerced, defaults filled in).
-    :raises MotionParameterError: naming the first bad parameter, or ``work_frame_pose``
-        when the mechanism cannot follow targets in these frames (a 3-PRS whose work z axis
-        is horizontal).
+    :raises MotionParameterError: naming the first bad parameter, ``work_frame`` or
+        ``tool_frame`` when it is the base frame id (a target in it is a platform pose), or
+        ``work_frame_pose`` when the mechanism cannot follow targets in these frames (a
+        3-PRS whose work z axis is horizontal).
     """
     config = motion_config_from_parameters(values, len(mechanism.actuator_names))
+    base = mechanism.geometry.base_frame
+    for name in ('work_frame', 'tool_frame'):
+        if getattr(config, name) == base:
+            raise MotionParameterError(name, f'{base!r} is the base frame id (a target in it '
+                                       'is a platform pose)')
     try:
         mechanism.move_space(config)
     except ValueError as err:
