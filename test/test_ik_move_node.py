@@ -239,6 +239,23 @@ def test_stop_brings_the_stream_to_rest_within_the_bounds(ros):
     assert_allclose(positions(rig.poses)[-1], target, rtol=0.0, atol=1e-15)
 
 
+@pytest.mark.parametrize('config', [HEXAPOD_FILE, CONFIG_DIR / 'prs3_li_xu2005.yaml'],
+                         ids=['hexapod', 'prs3'])
+def test_stop_before_the_first_cycle_of_a_target_already_reached_answers(ros, config):
+    # The target is the commanded pose (sent again): a move of no cycles. The callbacks are
+    # called directly, so stop comes before the next command cycle, deterministically.
+    rig = Rig(ros, config)
+    home = rig.node.motion.setpoint
+    rig.node._on_target(pose_msg(home.position, home.quaternion))
+    response = rig.node._on_stop(Trigger.Request(), Trigger.Response())
+    assert response.success, response.message
+    rig.wait_at_rest()
+    assert rig.node.report.rejected == 0
+    assert_allclose(positions(rig.poses), [home.position] * len(rig.poses), rtol=0, atol=0)
+    assert all(list(m.velocity) == [0.0] * len(home.actuator_rates) for m in rig.lengths)
+    assert rig.call_stop().message == 'at rest'
+
+
 def test_frames_a_work_target_and_a_tool_rotation_about_the_pivot(ros):
     work = (0.02, -0.01, 0.3, *Rotation.from_euler('z', 0.4).as_quat())
     tool = (0.01, 0.02, 0.05, *Rotation.from_euler('x', 0.1).as_quat())

@@ -334,6 +334,29 @@ def test_stop_brings_the_motion_to_rest_within_the_bounds():
     assert gen.stop().duration == 0.0
 
 
+@pytest.mark.parametrize('config_file', [HEXAPOD, CONFIG_DIR / 'prs3_li_xu2005.yaml'],
+                         ids=['hexapod', 'prs3'])
+@pytest.mark.parametrize('pending', [False, True], ids=['alone', 'with_a_pending_move'])
+def test_stop_before_the_first_cycle_of_a_move_that_is_already_there(config_file, pending):
+    # A target at the commanded pose (sent again; for a 3-PRS any target of the same height
+    # and tilts) is a plan of no cycles; stop may come before the next cycle.
+    gen = generator(config_file)
+    home = gen.setpoint
+    assert gen.start(home.position, home.quaternion, BASE).duration == 0.0
+    if pending:
+        ahead = gen.prepare(home.position, home.quaternion, BASE, lead=20)
+        assert gen.adopt(ahead)
+    plan = gen.stop()
+    assert plan.accepted and plan.duration == 0.0
+    stopped = run(gen)
+    assert stopped[-1].state == IDLE
+    for sp in stopped:                  # nothing moved
+        assert (sp.position, sp.quaternion) == (home.position, home.quaternion)
+        assert sp.actuator_positions == home.actuator_positions
+        assert not any(sp.actuator_rates) and not any(sp.tool_twist)
+    assert gen.stop().duration == 0.0
+
+
 def test_a_refused_replan_leaves_the_running_move_alone():
     gen = generator()
     first = gen.start((0.05, 0.0, 0.6), (0.0, 0.0, 0.0, 1.0), BASE)

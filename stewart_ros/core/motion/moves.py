@@ -234,7 +234,7 @@ class MotionGenerator:
         """
         running = self._plan
         self._pending = None
-        if running is None:
+        if running is None or running.steps == 0:  # idle, or a plan of no cycles: at rest
             result = MovePlan(True, 'stop')
             self._last_plan = result
             return result
