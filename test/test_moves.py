@@ -474,3 +474,23 @@ def test_a_move_prepared_ahead_takes_over_at_its_cycle():
     for _ in range(10):
         gen.step()
     assert not gen.adopt(late) and gen.state == MOVING
+
+
+def test_a_move_too_long_or_of_too_many_cycles_is_refused_before_it_is_checked():
+    home = generator().setpoint
+    far = tuple(np.add(home.position, (0.0, 0.0, 0.05)))
+    # 5 cm at 0.5 mm/s: about 100 s, longer than 10 s
+    gen = generator(max_linear_velocity=5e-4, move_max_duration=10.0)
+    plan = gen.start(far, home.quaternion, BASE)
+    assert not plan.accepted and 'longer than move_max_duration 10 s' in plan.reason
+    # the same 100 s at 10 kHz is a million cycles, whatever move_max_duration allows
+    gen = generator(max_linear_velocity=5e-4, move_max_duration=86400.0, command_rate=1e4)
+    started = time.monotonic()
+    plan = gen.start(far, home.quaternion, BASE)
+    assert not plan.accepted and 'command cycles at command_rate 10000 Hz' in plan.reason
+    assert 'more than the 600000 cycles' in plan.reason
+    assert time.monotonic() - started < 60.0          # refused, not pre-checked (a hang guard)
+    assert gen.state == IDLE and gen.step() == home
+    # at 1 kHz, 1e5 cycles: checked, and it runs
+    gen = generator(max_linear_velocity=5e-4, move_max_duration=86400.0)
+    assert gen.start(far, home.quaternion, BASE).accepted

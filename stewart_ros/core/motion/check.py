@@ -39,6 +39,9 @@ MAX_ITERATIONS = 12
 SHRINK = 0.995
 #: Cycles evaluated at once by the pre-check.
 CHUNK = 8192
+#: Most command cycles of an accepted move (600 s at 1 kHz): the pre-check checks every one,
+#: about a second per pass at this size, whatever ``move_max_duration`` and ``command_rate``.
+MAX_CYCLES = 600_000
 
 MAX_SPEED = 'max_speed'
 MAX_ACCELERATION = 'max_acceleration'
@@ -197,6 +200,10 @@ def _plan(generator, kind, coords, anchor, target, scale, line=None, path=None):
         if kind == 'move' and plan.duration > generator.config.max_duration:
             raise ValueError(f'the move would take {plan.duration:.6g} s, longer than '
                              f'move_max_duration {generator.config.max_duration:g} s')
+        if kind == 'move' and plan.steps > MAX_CYCLES:
+            raise ValueError(f'the move would take {plan.duration:.6g} s, {plan.steps} command '
+                             f'cycles at command_rate {1.0 / generator.period:g} Hz: more '
+                             f'than the {MAX_CYCLES} cycles a move is checked in')
         failure, (rho_v, name_v), (rho_a, name_a), peaks = _evaluate(generator, plan)
         if failure is not None:
             return plan, failure, limiting, iteration, peaks

@@ -96,7 +96,8 @@ MOTION_PARAMETERS = (
               low=1e-4, high=1.0),
     ParamSpec('move_max_duration', DOUBLE, 'Longest accepted move, s: every command cycle of '
               'a move is checked before it starts, so a longer move is refused rather than '
-              'pre-checked for minutes.', 600.0, low=0.001, high=86400.0),
+              'pre-checked for minutes (and so is one of more than 600000 command cycles, '
+              'whatever the duration).', 600.0, low=0.001, high=86400.0),
 )
 
 
