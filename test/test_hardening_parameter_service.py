@@ -393,3 +393,14 @@ def test_node_answers_a_malformed_request_and_goes_on(nodes, node_name, what, ca
 def test_node_answers_its_next_message_and_printed_no_traceback(nodes, node_name):
     _answers(nodes.node, nodes.spin_until, nodes.namespace(node_name), node_name)
     nodes.assert_clean(node_name)
+
+
+@pytest.mark.parametrize('node_name', list(WRITABLE))
+def test_every_listed_parameter_has_a_value_as_ros2_param_dump_reads_them(nodes, node_name):
+    """One get of every listed name answers every one (an unset one would empty the reply)."""
+    client = nodes.clients[node_name]
+    names = client.call(ListParameters, 'list_parameters', ListParameters.Request()).result.names
+    got = client.get(list(names))
+    assert len(names) > 10 and len(got) == len(names)
+    unset = [n for n, v in zip(names, got) if v.type == T.PARAMETER_NOT_SET]
+    assert not unset

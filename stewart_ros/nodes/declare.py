@@ -131,8 +131,8 @@ def declare_parameters(node, specs) -> dict:
     The value of a parameter is its override (coerced: an integer given for a float is
     that float), else its default. Required parameters (no default) are declared
     statically typed and left out of the result when nothing sets them. An empty-list
-    default is declared statically typed too (rclpy would infer a byte array from ``[]``)
-    and reads as the empty list when not set.
+    default is declared statically typed too (rclpy would infer a byte array from ``[]``),
+    then set to the typed empty list.
 
     :raises StartupError: naming a value that cannot be used (when the gate of
         :func:`declare_mechanism` did not run first).
@@ -147,15 +147,37 @@ def declare_parameters(node, specs) -> dict:
             if problem is not None:
                 raise StartupError(problem, node)
         try:
-            if value is None or (isinstance(value, list) and not value):
+            if value is None:
                 node.declare_parameter(spec.name, _TYPES[spec.kind], descriptor(spec),
                                        ignore_override=True)
+            elif isinstance(value, list) and not value:
+                _declare_empty_list(node, spec)
             else:
                 node.declare_parameter(spec.name, value, descriptor(spec),
                                        ignore_override=True)
         except ParameterException as err:
             raise StartupError(f'{spec.name}: {err}', node) from err
     return current_values(node, specs)
+
+
+def _declare_empty_list(node, spec) -> None:
+    """
+    Declare an array parameter whose value is the empty list, typed.
+
+    Declared without a value, a get of it would empty the parameter service's whole reply
+    (``ros2 param dump`` would read nothing); so it is declared writable, set to the typed
+    empty list, then given its own (possibly read-only) descriptor.
+    """
+    kind = _TYPES[spec.kind]
+    final = descriptor(spec)
+    writable = descriptor(spec)
+    writable.read_only = False
+    node.declare_parameter(spec.name, kind, writable, ignore_override=True)
+    result = node.set_parameters([Parameter(spec.name, kind, [])])[0]
+    if not result.successful:
+        raise StartupError(f'{spec.name}: {result.reason}', node)
+    final.type = kind.value
+    node.set_descriptor(spec.name, final)
 
 
 def current_values(node, specs) -> dict:
