@@ -86,6 +86,40 @@ def test_the_parameter_reference_is_current():
     assert parameter_block() in text, 'run: stewart params --write docs/parameters.md'
 
 
+def test_the_parameter_reference_prints_every_list_default_as_it_is():
+    """Each list default in docs/parameters.md reads back as the spec's default."""
+    import ast
+    import re
+    from stewart_ros.cli.params import reference
+    from stewart_ros.core.registry import MECHANISMS
+    from stewart_ros.nodes.specs import node_parameter_modules, SUITE_PARAMETERS
+    specs = [s for m in MECHANISMS.values() for s in m.parameters] + list(SUITE_PARAMETERS)
+    specs += [s for module in node_parameter_modules().values() for s in module.PARAMETERS]
+    rows = {}
+    for line in reference().splitlines():
+        cells = [c.strip() for c in line.split(' | ')]
+        if line.startswith('| `'):
+            rows.setdefault(cells[0].strip('|` '), []).append(cells[2])
+
+    def read(text):
+        text = re.sub(r'\binf\b', '1e999', text)             # literal_eval reads no inf
+        repeated = re.fullmatch(r'(\[.*\]) x (\d+)', text)
+        return (ast.literal_eval(repeated[1]) * int(repeated[2]) if repeated
+                else ast.literal_eval(text))
+
+    checked = 0
+    for spec in specs:
+        if not isinstance(spec.default, list) or spec.kind == 'string_array':
+            continue
+        # one name may head rows of several tables (the mechanisms' own defaults)
+        defaults = [s.default for s in specs if s.name == spec.name]
+        printed = [read(text) for text in rows[spec.name]]
+        assert spec.default in printed, (spec.name, rows[spec.name])
+        assert all(value in defaults for value in printed), (spec.name, rows[spec.name])
+        checked += 1
+    assert checked >= 8
+
+
 @pytest.mark.parametrize('flag', ['--write', '--readme'])
 def test_params_write_rewrites_only_the_block(capsys, tmp_path, flag):
     # --readme is the flag's earlier name, kept for scripts that use it.

@@ -30,9 +30,20 @@ def _default(spec) -> str:
         return str(spec.default).lower()
     if isinstance(spec.default, float) and spec.default == math.pi:
         return 'pi'
-    if isinstance(spec.default, list) and len(spec.default) > 6:
-        return f'{spec.default[:3]} x {len(spec.default) // 3}'.replace("'", '')
-    return str(spec.default).replace("'", '')
+    d = spec.default
+    if isinstance(d, list) and len(d) > 6 and len(d) % 3 == 0 and d == d[:3] * (len(d) // 3):
+        return f'{d[:3]} x {len(d) // 3}'.replace("'", '')       # one triple repeated
+    return str(d).replace("'", '')
+
+
+def _number(x: float) -> str:
+    """Return a bound as written in the code: ``pi``, else the shortest exact form."""
+    if x == math.pi:
+        return 'pi'
+    short = f'{x:g}'
+    if float(short) == x:
+        return short
+    return str(int(x)) if float(x).is_integer() else repr(float(x))
 
 
 def table(specs) -> str:
@@ -44,7 +55,7 @@ def table(specs) -> str:
         rng = ''
         if s.low is not None and s.high is not None:
             rng = f' {"Each value in" if s.size or s.kind.endswith("array") else "Range"} ' \
-                f'[{s.low:g}, {s.high:g}].'
+                f'[{_number(s.low)}, {_number(s.high)}].'
         text = (s.description + rng + ro).replace('|', '\\|')
         lines.append(f'| `{s.name}` | {kind} | {_default(s)} | {text} |')
     return '\n'.join(lines)

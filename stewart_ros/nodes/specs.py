@@ -85,8 +85,6 @@ def other_mechanism_specs(mechanism: str) -> tuple:
 def _describe(spec) -> str:
     kind = spec.kind + (f'[{spec.size}]' if spec.size else '')
     default = 'required' if spec.default is None else f'default {spec.default!r}'
-    if isinstance(spec.default, list) and len(spec.default) > 6:
-        default = f'default {len(spec.default)} values'
     return f'{spec.name} ({kind}, {default})'
 
 
