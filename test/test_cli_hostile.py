@@ -259,6 +259,19 @@ def test_a_closed_pipe_ends_every_output_quietly(tmp_path):
         assert process.returncode in (0, CLOSED_PIPE)
 
 
+@pytest.mark.parametrize('node', ['ik_node', 'fk_node'])
+def test_a_node_help_read_through_a_closed_pipe_ends_quietly(node):
+    """``ik_node --help | head -1``: no traceback, the status of a closed pipe or 0."""
+    code = f'import sys; from stewart_ros.nodes.{node} import main; sys.exit(main())'
+    for _ in range(3):
+        process = subprocess.Popen([sys.executable, '-c', code, '--help'], cwd=ROOT,
+                                   stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+        process.stdout.close()          # the reader has gone before the usage is written
+        _, err = process.communicate(timeout=60)
+        assert b'Traceback' not in err and b'BrokenPipe' not in err, err
+        assert process.returncode == CLOSED_PIPE
+
+
 @pytest.mark.parametrize('command', [
     ['stewart_demo', '--duration', '2', '--no-plots'],
     ['stewart', 'params'],

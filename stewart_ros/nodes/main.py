@@ -20,6 +20,7 @@ from rclpy.executors import ExternalShutdownException
 from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.signals import SignalHandlerOptions
 
+from stewart_ros.cli.common import quiet_on_a_closed_pipe
 from stewart_ros.core.params_file import ParamsFileError, read_params_file
 from stewart_ros.nodes.declare import startup_failure, StartupError
 from stewart_ros.nodes.lifecycle import managed_class
@@ -112,9 +113,9 @@ def run(node_class, args=None) -> int:
     """
     argv = sys.argv if args is None else args
     name = default_node_name(node_class)
-    if wants_help(argv):
-        print(usage(name, sys.modules[node_class.__module__].__doc__ or ''))
-        return 0
+    if wants_help(argv):            # quiet when read by ``| head``, as the stewart commands
+        return quiet_on_a_closed_pipe(lambda: print(usage(
+            name, sys.modules[node_class.__module__].__doc__ or '')) or 0)
     if not init_or_fatal(args, name, signal_handler_options=SignalHandlerOptions.NO):
         return 1
 
