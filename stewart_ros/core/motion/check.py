@@ -202,7 +202,7 @@ def _plan(generator, kind, coords, anchor, target, scale, line=None, path=None):
                              f'move_max_duration {generator.config.max_duration:g} s')
         if kind == 'move' and plan.steps > MAX_CYCLES:
             raise ValueError(f'the move would take {plan.duration:.6g} s, {plan.steps} command '
-                             f'cycles at command_rate {1.0 / generator.period:g} Hz: more '
+                             f'cycles at command_rate {generator.config.command_rate:g} Hz: more '
                              f'than the {MAX_CYCLES} cycles a move is checked in')
         failure, (rho_v, name_v), (rho_a, name_a), peaks = _evaluate(generator, plan)
         if failure is not None:

@@ -182,14 +182,13 @@ def point_axis(u, n, *, tolerance: float = 1e-12):
         return np.array([-math.asin(max(-1.0, min(1.0, axis[1]))),
                          math.atan2(axis[0], axis[2])])
 
-    turn = np.cross(u, n)
-    sin, cos = float(np.linalg.norm(turn)), float(u @ n)
-    if sin > 1e-12:               # the least rotation taking u to n, applied to z
-        k = turn / sin
-        z = np.array([0.0, 0.0, 1.0])
-        least = cos * z + sin * np.cross(k, z) + (1.0 - cos) * (k @ z) * k
-    else:
-        least = np.array([0.0, 0.0, 1.0 if cos > 0.0 else -1.0])
+    # The least rotation taking u to n (quaternion (u x n, 1 + u . n)), applied to z.
+    turn, w = np.cross(u, n), 1.0 + float(u @ n)
+    if w > 1e-12:
+        norm = math.sqrt(float(turn @ turn) + w * w)
+        least = rotate((*(turn / norm).tolist(), w / norm), (0.0, 0.0, 1.0))
+    else:                         # u opposite n: turned over whichever way
+        least = (0.0, 0.0, -1.0)
     # The platform z axis keeps its angle to u, so it lies on a cone about n: no solution is
     # less tilted than the angle of n to the vertical less that of u to the platform z axis.
     # A solution that tilt is the answer, and the other starts are not tried.
