@@ -24,7 +24,8 @@ per target, the tracking error (position in m, angle in rad), the settle time an
 Exit code: 0 when every target settled, 1 when one did not (unreachable, or not within the
 tolerances before ``--timeout``), 2 for a bad command line or targets file, 3 when the suite
 does not answer (no ``ik_node``/``fk_node`` within ``--discovery-timeout``), 130 on SIGINT
-or SIGTERM. Arguments after ``--ros-args`` go to rclpy (``-r __ns:=/rig``, ...).
+or SIGTERM. Arguments in a ``--ros-args`` section (to a closing ``--`` or the end) go to
+rclpy (``-r __ns:=/rig``, ...).
 """
 
 import argparse
@@ -46,6 +47,7 @@ import rclpy
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
+from rclpy.utilities import remove_ros_args
 
 #: Rate at which the current target is sent again, Hz (a setpoint stream, as stacks send).
 RATE = 10.0
@@ -493,13 +495,24 @@ def parse_args(argv) -> argparse.Namespace:
     return args
 
 
+def _ros_args_reason(err) -> str:
+    """Say in one line why rcl refused a ``--ros-args`` section (no source locations)."""
+    reason = re.sub(r', at [^,]*:[0-9]+', '', str(err)).strip()
+    if type(err).__name__ == 'UnknownROSArgsError':
+        reason = (f'unknown ROS arguments {reason} after --ros-args (the options of '
+                  'target_client go before --ros-args or after a closing --)')
+    return reason
+
+
 def run(argv) -> int:
     """Run the client; ``argv`` without the program name. Returns the exit code."""
-    ros_args = []
-    if '--ros-args' in argv:
-        k = argv.index('--ros-args')
-        argv, ros_args = argv[:k], argv[k:]
-    args = parse_args(argv)
+    try:
+        # rclpy's own reading: options before --ros-args and after a closing -- are ours.
+        own = remove_ros_args(['target_client', *argv])[1:]
+    except RuntimeError as err:      # rclpy's errors for a section it cannot parse
+        print(f'target_client: {_ros_args_reason(err)}', file=sys.stderr)
+        return USAGE
+    args = parse_args(own)
     try:
         targets = read_targets(args.targets) if args.targets else None
     except TargetsError as err:
@@ -510,11 +523,9 @@ def run(argv) -> int:
         # A flag only: the loops leave between two callbacks (rcl is not re-entered here).
         signal.signal(signum, lambda *_: interrupted.append(True))
     try:
-        rclpy.init(args=['target_client'] + ros_args,
-                   signal_handler_options=SignalHandlerOptions.NO)
+        rclpy.init(args=['target_client', *argv], signal_handler_options=SignalHandlerOptions.NO)
     except RuntimeError as err:      # rclpy's RCLError: the arguments after --ros-args
-        reason = re.sub(r', at [^,]*:[0-9]+', '', str(err)).strip()
-        print(f'target_client: {reason}', file=sys.stderr)
+        print(f'target_client: {_ros_args_reason(err)}', file=sys.stderr)
         return USAGE
     client = TargetClient(args.ik_node, args.fk_node)
     runner = Runner(client, args, interrupted)

@@ -7,7 +7,8 @@ For users without ``ros2 launch``: ``stewart_bringup --params-file config/hexapo
 --nodes ik_node fk_node`` creates the nodes in the default context and spins them with one
 executor: the events executor when rclpy has it (the fastest; every node of the suite
 publishes from its own callbacks only, as it requires), else a single-threaded one.
-Arguments after ``--ros-args`` go to rclpy (remaps, ``-p name:=value``, log levels).
+Arguments in a ``--ros-args`` section (up to a closing ``--`` or the end) go to rclpy
+(remaps, ``-p name:=value``, log levels); the others are stewart_bringup's.
 ``--managed`` runs every node managed (:mod:`stewart_ros.nodes.lifecycle`), as
 ``managed: true`` in the params file does for the nodes it applies to.
 The spin is resilient (:mod:`stewart_ros.nodes.spin`): an exception in one callback is
@@ -22,7 +23,7 @@ import rclpy
 from rclpy.signals import SignalHandlerOptions
 
 from stewart_ros.nodes.lifecycle import managed_class
-from stewart_ros.nodes.main import serve
+from stewart_ros.nodes.main import init_or_fatal, own_arguments, serve
 # make_executor lives with the spin now; it stays importable from here (benchmarks, tests).
 from stewart_ros.nodes.spin import make_executor  # noqa: F401
 from stewart_ros.nodes.start_parameters import wants_managed
@@ -70,10 +71,6 @@ def create_nodes(names, context=None, cli_args=None, *, managed: bool = False,
 def main(argv=None) -> int:
     """Entry point of ``stewart_bringup``."""
     argv = sys.argv[1:] if argv is None else list(argv)
-    ros_args = []
-    if '--ros-args' in argv:
-        k = argv.index('--ros-args')
-        argv, ros_args = argv[:k], argv[k:]
     parser = argparse.ArgumentParser(prog='stewart_bringup',
                                      description=__doc__.split('\n\n')[0].split(': ')[1])
     parser.add_argument('--params-file', required=True, help='params file (YAML)')
@@ -82,10 +79,18 @@ def main(argv=None) -> int:
     parser.add_argument('--executor', choices=('events', 'single'), default='events')
     parser.add_argument('--managed', action='store_true',
                         help='run every node managed (lifecycle): each starts unconfigured')
-    args = parser.parse_args(argv)
-    ros_args = ros_args or ['--ros-args']
-    rclpy.init(args=['stewart_bringup'] + ros_args + ['--params-file', args.params_file],
-               signal_handler_options=SignalHandlerOptions.NO)
+    try:
+        own = own_arguments('stewart_bringup', argv)
+    except ValueError as err:
+        parser.error(str(err))
+    args = parser.parse_args(own)
+    # rcl reads the ROS sections of the whole line (and skips the rest); the params file
+    # goes in a section of its own, which a section left open or closed before cannot
+    # swallow.
+    if not init_or_fatal(['stewart_bringup', *argv, '--ros-args', '--params-file',
+                          args.params_file], 'stewart_bringup',
+                         signal_handler_options=SignalHandlerOptions.NO):
+        return 1
     logger = rclpy.logging.get_logger('stewart_bringup')
 
     def make_nodes():

@@ -326,6 +326,21 @@ def test_a_bad_command_line_exits_2(args):
     assert 'target_client' in result.stderr and not UNCLEAN.search(result.stderr)
 
 
+@pytest.mark.parametrize('args, fragment', [
+    (['--ros-args', '--log-level', 'warn', '--timeout', '5'],
+     "unknown ROS arguments ['--timeout', '5'] after --ros-args"),
+    (['--ros-args', '--log-level', 'warn', '--', '--timeout', 'nan'],
+     '--timeout must be in (0, 3600], got nan'),
+], ids=['option-inside-ros-args', 'option-after-closing-dashes'])
+def test_options_are_read_as_rclpy_splits_the_command_line(args, fragment):
+    # Before, everything after --ros-args went to rclpy: an option after a closing -- was
+    # skipped without a word, and one inside the section ended in rcl's refusal.
+    result = subprocess.run([sys.executable, str(EXAMPLE), *args], cwd=ROOT,
+                            env=environment(), capture_output=True, text=True, timeout=60)
+    assert result.returncode == 2, result.stderr
+    assert fragment in result.stderr and not UNCLEAN.search(result.stderr)
+
+
 def test_the_example_imports_only_rclpy_standard_messages_and_the_standard_library():
     tree = ast.parse(EXAMPLE.read_text(encoding='utf-8'))
     modules = {alias.name.split('.')[0] for node in ast.walk(tree)

@@ -22,6 +22,7 @@ from rclpy.context import Context
 from rclpy.parameter import Parameter
 from rclpy.parameter_client import AsyncParameterClient
 
+from stewart_ros.bringup import main as bringup
 from stewart_ros.cli import main as stewart
 from stewart_ros.core.params import (BOOL, DOUBLE, DOUBLE_ARRAY, INTEGER, load_params_file, STRING,
                                      STRING_ARRAY)
@@ -294,3 +295,32 @@ def test_a_params_file_rcl_cannot_read_and_rclpy_refusals_are_one_fatal_line(tmp
     err = capfd.readouterr().err
     assert "[ik_node]: invalid parameter: Trying to set parameter 'use_sim_time'" in err
     assert 'Traceback' not in err
+
+
+def test_unknown_ros_arguments_are_one_fatal_line_not_a_traceback(capfd):
+    # rcl raises UnknownROSArgsError, which is not an RCLError, for a flag in a section.
+    assert run(FKNode, ['fk_node', '--ros-args', '--params-file',
+                        str(CONFIG_DIR / 'hexapod.yaml'), '--bogus', 'x']) == 1
+    err = capfd.readouterr().err
+    assert "[fk_node]: cannot start: unknown ROS arguments ['--bogus', 'x'] after " \
+        '--ros-args' in err
+    assert 'Traceback' not in err
+
+
+def test_bringup_reads_its_options_as_rclpy_splits_the_command_line(capfd):
+    config = str(CONFIG_DIR / 'hexapod.yaml')
+    # An option left inside an open ROS section is refused as a usage error (exit 2) ...
+    with pytest.raises(SystemExit) as stop:
+        bringup(['--params-file', config, '--ros-args', '--log-level', 'warn', '--nodes',
+                 'ik_node'])
+    assert stop.value.code == 2
+    err = capfd.readouterr().err
+    assert "unknown ROS arguments ['--nodes', 'ik_node'] after --ros-args" in err
+    assert 'Traceback' not in err
+    # ... options after a closing -- are bringup's: before, the params file went to rcl
+    # after the --, which rcl skips, and every node lacked its parameters.
+    assert bringup(['--ros-args', '-r', '__ns:=/split', '--', '--params-file',
+                    str(CONFIG_DIR / 'missing.yaml'), '--nodes', 'ik_node']) == 1
+    err = capfd.readouterr().err
+    assert '[stewart_bringup]: cannot start: ' in err and 'missing.yaml: cannot read' in err
+    assert 'Traceback' not in err and 'required parameter is missing' not in err

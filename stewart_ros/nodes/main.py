@@ -19,6 +19,7 @@ from rclpy.exceptions import ParameterException
 from rclpy.executors import ExternalShutdownException
 from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.signals import SignalHandlerOptions
+from rclpy.utilities import remove_ros_args
 
 from stewart_ros.cli.common import quiet_on_a_closed_pipe
 from stewart_ros.core.params_file import ParamsFileError, read_params_file
@@ -50,6 +51,35 @@ def _params_files(argv) -> list:
     return files
 
 
+#: What rcl raises for a command line it refuses: unknown arguments inside a
+#: ``--ros-args`` section are not an RCLError.
+ROS_ARGUMENT_ERRORS = (_rclpy.RCLError, _rclpy.UnknownROSArgsError)
+
+
+def ros_arguments_problem(err) -> str:
+    """Say in one line why rcl refused ROS arguments (without its source locations)."""
+    if isinstance(err, _rclpy.UnknownROSArgsError):
+        return (f'unknown ROS arguments {err} after --ros-args '
+                "(a command's own options go before --ros-args or after a closing --)")
+    return re.sub(r', at [^,]*:[0-9]+', '', str(err)).strip()
+
+
+def own_arguments(program: str, argv) -> list:
+    """
+    Return the command's own arguments: ``argv`` without its ``--ros-args ... [--]`` parts.
+
+    rclpy's own reading (``remove_ros_args``), so options before ``--ros-args`` and after
+    a closing ``--`` are the command's and everything in a section goes to rcl.
+
+    :raises ValueError: with :func:`ros_arguments_problem`'s line when rcl refuses a
+        section (an unknown or incomplete ROS argument).
+    """
+    try:
+        return remove_ros_args([program, *argv])[1:]
+    except ROS_ARGUMENT_ERRORS as err:
+        raise ValueError(ros_arguments_problem(err)) from None
+
+
 def _init_failure(err, argv) -> str:
     """Explain why rcl refused the command line: our reading of a params file, or rcl's."""
     for path in _params_files(argv):
@@ -57,7 +87,7 @@ def _init_failure(err, argv) -> str:
             read_params_file(path)
         except ParamsFileError as problem:
             return str(problem)
-    return re.sub(r', at [^,]*:[0-9]+', '', str(err)).strip()
+    return ros_arguments_problem(err)
 
 
 def init_or_fatal(args, name: str, **options) -> bool:
@@ -74,7 +104,7 @@ def init_or_fatal(args, name: str, **options) -> bool:
     argv = sys.argv if args is None else args
     try:
         rclpy.init(args=args, **options)
-    except _rclpy.RCLError as err:          # a params file or argument rcl cannot parse
+    except ROS_ARGUMENT_ERRORS as err:      # a params file or argument rcl cannot parse
         rclpy.logging.get_logger(name).fatal(f'cannot start: {_init_failure(err, argv)}')
         return False
     return True
