@@ -19,7 +19,8 @@ from stewart_ros.cli.common import CLOSED_PIPE, quiet_on_a_closed_pipe
 __all__ = ['CLOSED_PIPE', 'build_parser', 'main']
 
 #: Modules of this package that provide subcommands, in help order.
-SUBCOMMAND_MODULES = ('ik', 'fk', 'dynamics', 'reach', 'workspace', 'check_config', 'params')
+SUBCOMMAND_MODULES = ('ik', 'fk', 'dynamics', 'reach', 'workspace', 'sample_trajectory',
+                      'check_config', 'params')
 
 
 def build_parser() -> argparse.ArgumentParser:

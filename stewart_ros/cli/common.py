@@ -15,6 +15,7 @@ from stewart_ros.core.motion.params import (motion_config_from_file_values,
 from stewart_ros.core.motion.targets import platform_target, TargetError
 from stewart_ros.core.params import ConfigError, LENGTH_BOUND, load_params_file
 from stewart_ros.core.pose import PoseError, validate_pose
+from stewart_ros.core.trajectory_csv import write_csv, write_rows
 from stewart_ros.nodes.gate import check_parameters, UNKNOWN_HINT
 
 
@@ -37,6 +38,22 @@ def quiet_on_a_closed_pipe(run) -> int:
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return CLOSED_PIPE
     return code
+
+
+def write_table(path, header, rows):
+    """
+    Write a CSV table to ``path`` (None: stdout), or print why not.
+
+    :returns: None when written, the exit code 2 when the file cannot be written.
+    """
+    if path is None:
+        write_rows(sys.stdout, header, rows)
+        return None
+    try:
+        write_csv(path, header, rows)
+    except OSError as err:
+        return fail(f'--out {path}: cannot write: {err.strerror or err}')
+    return None
 
 
 def fail(message: str) -> int:

@@ -17,17 +17,16 @@ written), 2 bad input, also when the result would not be finite (velocities too 
 the model: refused, nothing written) or the output cannot be written.
 """
 
-import csv
 import math
 import sys
 
 import numpy as np
 
-from stewart_ros.cli.common import fail, load_checked
+from stewart_ros.cli.common import fail, load_checked, write_table
 from stewart_ros.core.dynamics import dynamics_from_parameters
 from stewart_ros.core.registry import DYNAMICS_MODEL_NAMES
 from stewart_ros.core.trajectory import DynamicsError
-from stewart_ros.core.trajectory_csv import read_trajectory, TrajectoryFileError, write_csv
+from stewart_ros.core.trajectory_csv import read_trajectory, TrajectoryFileError
 
 
 def register(subparsers) -> None:
@@ -100,15 +99,9 @@ def run(args) -> int:
                     'or wrench too large); nothing written')
     count = len(out.names)
     rows = np.c_[table.t, out.positions, out.forces]
-    if args.out:
-        try:
-            write_csv(args.out, header(count), rows)
-        except OSError as err:
-            return fail(f'--out {args.out}: cannot write: {err.strerror or err}')
-    else:
-        writer = csv.writer(sys.stdout)
-        writer.writerow(header(count))
-        writer.writerows([repr(float(v)) for v in row] for row in rows)
+    unwritten = write_table(args.out, header(count), rows)
+    if unwritten is not None:
+        return unwritten
     limit_name = dynamics.force_limit_parameter
     lines, over = _summary(out.names, table.t, out.forces, out.force_limit, limit_name)
     print(f'{dynamics.model}: {len(table)} samples; peak actuator forces:', file=sys.stderr)

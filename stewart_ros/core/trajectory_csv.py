@@ -179,10 +179,14 @@ def read_trajectory(path, *,
                            _group(header, rows, WRENCH, path))
 
 
+def write_rows(f, header, rows) -> None:
+    """Write rows of numbers under a header row to an open text file (full precision)."""
+    writer = csv.writer(f)
+    writer.writerow(header)
+    writer.writerows([repr(float(v)) for v in row] for row in rows)
+
+
 def write_csv(path, header, rows) -> None:
-    """Write rows of numbers under a header row (full double precision)."""
+    """Write rows of numbers under a header row to a file (full double precision)."""
     with open(path, 'w', newline='', encoding='utf-8') as f:
-        writer = csv.writer(f)
-        writer.writerow(header)
-        for row in rows:
-            writer.writerow([repr(float(v)) for v in row])
+        write_rows(f, header, rows)
