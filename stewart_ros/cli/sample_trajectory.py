@@ -44,6 +44,11 @@ def register(subparsers) -> None:
     p.set_defaults(func=run)
 
 
+def _sample_count(args) -> int:
+    """Number of samples from t = 0 to the duration (included) at the rate."""
+    return math.floor(args.duration * args.rate + 1e-9) + 1
+
+
 def _options_problem(args) -> str:
     """Say what is wrong with the numeric options, or return ''."""
     for flag, value, low, high, closed in (
@@ -54,7 +59,7 @@ def _options_problem(args) -> str:
         if not inside:                      # NaN is never inside
             bracket = '[' if closed else '('
             return f'{flag}: {value!r} is not in {bracket}{low:g}, {high:g}]'
-    count = math.floor(args.duration * args.rate + 1e-9) + 1
+    count = _sample_count(args)
     if count > MAX_SAMPLES:
         return (f'--duration {args.duration:g} s at --rate {args.rate:g} Hz is {count} '
                 f'samples, more than {MAX_SAMPLES}')
@@ -69,8 +74,7 @@ def run(args) -> int:
     mechanism = load_mechanism(args.config)
     if mechanism is None:
         return 2
-    count = math.floor(args.duration * args.rate + 1e-9) + 1
-    times = np.arange(count) / args.rate
+    times = np.arange(_sample_count(args)) / args.rate
     positions, quaternions, twists, accelerations = demo_trajectory(mechanism, times,
                                                                     scale=args.scale)
     rows = np.c_[times, positions, quaternions, twists, accelerations]
