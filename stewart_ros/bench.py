@@ -42,7 +42,7 @@ def machine() -> str:
 
 def main(argv=None) -> int:
     """Entry point of ``stewart_bench`` (a closed output pipe ends it quietly, status 141)."""
-    return quiet_on_a_closed_pipe(lambda: _run(argv))
+    return quiet_on_a_closed_pipe(lambda: _run(argv), 'stewart_bench')
 
 
 def _run(argv) -> int:

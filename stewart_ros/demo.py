@@ -69,7 +69,7 @@ def print_report(report, config, out=None) -> None:
 
 def main(argv=None) -> int:
     """Entry point of ``stewart_demo`` (a closed output pipe ends it quietly, status 141)."""
-    return quiet_on_a_closed_pipe(lambda: _run(argv))
+    return quiet_on_a_closed_pipe(lambda: _run(argv), 'stewart_demo')
 
 
 def _run(argv) -> int:

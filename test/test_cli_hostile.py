@@ -301,3 +301,30 @@ def test_an_endless_input_file_is_refused_not_read_forever(argv, fragment):
                           capture_output=True, text=True, timeout=60)
     assert done.returncode == 2 and fragment in done.stderr, done.stderr
     assert 'Traceback' not in done.stderr
+
+
+#: Entry points whose output goes to stdout, as shell words (the venv's console scripts).
+OUTPUTS = {
+    'ik': ['stewart', 'ik', '--config', str(HEXAPOD), '--pose', '0', '0', '0.55', '0', '0',
+           '0', '1'],
+    'params': ['stewart', 'params'],
+    'help': ['stewart', '--help'],
+    'node-help': ['ik_node', '--help'],
+    'bench-help': ['stewart_bench', '--help'],
+}
+
+
+@pytest.mark.parametrize('entry', sorted(OUTPUTS))
+@pytest.mark.parametrize('redirect', ['> /dev/full', '>&-'], ids=['full-disk', 'closed'])
+def test_an_output_that_cannot_be_written_is_one_line_not_a_traceback(entry, redirect):
+    """``> /dev/full`` and a closed stdout: one line saying so on stderr, exit status 2."""
+    words = OUTPUTS[entry]
+    exe = Path(sys.executable).with_name(words[0])
+    process = subprocess.run(f'{exe} {" ".join(words[1:])} {redirect}', shell=True,
+                             capture_output=True, text=True, timeout=60,
+                             executable='/bin/bash')
+    lines = process.stderr.splitlines()
+    assert 'Traceback' not in process.stderr and len(lines) == 1, process.stderr
+    assert process.returncode == 2
+    assert lines[0].startswith(f'{words[0]}: cannot write the output: ')
+    assert ('No space left on device' if 'full' in redirect else 'stdout is closed') in lines[0]

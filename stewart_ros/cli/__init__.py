@@ -7,7 +7,8 @@ Each subcommand lives in a module of this package exposing ``register(subparsers
 which adds its parser and sets ``func`` (called with the parsed arguments, returning the
 exit code). Results go to stdout as JSON; problems to stderr with exit code 2. A closed
 output pipe (``stewart dynamics ... | head``) ends the command quietly with the status of
-a process ended by SIGPIPE (141), as Unix tools do.
+a process ended by SIGPIPE (141), as Unix tools do; an output that cannot be written
+(``> /dev/full``, a closed stdout) is one line on stderr and exit code 2.
 """
 
 import argparse
@@ -34,8 +35,10 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv=None) -> int:
     """Entry point of the ``stewart`` console script."""
-    args = build_parser().parse_args(argv)
-    return quiet_on_a_closed_pipe(lambda: args.func(args))
+    def run():
+        args = build_parser().parse_args(argv)
+        return args.func(args)
+    return quiet_on_a_closed_pipe(run)
 
 
 if __name__ == '__main__':

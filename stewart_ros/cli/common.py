@@ -22,20 +22,82 @@ from stewart_ros.nodes.gate import check_parameters, UNKNOWN_HINT
 CLOSED_PIPE = 141
 
 
-def quiet_on_a_closed_pipe(run) -> int:
+class OutputError(Exception):
+    """stdout cannot take the output (a full disk, a closed descriptor): the reason."""
+
+
+class _GuardedStdout:
     """
-    Call ``run()`` (it returns an exit code) and flush stdout; end quietly on a closed pipe.
+    stdout as the commands write to it, each failure of a write made an :class:`OutputError`.
+
+    ``argparse`` swallows an ``OSError`` of its ``--help`` output, and a stdout closed when
+    the process started is None (``print`` then writes nothing, ``csv.writer`` fails):
+    here both are one reason that the commands report. A closed pipe stays a
+    ``BrokenPipeError`` (the reader went away: not a failure of the command).
+    """
+
+    def __init__(self, stream):
+        self._stream = stream
+
+    def _call(self, method, *args):
+        if self._stream is None:
+            raise OutputError('stdout is closed')
+        try:
+            return getattr(self._stream, method)(*args)
+        except BrokenPipeError:
+            raise
+        except (OSError, ValueError) as err:     # ValueError: a stream closed meanwhile
+            raise OutputError(getattr(err, 'strerror', None) or str(err)) from None
+
+    def write(self, text):
+        return self._call('write', text)
+
+    def flush(self):
+        return self._call('flush')
+
+    def __getattr__(self, name):
+        return getattr(self._stream, name)
+
+
+def _output_to_nowhere() -> None:
+    """Send what is still buffered for stdout nowhere: it would fail again at exit."""
+    os.dup2(os.open(os.devnull, os.O_WRONLY), 1)
+    sys.stdout = open(os.devnull, 'w')
+
+
+def quiet_on_a_closed_pipe(run, program: str = 'stewart') -> int:
+    """
+    Call ``run()`` (it returns an exit code) and flush stdout; a failed output is one line.
 
     When the reader of the output goes away (``... | head``), a command exits with the status
     of a process ended by SIGPIPE (:data:`CLOSED_PIPE`), as Unix tools do, not a traceback.
+    When stdout cannot take the output (``> /dev/full``, a closed descriptor), it says so in
+    one line on stderr under ``program`` and exits 2. ``run()`` may end in ``SystemExit``
+    (argparse's ``--help`` and usage errors): its code is returned after the flush. A closed
+    stderr is sent to the null device, so that no problem lands on stdout.
     """
+    if sys.stderr is None:
+        sys.stderr = open(os.devnull, 'w')
+    sys.stdout = _GuardedStdout(sys.stdout)
     try:
-        code = run()
+        try:
+            code = run()
+        except SystemExit as stop:
+            code = 0 if stop.code is None else stop.code
+            if not isinstance(code, int):
+                print(code, file=sys.stderr)
+                code = 1
         sys.stdout.flush()
     except BrokenPipeError:
-        # Whatever is still buffered would fail again at exit: send it nowhere.
-        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        _output_to_nowhere()
         return CLOSED_PIPE
+    except OutputError as err:
+        print(f'{program}: cannot write the output: {err}', file=sys.stderr)
+        _output_to_nowhere()
+        return 2
+    finally:
+        if isinstance(sys.stdout, _GuardedStdout):
+            sys.stdout = sys.stdout._stream
     return code
 
 

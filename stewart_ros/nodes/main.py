@@ -145,7 +145,7 @@ def run(node_class, args=None) -> int:
     name = default_node_name(node_class)
     if wants_help(argv):            # quiet when read by ``| head``, as the stewart commands
         return quiet_on_a_closed_pipe(lambda: print(usage(
-            name, sys.modules[node_class.__module__].__doc__ or '')) or 0)
+            name, sys.modules[node_class.__module__].__doc__ or '')) or 0, name)
     if not init_or_fatal(args, name, signal_handler_options=SignalHandlerOptions.NO):
         return 1
 
