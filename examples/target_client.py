@@ -504,8 +504,37 @@ def _ros_args_reason(err) -> str:
     return reason
 
 
+#: Highest ROS_DOMAIN_ID Fast DDS maps to ports; above it, it ends the process itself.
+DOMAIN_ID_MAX = 232
+
+
+def start_problem(argv) -> str:
+    """
+    Say why ROS cannot start with ``argv`` and the environment ('' when it can).
+
+    rcl takes UTF-8 arguments only (rclpy raises ``UnicodeEncodeError`` for bytes Python
+    decoded with surrogate escapes); rcl reads ``ROS_DOMAIN_ID`` with ``strtoul``, so
+    ``-1`` silently becomes the default domain 0 and ``010`` octal 8, and Fast DDS ends the
+    process for a domain above 232.
+    """
+    for k, arg in enumerate(argv, start=1):
+        try:
+            arg.encode('utf-8')
+        except UnicodeEncodeError:
+            return f'argument {k} is not UTF-8 text'
+    domain = os.environ.get('ROS_DOMAIN_ID', '').strip()
+    if domain and not (re.fullmatch(r'0|[1-9][0-9]*', domain)
+                       and int(domain) <= DOMAIN_ID_MAX):
+        return f'ROS_DOMAIN_ID={domain[:40]!r} is not a domain id in [0, {DOMAIN_ID_MAX}]'
+    return ''
+
+
 def run(argv) -> int:
     """Run the client; ``argv`` without the program name. Returns the exit code."""
+    problem = start_problem(argv)
+    if problem:
+        print(f'target_client: {problem}', file=sys.stderr)
+        return USAGE
     try:
         # rclpy's own reading: options before --ros-args and after a closing -- are ours.
         own = remove_ros_args(['target_client', *argv])[1:]

@@ -19,6 +19,7 @@ import numpy as np
 from stewart_ros.benchmarks.timing import format_table
 from stewart_ros.cli.common import quiet_on_a_closed_pipe
 from stewart_ros.configs import config_path
+from stewart_ros.nodes.main import domain_id_problem
 
 #: Benchmark modules of stewart_ros.benchmarks and the config each one runs on.
 SUITES = {
@@ -54,6 +55,9 @@ def _run(argv) -> int:
     unknown = sorted(set(args.suites) - set(SUITES))
     if unknown:
         parser.error(f'unknown suite(s): {", ".join(unknown)}')
+    problem = domain_id_problem(os.environ.get('ROS_DOMAIN_ID'))
+    if problem:                 # most suites time nodes too (and Fast DDS would end the run)
+        parser.error(problem)
     os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
     print(f'stewart_bench on {machine()}')
     rows = []

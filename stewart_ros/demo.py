@@ -17,6 +17,7 @@ their rate limit or at a hard stop, forces over the limit); writes PNG plots to 
 
 import argparse
 import math
+import os
 from pathlib import Path
 import sys
 
@@ -25,6 +26,7 @@ from stewart_ros.closed_loop import run_closed_loop
 from stewart_ros.configs import default_config
 from stewart_ros.core.params import ConfigError
 from stewart_ros.lockstep import LockstepStopped
+from stewart_ros.nodes.main import domain_id_problem
 from stewart_ros.plots import plot_report
 
 
@@ -89,6 +91,9 @@ def _run(argv) -> int:
     parser.add_argument('--no-plots', action='store_true', help='skip the plots')
     parser.add_argument('--executor', choices=('events', 'single'), default='events')
     args = parser.parse_args(argv)
+    problem = domain_id_problem(os.environ.get('ROS_DOMAIN_ID'))
+    if problem:
+        parser.error(problem)
     config = args.config or default_config()
     try:
         report = run_closed_loop(config, duration=args.duration, rate=args.rate,

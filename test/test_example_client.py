@@ -423,3 +423,20 @@ def test_json_lines_are_strict_json_and_text_lines_say_what_failed():
     text = example.report(result, argparse.Namespace(json=False, timeout=5.0))
     assert text == '  3 far          unreachable: ik_node: leg_1: max_length ...'
     assert example.shortened('x' * 500) == 'x' * (example.QUOTED_CHARS - 3) + '...'
+
+
+@pytest.mark.parametrize('args, domain, fragment', [
+    (['--ros-args', '-r', '__ns:=/\udcff'], None, 'argument 5 is not UTF-8 text'),
+    ([], '-1', "ROS_DOMAIN_ID='-1' is not a domain id in [0, 232]"),
+    ([], '999', "ROS_DOMAIN_ID='999' is not a domain id in [0, 232]"),
+], ids=['not-utf8', 'domain-negative', 'domain-too-high'])
+def test_what_rcl_would_misread_is_refused_before_ros_starts(args, domain, fragment):
+    # Before: a traceback (UnicodeEncodeError), domain 0 without a word (-1), and Fast DDS
+    # ending the process with its port error (999).
+    env = environment()
+    if domain is not None:
+        env['ROS_DOMAIN_ID'] = domain
+    result = subprocess.run([sys.executable, str(EXAMPLE), '--discovery-timeout', '1', *args],
+                            cwd=ROOT, env=env, capture_output=True, text=True, timeout=60)
+    assert result.returncode == 2, result.stderr
+    assert result.stderr == f'target_client: {fragment}\n'

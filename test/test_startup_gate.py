@@ -324,3 +324,51 @@ def test_bringup_reads_its_options_as_rclpy_splits_the_command_line(capfd):
     err = capfd.readouterr().err
     assert '[stewart_bringup]: cannot start: ' in err and 'missing.yaml: cannot read' in err
     assert 'Traceback' not in err and 'required parameter is missing' not in err
+
+
+@pytest.mark.parametrize('domain, fragment', [
+    ('-1', "ROS_DOMAIN_ID='-1' is not a domain id (an integer in [0, 232]); rcl would read "
+     'a negative number as the default domain 0'),
+    ('010', "ROS_DOMAIN_ID='010' is not a domain id (an integer in [0, 232]); rcl would read "
+     'a leading 0 as octal'),
+    ('abc', "ROS_DOMAIN_ID='abc' is not a domain id"),
+])
+def test_a_domain_id_rcl_would_misread_is_refused_before_rcl_starts(monkeypatch, capfd,
+                                                                    domain, fragment):
+    # rcl reads -1 as its default domain (0) without a word, and 010 as octal 8. No params
+    # file: were the domain taken, the node would refuse its missing parameters instead.
+    # (A domain above 232 is tried in a process of its own: Fast DDS would end this one.)
+    monkeypatch.setenv('ROS_DOMAIN_ID', domain)
+    assert run(IKNode, ['ik_node']) == 1
+    err = capfd.readouterr().err
+    assert "[ik_node]: cannot start: ROS_DOMAIN_ID=" in err and fragment in err, err
+    assert 'required parameter is missing' not in err and 'Traceback' not in err
+
+
+def test_a_domain_fast_dds_cannot_map_is_one_fatal_line_not_its_exit(tmp_path):
+    # Fast DDS prints a port error and calls exit(1) itself at the first node of a domain
+    # above 232: a process of its own (it would end this one).
+    env = dict(os.environ, ROS_DOMAIN_ID='999', ROS_LOG_DIR=str(tmp_path))
+    for command in (['-m', 'stewart_ros.nodes.ik_node', '--ros-args', '--params-file',
+                     str(CONFIGS['stewart'])],
+                    ['-m', 'stewart_ros.bringup', '--params-file', str(CONFIGS['stewart'])]):
+        done = subprocess.run([sys.executable, *command], cwd=ROOT, env=env,
+                              capture_output=True, text=True, timeout=30)
+        lines = [line for line in done.stderr.splitlines() + done.stdout.splitlines() if line]
+        assert done.returncode == 1 and len(lines) == 1, lines
+        assert 'cannot start: ROS_DOMAIN_ID=999 is beyond 232, the highest domain Fast DDS ' \
+            'can map to ports' in lines[0]
+
+
+def test_an_argument_that_is_not_utf8_is_one_line_not_a_traceback(capfd):
+    # Python decodes such bytes with surrogate escapes; rclpy.init raised UnicodeEncodeError.
+    assert run(IKNode, ['ik_node', '--ros-args', '--params-file', 'caf\udce9.yaml']) == 1
+    err = capfd.readouterr().err
+    assert "[ik_node]: cannot start: argument 3 'caf\\xe9.yaml' is not UTF-8 text" in err
+    assert 'Traceback' not in err
+    with pytest.raises(SystemExit) as stop:
+        bringup(['--params-file', str(CONFIG_DIR / 'hexapod.yaml'), '--ros-args', '-r',
+                 '__ns:=/\udcff'])
+    assert stop.value.code == 2
+    err = capfd.readouterr().err
+    assert "stewart_bringup: error: argument 5 '__ns:=/\\xff' is not UTF-8 text" in err

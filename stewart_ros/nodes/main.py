@@ -11,6 +11,7 @@ under the node's name (exit code 1), SIGINT and SIGTERM stop the spin cleanly (e
 ``-p managed:=true`` (or ``managed: true`` in the params file) starts the node managed.
 """
 
+import os
 import re
 import sys
 
@@ -64,6 +65,58 @@ def ros_arguments_problem(err) -> str:
     return re.sub(r', at [^,]*:[0-9]+', '', str(err)).strip()
 
 
+#: Highest domain id Fast DDS can map to ports (its default port base and gains): above
+#: it, Fast DDS ends the process from inside rcl (``exit(1)``) at the first node.
+DOMAIN_ID_MAX = 232
+_DOMAIN_ID = re.compile(r'[ \t\n\r\f\v]*(0|[1-9][0-9]*|0[xX][0-9a-fA-F]+)')
+
+
+def domain_id_problem(value) -> str | None:
+    """
+    Say why rcl or Fast DDS would misread ``ROS_DOMAIN_ID`` (None when it is sound).
+
+    rcl reads it with ``strtoul(value, &end, 0)`` (rcl/src/rcl/domain_id.c): ``-1`` wraps
+    to ``SIZE_MAX``, which is rcl's "default domain" and becomes domain 0 without a word;
+    ``010`` is octal, domain 8; and a domain above :data:`DOMAIN_ID_MAX` makes Fast DDS
+    print a port error and end the process. Unset or empty is the default domain 0.
+    """
+    if value is None or value == '':
+        return None
+    match = _DOMAIN_ID.fullmatch(value)
+    if match is None:
+        hint = ('; rcl would read a negative number as the default domain 0'
+                if value.strip().startswith('-') else
+                '; rcl would read a leading 0 as octal' if value.strip().isdigit() else '')
+        return (f'ROS_DOMAIN_ID={value[:40]!r} is not a domain id (an integer in '
+                f'[0, {DOMAIN_ID_MAX}]){hint}')
+    number = int(match.group(1), 0)
+    if number > DOMAIN_ID_MAX:
+        return (f'ROS_DOMAIN_ID={number} is beyond {DOMAIN_ID_MAX}, the highest domain Fast '
+                'DDS can map to ports')
+    return None
+
+
+def arguments_problem(argv) -> str | None:
+    """
+    Say why rcl cannot take a command line (None when it can): an argument not UTF-8 text.
+
+    rcl takes C strings of UTF-8; an argument Python decoded with surrogate escapes (bytes
+    that are not UTF-8) makes rclpy raise ``UnicodeEncodeError`` from ``rclpy.init``.
+    """
+    for k, arg in enumerate(list(argv)[1:], start=1):
+        try:
+            arg.encode('utf-8')
+        except UnicodeEncodeError:
+            shown = arg.encode('utf-8', 'surrogateescape').decode('utf-8', 'backslashreplace')
+            return f"argument {k} '{shown[:60]}' is not UTF-8 text"
+    return None
+
+
+def start_problem(argv) -> str | None:
+    """Say why the process cannot start ROS with ``argv`` and its environment, or None."""
+    return arguments_problem(argv) or domain_id_problem(os.environ.get('ROS_DOMAIN_ID'))
+
+
 def own_arguments(program: str, argv) -> list:
     """
     Return the command's own arguments: ``argv`` without its ``--ros-args ... [--]`` parts.
@@ -72,8 +125,12 @@ def own_arguments(program: str, argv) -> list:
     a closing ``--`` are the command's and everything in a section goes to rcl.
 
     :raises ValueError: with :func:`ros_arguments_problem`'s line when rcl refuses a
-        section (an unknown or incomplete ROS argument).
+        section (an unknown or incomplete ROS argument), or
+        :func:`arguments_problem`'s (an argument that is not UTF-8).
     """
+    problem = arguments_problem([program, *argv])
+    if problem is not None:
+        raise ValueError(problem)
     try:
         return remove_ros_args([program, *argv])[1:]
     except ROS_ARGUMENT_ERRORS as err:
@@ -94,6 +151,9 @@ def init_or_fatal(args, name: str, **options) -> bool:
     """
     Call ``rclpy.init(args=args)``; when rcl refuses the command line, log why and say so.
 
+    An argument that is not UTF-8 and a ``ROS_DOMAIN_ID`` rcl or Fast DDS would misread
+    (:func:`start_problem`) are refused before rcl sees them.
+
     A params file that rcl cannot parse (a list mixing integers and floats, an alias...)
     is explained by :func:`~stewart_ros.core.params_file.read_params_file`, with its line,
     in one FATAL line under ``name``.
@@ -102,6 +162,10 @@ def init_or_fatal(args, name: str, **options) -> bool:
     :returns: True when rclpy is initialised.
     """
     argv = sys.argv if args is None else args
+    problem = start_problem(argv)
+    if problem is not None:
+        rclpy.logging.get_logger(name).fatal(f'cannot start: {problem}')
+        return False
     try:
         rclpy.init(args=args, **options)
     except ROS_ARGUMENT_ERRORS as err:      # a params file or argument rcl cannot parse
