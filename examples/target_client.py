@@ -37,6 +37,7 @@ import math
 import os
 import re
 import signal
+import stat
 import sys
 import time
 
@@ -182,6 +183,8 @@ def read_targets(path: str) -> list:
     :raises TargetsError: naming the file, the line and the column of what is wrong.
     """
     try:
+        if not stat.S_ISREG(os.stat(path).st_mode):     # a FIFO nobody writes to waits forever
+            raise TargetsError(f'{path}: not a regular file')
         with open(path, 'rb') as stream:
             data = stream.read(MAX_FILE_BYTES + 1)
     except OSError as err:

@@ -7,12 +7,15 @@ import os
 from pathlib import Path
 import subprocess
 import sys
+import threading
+import time
 
 import numpy as np
 import pytest
 
 from stewart_ros.cli import CLOSED_PIPE, main
 import stewart_ros.cli.dynamics as dynamics_command
+from stewart_ros.core import input_files
 from stewart_ros.core.trajectory_csv import TrajectoryTable
 from support.mechanisms import CONFIG_DIR, ROOT
 
@@ -294,6 +297,7 @@ def test_other_entry_points_end_quietly_on_a_closed_pipe(command):
      '/dev/zero: line 1: longer than'),
     (['dynamics', '--config', str(HEXAPOD), '--trajectory', '/dev/zero'],
      '/dev/zero: line 1: longer than'),
+    (['params', '--write', '/dev/zero'], '--write /dev/zero: not a regular file'),
 ])
 def test_an_endless_input_file_is_refused_not_read_forever(argv, fragment):
     # A process of its own: reading an endless stream whole would never end (timeout).
@@ -328,3 +332,74 @@ def test_an_output_that_cannot_be_written_is_one_line_not_a_traceback(entry, red
     assert process.returncode == 2
     assert lines[0].startswith(f'{words[0]}: cannot write the output: ')
     assert ('No space left on device' if 'full' in redirect else 'stdout is closed') in lines[0]
+
+
+@pytest.fixture
+def fifo(tmp_path, monkeypatch):
+    """A FIFO nobody writes to or reads; the wait for its end cut to 0.2 s."""
+    monkeypatch.setattr(input_files, 'INPUT_WAIT', 0.2)
+    path = tmp_path / 'fifo'
+    os.mkfifo(path)
+    done = threading.Event()
+
+    def unblock():
+        # Were the FIFO opened blocking (the fault), this ends the wait after 10 s, so that
+        # the test fails instead of hanging: an end that opens it and closes it at once.
+        if done.wait(10.0):
+            return
+        for flags in (os.O_WRONLY | os.O_NONBLOCK, os.O_RDONLY | os.O_NONBLOCK):
+            try:
+                os.close(os.open(path, flags))
+            except OSError:
+                pass
+    thread = threading.Thread(target=unblock, daemon=True)
+    thread.start()
+    yield path
+    done.set()
+    thread.join()
+
+
+@pytest.mark.parametrize('argv, fragment', [
+    (['check-config', '{fifo}'], '{fifo}: cannot read: no end of the data after 0.2 s'),
+    (['check-pose', '--config', '{fifo}', '--pose', '0', '0', '0.55', '0', '0', '0', '1'],
+     '{fifo}: cannot read: no end of the data after 0.2 s'),
+    (['check-trajectory', '--config', str(HEXAPOD), '--trajectory', '{fifo}'],
+     '{fifo}: cannot read: no end of the data after 0.2 s'),
+    (['dynamics', '--config', str(HEXAPOD), '--trajectory', '{tmp}/ok.csv', '--out', '{fifo}'],
+     '--out {fifo}: cannot write: a FIFO nobody reads'),
+    (['params', '--write', '{fifo}'], '--write {fifo}: not a regular file'),
+], ids=['check-config', 'check-pose', 'check-trajectory', 'dynamics-out', 'params-write'])
+def test_a_fifo_nobody_writes_or_reads_is_refused_in_a_bounded_time(tmp_path, capsys, fifo,
+                                                                     argv, fragment):
+    row = '0,0,0,0.55,0,0,0,1,0,0,0,0,0,0'
+    (tmp_path / 'ok.csv').write_text(f'{TRAJECTORY_HEADER}\n{row}\n0.1{row[1:]}\n')
+    argv = [a.replace('{fifo}', str(fifo)).replace('{tmp}', str(tmp_path)) for a in argv]
+    start = time.monotonic()
+    code, out, err = stewart(capsys, *argv)
+    assert code == 2 and fragment.replace('{fifo}', str(fifo)) in err, err
+    assert len(err.splitlines()) == 1 and out == ''
+    assert time.monotonic() - start < 5.0
+
+
+def test_a_fifo_or_a_pipe_that_delivers_is_read(tmp_path, capsys):
+    # ``stewart check-config <(...)`` and a named FIFO its writer fills after a while.
+    path = tmp_path / 'fifo'
+    os.mkfifo(path)
+
+    def write_later():
+        time.sleep(0.3)
+        with open(path, 'wb') as f:
+            f.write(HEXAPOD.read_bytes())
+    writer = threading.Thread(target=write_later)
+    writer.start()
+    code, out, _ = stewart(capsys, 'check-config', path)
+    writer.join()
+    assert code == 0 and 'OK' in out
+    read_end, write_end = os.pipe()
+    os.write(write_end, HEXAPOD.read_bytes())
+    os.close(write_end)
+    try:
+        code, out, _ = stewart(capsys, 'check-config', f'/dev/fd/{read_end}')
+    finally:
+        os.close(read_end)
+    assert code == 0 and 'OK' in out

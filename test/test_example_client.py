@@ -15,6 +15,7 @@ import argparse
 import ast
 import importlib.util
 import json
+import os
 import re
 import signal
 import subprocess
@@ -440,3 +441,13 @@ def test_what_rcl_would_misread_is_refused_before_ros_starts(args, domain, fragm
                             cwd=ROOT, env=env, capture_output=True, text=True, timeout=60)
     assert result.returncode == 2, result.stderr
     assert result.stderr == f'target_client: {fragment}\n'
+
+
+def test_a_targets_file_that_is_a_fifo_is_refused_not_waited_for(tmp_path):
+    # open() of a FIFO nobody writes to waited forever, before anything was said.
+    path = tmp_path / 'targets.fifo'
+    os.mkfifo(path)
+    result = subprocess.run([sys.executable, str(EXAMPLE), '--targets', str(path)], cwd=ROOT,
+                            env=environment(), capture_output=True, text=True, timeout=60)
+    assert result.returncode == 2, result.stderr
+    assert result.stderr == f'target_client: {path}: not a regular file\n'

@@ -15,6 +15,7 @@ import math
 import os
 import subprocess
 import sys
+import time
 
 import pytest
 import rclpy
@@ -24,13 +25,14 @@ from rclpy.parameter_client import AsyncParameterClient
 
 from stewart_ros.bringup import main as bringup
 from stewart_ros.cli import main as stewart
+from stewart_ros.core import input_files
 from stewart_ros.core.params import (BOOL, DOUBLE, DOUBLE_ARRAY, INTEGER, load_params_file, STRING,
                                      STRING_ARRAY)
 from stewart_ros.nodes.declare import StartupError
 from stewart_ros.nodes.dynamics_node import DynamicsNode
 from stewart_ros.nodes.fk_node import FKNode
 from stewart_ros.nodes.ik_node import IKNode
-from stewart_ros.nodes.main import run
+from stewart_ros.nodes.main import init_or_fatal, run
 from stewart_ros.nodes.marker_node import MarkerNode
 from stewart_ros.nodes.sim_node import SimNode
 from stewart_ros.nodes.specs import node_parameter_modules, node_specs, suite_specs
@@ -372,3 +374,38 @@ def test_an_argument_that_is_not_utf8_is_one_line_not_a_traceback(capfd):
     assert stop.value.code == 2
     err = capfd.readouterr().err
     assert "stewart_bringup: error: argument 5 '__ns:=/\\xff' is not UTF-8 text" in err
+
+
+def test_a_params_file_fifo_nobody_writes_to_is_refused_in_a_bounded_time(tmp_path):
+    # rcl opens params files with fopen, which waited forever for a writer (a process of
+    # its own: rcl blocks in C).
+    path = tmp_path / 'params.fifo'
+    os.mkfifo(path)
+    start = time.monotonic()
+    done = _node_process('ik_node', '--ros-args', '--params-file', str(path), timeout=60)
+    assert done.returncode == 1 and 'Traceback' not in done.stderr
+    fatal = [line for line in done.stderr.splitlines() if '[FATAL]' in line]
+    assert len(fatal) == 1 and f'[ik_node]: cannot start: {path}: cannot read: no end of the ' \
+        f'data after {input_files.INPUT_WAIT:g} s' in fatal[0], done.stderr
+    assert time.monotonic() - start < input_files.INPUT_WAIT + 20.0
+
+
+def test_a_params_file_fifo_that_delivers_is_read_by_rcl(tmp_path):
+    # ``ik_node --ros-args --params-file <(...)``, or a FIFO its writer fills a little later.
+    # The writer is a process: rclpy keeps the GIL while rcl reads, a thread would wait.
+    path = tmp_path / 'params.fifo'
+    os.mkfifo(path)
+    writer = subprocess.Popen(['sh', '-c', f'sleep 0.3; cat "{CONFIGS["stewart"]}" > "{path}"'])
+    context = Context()
+    try:
+        assert init_or_fatal(['ik_node', '--ros-args', '--params-file', str(path),
+                              '-r', '__node:=from_fifo'], 'ik_node', context=context)
+        node = IKNode(context=context)
+        assert node.get_name() == 'from_fifo'
+        assert list(node.get_parameter('home_pose').value) == [0.0, 0.0, 0.55, 0.0, 0.0,
+                                                               0.0, 1.0]
+        node.destroy_node()
+    finally:
+        writer.kill()
+        writer.wait()
+        rclpy.try_shutdown(context=context)

@@ -8,6 +8,7 @@ from pathlib import Path
 import re
 
 from stewart_ros.cli.common import fail
+from stewart_ros.core.input_files import is_stream
 from stewart_ros.core.registry import MECHANISMS
 from stewart_ros.nodes.specs import node_parameter_modules, SUITE_PARAMETERS
 
@@ -86,6 +87,8 @@ def run(args) -> int:
         print(reference())
         return 0
     path = args.write
+    if is_stream(path):
+        return fail(f'--write {path}: not a regular file (the block is rewritten in place)')
     try:
         text = path.read_text(encoding='utf-8')
     except OSError as err:

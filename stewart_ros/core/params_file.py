@@ -26,6 +26,8 @@ import re
 
 import yaml
 
+from stewart_ros.core.input_files import read_bytes
+
 #: Largest params file read, bytes (an endless stream such as /dev/zero is refused, not
 #: read until memory runs out).
 MAX_FILE_BYTES = 16_000_000
@@ -289,8 +291,7 @@ def read_params_file(path) -> ParamsFile:
         text, not YAML, aliases, mixed lists, empty values...).
     """
     try:
-        with open(path, 'rb') as f:
-            data = f.read(MAX_FILE_BYTES + 1)
+        data = read_bytes(path, MAX_FILE_BYTES)
     except OSError as err:
         raise ParamsFileError(f'{path}: cannot read: {err.strerror or err}') from err
     if len(data) > MAX_FILE_BYTES:

@@ -14,9 +14,12 @@ and the quaternions be of unit norm within the tolerance: the checks of
 
 import csv
 from dataclasses import dataclass
+import errno
+import io
 
 import numpy as np
 
+from stewart_ros.core.input_files import is_stream, open_output, read_bytes
 from stewart_ros.core.params import FORCE_BOUND, LENGTH_BOUND
 from stewart_ros.core.trajectory import (check_bounds, check_finite, check_increasing,
                                          check_unit_quaternions, QUATERNION_NORM_TOLERANCE,
@@ -41,6 +44,8 @@ _GROUP_OF = {name: group[0] for group in _GROUPS for name in group}
 #: Longest line read, characters (an endless stream such as /dev/zero is refused, not read
 #: until memory runs out; a field longer than the csv module's limit is refused before).
 MAX_LINE_CHARS = 1_000_000
+#: Most bytes read of a trajectory given as a FIFO or a device (a regular file: no limit).
+MAX_STREAM_BYTES = 64_000_000
 
 
 class TrajectoryFileError(ValueError):
@@ -102,6 +107,38 @@ def _group(header, rows, names, path, required=False):
     return rows[:, [header.index(n) for n in names]]
 
 
+class _CutStream(io.BytesIO):
+    """The bytes read of a stream, at most ``limit``: reading on past them is an error."""
+
+    def __init__(self, data: bytes, limit: int):
+        super().__init__(data[:limit])
+        self._limit, self._more = limit, len(data) > limit
+
+    def read(self, size=-1):
+        return self._checked(super().read(size), size)
+
+    def read1(self, size=-1):
+        return self._checked(super().read1(size), size)
+
+    def _checked(self, chunk: bytes, size) -> bytes:
+        if not chunk and size != 0 and self._more:
+            raise OSError(errno.EFBIG, f'a FIFO or a device of more than {self._limit} bytes')
+        return chunk
+
+
+def _open_text(path):
+    """
+    Open a trajectory file as text: a regular file as it is, a FIFO or a device read first.
+
+    A stream is read in a bounded time (:func:`~stewart_ros.core.input_files.read_bytes`),
+    at most :data:`MAX_STREAM_BYTES` of it; its lines are checked as a file's are.
+    """
+    if not is_stream(path):
+        return open(path, newline='', encoding='utf-8')
+    data = read_bytes(path, MAX_STREAM_BYTES)
+    return io.TextIOWrapper(_CutStream(data, MAX_STREAM_BYTES), encoding='utf-8', newline='')
+
+
 def _bounded_lines(f, path):
     """Yield the lines of a text file, refusing one longer than :data:`MAX_LINE_CHARS`."""
     number = 0
@@ -122,7 +159,7 @@ def read_trajectory(path, *,
     """
     table = []                        # (line number, fields) of each non-comment row
     try:
-        with open(path, newline='', encoding='utf-8') as f:
+        with _open_text(path) as f:
             reader = csv.reader(_bounded_lines(f, path))
             for row in reader:
                 if row and not row[0].startswith('#'):
@@ -181,7 +218,7 @@ def read_trajectory(path, *,
 
 def write_csv(path, header, rows) -> None:
     """Write rows of numbers under a header row (full double precision)."""
-    with open(path, 'w', newline='', encoding='utf-8') as f:
+    with open_output(path, 'w', newline='', encoding='utf-8') as f:
         writer = csv.writer(f)
         writer.writerow(header)
         for row in rows:

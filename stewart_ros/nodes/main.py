@@ -11,9 +11,12 @@ under the node's name (exit code 1), SIGINT and SIGTERM stop the spin cleanly (e
 ``-p managed:=true`` (or ``managed: true`` in the params file) starts the node managed.
 """
 
+from contextlib import contextmanager
 import os
 import re
+import signal
 import sys
+import threading
 
 import rclpy
 from rclpy.exceptions import ParameterException
@@ -23,6 +26,8 @@ from rclpy.signals import SignalHandlerOptions
 from rclpy.utilities import remove_ros_args
 
 from stewart_ros.cli.common import quiet_on_a_closed_pipe
+from stewart_ros.core import input_files
+from stewart_ros.core.input_files import is_fifo, is_stream, nothing_to_read
 from stewart_ros.core.params_file import ParamsFileError, read_params_file
 from stewart_ros.nodes.declare import startup_failure, StartupError
 from stewart_ros.nodes.lifecycle import managed_class
@@ -140,6 +145,8 @@ def own_arguments(program: str, argv) -> list:
 def _init_failure(err, argv) -> str:
     """Explain why rcl refused the command line: our reading of a params file, or rcl's."""
     for path in _params_files(argv):
+        if is_fifo(path):           # a FIFO rcl has read cannot be read again
+            continue
         try:
             read_params_file(path)
         except ParamsFileError as problem:
@@ -147,12 +154,35 @@ def _init_failure(err, argv) -> str:
     return ros_arguments_problem(err)
 
 
+@contextmanager
+def _deadline(seconds: float, fired: list):
+    """
+    Interrupt the system calls of the block after ``seconds`` (SIGALRM); say so in ``fired``.
+
+    rcl opens a params file with ``fopen`` (rcl_yaml_param_parser/src/parser.c), which
+    waits forever for a FIFO nobody writes to; interrupted (EINTR), rcl fails with "Error
+    opening YAML file" and ``rclpy.init`` raises. Outside the main thread (where Python
+    cannot take signals) the block runs without a deadline.
+    """
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.signal(signal.SIGALRM, lambda *_: fired.append(True))
+    signal.setitimer(signal.ITIMER_REAL, seconds)
+    try:
+        yield
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0.0)
+        signal.signal(signal.SIGALRM, previous)
+
+
 def init_or_fatal(args, name: str, **options) -> bool:
     """
     Call ``rclpy.init(args=args)``; when rcl refuses the command line, log why and say so.
 
     An argument that is not UTF-8 and a ``ROS_DOMAIN_ID`` rcl or Fast DDS would misread
-    (:func:`start_problem`) are refused before rcl sees them.
+    (:func:`start_problem`) are refused before rcl sees them; a params file that is a FIFO
+    or a device gets :data:`~stewart_ros.core.input_files.INPUT_WAIT` seconds to deliver.
 
     A params file that rcl cannot parse (a list mixing integers and floats, an alias...)
     is explained by :func:`~stewart_ros.core.params_file.read_params_file`, with its line,
@@ -166,10 +196,18 @@ def init_or_fatal(args, name: str, **options) -> bool:
     if problem is not None:
         rclpy.logging.get_logger(name).fatal(f'cannot start: {problem}')
         return False
+    streams, fired = [p for p in dict.fromkeys(_params_files(argv)) if is_stream(p)], []
     try:
-        rclpy.init(args=args, **options)
+        if streams:                 # a FIFO or a device: rcl's fopen may never return
+            with _deadline(input_files.INPUT_WAIT, fired):
+                rclpy.init(args=args, **options)
+        else:
+            rclpy.init(args=args, **options)
     except ROS_ARGUMENT_ERRORS as err:      # a params file or argument rcl cannot parse
-        rclpy.logging.get_logger(name).fatal(f'cannot start: {_init_failure(err, argv)}')
+        reason = (f'{", ".join(streams)}: cannot read: '
+                  f'{nothing_to_read(input_files.INPUT_WAIT).strerror}'
+                  if fired else _init_failure(err, argv))
+        rclpy.logging.get_logger(name).fatal(f'cannot start: {reason}')
         return False
     return True
 
