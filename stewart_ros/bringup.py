@@ -22,6 +22,7 @@ import sys
 import rclpy
 from rclpy.signals import SignalHandlerOptions
 
+from stewart_ros.nodes.declare import StartupError
 from stewart_ros.nodes.lifecycle import managed_class
 from stewart_ros.nodes.main import init_or_fatal, own_arguments, serve
 # make_executor lives with the spin now; it stays importable from here (benchmarks, tests).
@@ -68,6 +69,34 @@ def create_nodes(names, context=None, cli_args=None, *, managed: bool = False,
     return nodes
 
 
+def ros_arguments(argv, params_file) -> list:
+    """
+    Return the command line rcl reads: the params file first, in a section of its own.
+
+    rcl applies overrides in the order of the line, the last one winning; with the file
+    first, ``-p name:=value`` in the user's sections overrides the file, as it does for a
+    node (``ik_node --ros-args --params-file FILE -p ...``). The closing ``--`` keeps the
+    section from swallowing the user's own arguments.
+    """
+    return ['stewart_bringup', '--ros-args', '--params-file', params_file, '--', *argv]
+
+
+def distinct_names(nodes) -> None:
+    """
+    Refuse nodes with one fully qualified name (a global ``-r __node:=x``, a node twice).
+
+    :raises StartupError: naming the name and how to rename one node only.
+    """
+    seen = set()
+    for node in nodes:
+        name = node.get_fully_qualified_name()
+        if name in seen:
+            raise StartupError(f'two nodes named {name}: each node needs a name of its own '
+                               '(rename one with -r NODE:__node:=NEW, not -r __node:=NEW, '
+                               'which renames every node of the process)')
+        seen.add(name)
+
+
 def main(argv=None) -> int:
     """Entry point of ``stewart_bringup``."""
     argv = sys.argv[1:] if argv is None else list(argv)
@@ -84,17 +113,19 @@ def main(argv=None) -> int:
     except ValueError as err:
         parser.error(str(err))
     args = parser.parse_args(own)
-    # rcl reads the ROS sections of the whole line (and skips the rest); the params file
-    # goes in a section of its own, which a section left open or closed before cannot
-    # swallow.
-    if not init_or_fatal(['stewart_bringup', *argv, '--ros-args', '--params-file',
-                          args.params_file], 'stewart_bringup',
+    if not init_or_fatal(ros_arguments(argv, args.params_file), 'stewart_bringup',
                          signal_handler_options=SignalHandlerOptions.NO):
         return 1
     logger = rclpy.logging.get_logger('stewart_bringup')
 
     def make_nodes():
         nodes = create_nodes(args.nodes, managed=args.managed)
+        try:
+            distinct_names(nodes)
+        except StartupError:
+            for node in nodes:
+                node.destroy_node()
+            raise
         managed = [n.get_name() for n in nodes if hasattr(n, 'lifecycle_state')]
         logger.info(f'running {", ".join(args.nodes)} ({args.executor} executor'
                     f'{"; managed, unconfigured: " + ", ".join(managed) if managed else ""}'

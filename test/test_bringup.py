@@ -10,8 +10,10 @@ import pytest
 import rclpy
 from rclpy.context import Context
 
-from stewart_ros.bringup import create_nodes, make_executor, node_class, NODES
+from stewart_ros.bringup import create_nodes, main as bringup, make_executor, node_class, NODES
+from stewart_ros.bringup import ros_arguments
 from stewart_ros.core.params import load_params_file
+from stewart_ros.nodes.declare import StartupError
 from stewart_ros.parameters import parameter_overrides
 from support.mechanisms import CONFIG_DIR, ROOT
 
@@ -67,3 +69,30 @@ def test_launch_description_builds_where_launch_is_installed():
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     assert module.generate_launch_description().entities
+
+
+def test_a_command_line_override_wins_over_the_params_file():
+    # rcl applies overrides in the order of the line: with the params file after the
+    # user's sections, -p of a parameter the file sets was ignored without a word.
+    context = Context()
+    rclpy.init(context=context, args=ros_arguments(
+        ['--nodes', 'ik_node', '--ros-args', '-p', 'leg_max_length:=[0.1, 0.1, 0.1, 0.1, '
+         '0.1, 0.1]'], str(CONFIG_DIR / 'hexapod.yaml')))
+    try:
+        with pytest.raises(StartupError, match='leg_max_length: leg leg_1: l_max = 0.1 m'):
+            create_nodes(['ik_node'], context=context)
+    finally:
+        rclpy.shutdown(context=context)
+
+
+@pytest.mark.parametrize('names, ros_args, duplicate', [
+    (['ik_node', 'ik_node'], [], '/ik_node'),
+    (['ik_node', 'fk_node'], ['-r', '__node:=x'], '/x'),
+])
+def test_two_nodes_of_one_name_are_refused(capfd, names, ros_args, duplicate):
+    config = str(CONFIG_DIR / 'hexapod.yaml')
+    code = bringup(['--params-file', config, '--nodes', *names, '--ros-args', *ros_args])
+    err = capfd.readouterr().err
+    assert code == 1 and 'Traceback' not in err
+    assert f'[stewart_bringup]: two nodes named {duplicate}: each node needs a name of its ' \
+        'own (rename one with -r NODE:__node:=NEW' in err
