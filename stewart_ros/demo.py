@@ -69,6 +69,26 @@ def print_report(report, config, out=None) -> None:
         print(f'  warning: {name}: {message}', file=out)
 
 
+#: Admissible ranges of the numeric options: simulated s, Hz, motion amplitude factor.
+OPTION_RANGES = {'duration': (0.0, 3600.0), 'rate': (1.0, 1000.0), 'scale': (0.0, 10.0)}
+
+
+def _options_problem(args) -> str | None:
+    """Say which option is out of its range (NaN included), or that --out cannot be made."""
+    for name, (low, high) in OPTION_RANGES.items():
+        value = getattr(args, name)
+        if not low < value <= high:
+            return f'--{name}: {value:g} is not in ({low:g}, {high:g}]'
+    if not args.no_plots:
+        try:
+            args.out.mkdir(parents=True, exist_ok=True)
+        except OSError as err:
+            return f'--out {args.out}: cannot make the folder: {err.strerror or err}'
+        if not os.access(args.out, os.W_OK):
+            return f'--out {args.out}: the folder is not writable'
+    return None
+
+
 def main(argv=None) -> int:
     """Entry point of ``stewart_demo`` (a closed output pipe ends it quietly, status 141)."""
     return quiet_on_a_closed_pipe(lambda: _run(argv), 'stewart_demo')
@@ -91,7 +111,7 @@ def _run(argv) -> int:
     parser.add_argument('--no-plots', action='store_true', help='skip the plots')
     parser.add_argument('--executor', choices=('events', 'single'), default='events')
     args = parser.parse_args(argv)
-    problem = domain_id_problem(os.environ.get('ROS_DOMAIN_ID'))
+    problem = domain_id_problem(os.environ.get('ROS_DOMAIN_ID')) or _options_problem(args)
     if problem:
         parser.error(problem)
     config = args.config or default_config()

@@ -17,6 +17,7 @@ from stewart_ros.cli import CLOSED_PIPE, main
 import stewart_ros.cli.dynamics as dynamics_command
 from stewart_ros.core import input_files
 from stewart_ros.core.trajectory_csv import TrajectoryTable
+from stewart_ros.demo import main as demo
 from support.mechanisms import CONFIG_DIR, ROOT
 
 HEXAPOD = CONFIG_DIR / 'hexapod.yaml'
@@ -403,3 +404,24 @@ def test_a_fifo_or_a_pipe_that_delivers_is_read(tmp_path, capsys):
     finally:
         os.close(read_end)
     assert code == 0 and 'OK' in out
+
+
+@pytest.mark.parametrize('argv, fragment', [
+    (['--duration', 'nan'], '--duration: nan is not in (0, 3600]'),
+    (['--duration', '1e308'], '--duration: 1e+308 is not in (0, 3600]'),
+    (['--duration', '-1'], '--duration: -1 is not in (0, 3600]'),
+    (['--mode', 'servo', '--rate', '0'], '--rate: 0 is not in (1, 1000]'),
+    (['--mode', 'servo', '--rate', '1e9'], '--rate: 1e+09 is not in (1, 1000]'),
+    (['--scale', 'nan'], '--scale: nan is not in (0, 10]'),
+    (['--scale', '1e308'], '--scale: 1e+308 is not in (0, 10]'),
+    (['--out', '/dev/null'], '--out /dev/null: cannot make the folder: File exists'),
+    (['--out', '/proc/no/such'], '--out /proc/no/such: cannot make the folder'),
+], ids=['duration-nan', 'duration-huge', 'duration-negative', 'rate-zero', 'rate-huge',
+        'scale-nan', 'scale-huge', 'out-a-device', 'out-impossible'])
+def test_the_demo_refuses_absurd_options_before_it_runs(capsys, argv, fragment):
+    # Before: tracebacks (NaN to int, a division by zero, a zero quaternion), a run with a
+    # negative duration, a hang at 1e9 Hz, and plots that failed after the whole run.
+    assert demo(argv) == 2
+    out, err = capsys.readouterr()
+    assert f'stewart_demo: error: {fragment}' in err and 'Traceback' not in err
+    assert out == ''

@@ -409,3 +409,18 @@ def test_a_params_file_fifo_that_delivers_is_read_by_rcl(tmp_path):
         writer.kill()
         writer.wait()
         rclpy.try_shutdown(context=context)
+
+
+def test_an_argument_outside_ros_args_is_refused_not_ignored(capfd):
+    # ``ik_node --params-file FILE`` (--ros-args forgotten) started without its parameters
+    # and said only that they were missing.
+    config = str(CONFIG_DIR / 'hexapod.yaml')
+    for argv, stray in ((['fk_node', '--params-file', config], '--params-file'),
+                        (['fk_node', '--ros-args', '--params-file', config, '--', 'extra'],
+                         'extra')):
+        assert run(FKNode, argv) == 1
+        err = capfd.readouterr().err
+        assert f"[fk_node]: cannot start: unknown argument '{stray}' (a node takes " \
+            '-h/--help; its params file, remaps and -p go in a --ros-args section: fk_node ' \
+            '--ros-args --params-file FILE)' in err, err
+        assert 'required parameter is missing' not in err and 'Traceback' not in err

@@ -229,6 +229,19 @@ def _create(node_class, name: str):
     return None
 
 
+def _stray_arguments(name: str, argv) -> list:
+    """
+    Return the arguments outside ``--ros-args`` sections (a node reads none of them).
+
+    ``ik_node --params-file FILE`` (``--ros-args`` forgotten) would start without its
+    parameters. A command line rcl refuses returns nothing here: rcl says why.
+    """
+    try:
+        return own_arguments(name, list(argv)[1:])
+    except ValueError:
+        return []
+
+
 class _NotStarted(Exception):
     """The node refused to start (the reason is logged already)."""
 
@@ -248,6 +261,13 @@ def run(node_class, args=None) -> int:
     if wants_help(argv):            # quiet when read by ``| head``, as the stewart commands
         return quiet_on_a_closed_pipe(lambda: print(usage(
             name, sys.modules[node_class.__module__].__doc__ or '')) or 0, name)
+    stray = _stray_arguments(name, argv)
+    if stray:
+        rclpy.logging.get_logger(name).fatal(
+            f'cannot start: unknown argument {stray[0][:80]!r} (a node takes -h/--help; its '
+            f'params file, remaps and -p go in a --ros-args section: {name} --ros-args '
+            '--params-file FILE)')
+        return 1
     if not init_or_fatal(args, name, signal_handler_options=SignalHandlerOptions.NO):
         return 1
 
