@@ -421,7 +421,9 @@ def test_a_fifo_or_a_pipe_that_delivers_is_read(tmp_path, capsys):
 def test_the_demo_refuses_absurd_options_before_it_runs(capsys, argv, fragment):
     # Before: tracebacks (NaN to int, a division by zero, a zero quaternion), a run with a
     # negative duration, a hang at 1e9 Hz, and plots that failed after the whole run.
-    assert demo(argv) == 2
+    with pytest.raises(SystemExit) as stop:
+        demo(argv)
+    assert stop.value.code == 2
     out, err = capsys.readouterr()
     assert f'stewart_demo: error: {fragment}' in err and 'Traceback' not in err
     assert out == ''

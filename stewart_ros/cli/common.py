@@ -73,7 +73,7 @@ def quiet_on_a_closed_pipe(run, program: str = 'stewart') -> int:
     of a process ended by SIGPIPE (:data:`CLOSED_PIPE`), as Unix tools do, not a traceback.
     When stdout cannot take the output (``> /dev/full``, a closed descriptor), it says so in
     one line on stderr under ``program`` and exits 2. ``run()`` may end in ``SystemExit``
-    (argparse's ``--help`` and usage errors): its code is returned after the flush. A closed
+    (argparse's ``--help`` and usage errors): it goes on after the flush. A closed
     stderr is sent to the null device, so that no problem lands on stdout.
     """
     if sys.stderr is None:
@@ -82,11 +82,9 @@ def quiet_on_a_closed_pipe(run, program: str = 'stewart') -> int:
     try:
         try:
             code = run()
-        except SystemExit as stop:
-            code = 0 if stop.code is None else stop.code
-            if not isinstance(code, int):
-                print(code, file=sys.stderr)
-                code = 1
+        except SystemExit:
+            sys.stdout.flush()
+            raise
         sys.stdout.flush()
     except BrokenPipeError:
         _output_to_nowhere()
