@@ -15,6 +15,7 @@ import math
 import os
 import subprocess
 import sys
+import time
 
 import pytest
 import rclpy
@@ -24,13 +25,14 @@ from rclpy.parameter_client import AsyncParameterClient
 
 from stewart_ros.bringup import main as bringup
 from stewart_ros.cli import main as stewart
+from stewart_ros.core import input_files
 from stewart_ros.core.params import (BOOL, DOUBLE, DOUBLE_ARRAY, INTEGER, load_params_file, STRING,
                                      STRING_ARRAY)
 from stewart_ros.nodes.declare import StartupError
 from stewart_ros.nodes.dynamics_node import DynamicsNode
 from stewart_ros.nodes.fk_node import FKNode
 from stewart_ros.nodes.ik_node import IKNode
-from stewart_ros.nodes.main import run
+from stewart_ros.nodes.main import init_or_fatal, run
 from stewart_ros.nodes.marker_node import MarkerNode
 from stewart_ros.nodes.sim_node import SimNode
 from stewart_ros.nodes.specs import node_parameter_modules, node_specs, suite_specs
@@ -324,3 +326,101 @@ def test_bringup_reads_its_options_as_rclpy_splits_the_command_line(capfd):
     err = capfd.readouterr().err
     assert '[stewart_bringup]: cannot start: ' in err and 'missing.yaml: cannot read' in err
     assert 'Traceback' not in err and 'required parameter is missing' not in err
+
+
+@pytest.mark.parametrize('domain, fragment', [
+    ('-1', "ROS_DOMAIN_ID='-1' is not a domain id (an integer in [0, 232]); rcl would read "
+     'a negative number as the default domain 0'),
+    ('010', "ROS_DOMAIN_ID='010' is not a domain id (an integer in [0, 232]); rcl would read "
+     'a leading 0 as octal'),
+    ('abc', "ROS_DOMAIN_ID='abc' is not a domain id"),
+])
+def test_a_domain_id_rcl_would_misread_is_refused_before_rcl_starts(monkeypatch, capfd,
+                                                                    domain, fragment):
+    # rcl reads -1 as its default domain (0) without a word, and 010 as octal 8. No params
+    # file: were the domain taken, the node would refuse its missing parameters instead.
+    # (A domain above 232 is tried in a process of its own: Fast DDS would end this one.)
+    monkeypatch.setenv('ROS_DOMAIN_ID', domain)
+    assert run(IKNode, ['ik_node']) == 1
+    err = capfd.readouterr().err
+    assert "[ik_node]: cannot start: ROS_DOMAIN_ID=" in err and fragment in err, err
+    assert 'required parameter is missing' not in err and 'Traceback' not in err
+
+
+def test_a_domain_fast_dds_cannot_map_is_one_fatal_line_not_its_exit(tmp_path):
+    # Fast DDS prints a port error and calls exit(1) itself at the first node of a domain
+    # above 232: a process of its own (it would end this one).
+    env = dict(os.environ, ROS_DOMAIN_ID='999', ROS_LOG_DIR=str(tmp_path))
+    for command in (['-m', 'stewart_ros.nodes.ik_node', '--ros-args', '--params-file',
+                     str(CONFIGS['stewart'])],
+                    ['-m', 'stewart_ros.bringup', '--params-file', str(CONFIGS['stewart'])]):
+        done = subprocess.run([sys.executable, *command], cwd=ROOT, env=env,
+                              capture_output=True, text=True, timeout=30)
+        lines = [line for line in done.stderr.splitlines() + done.stdout.splitlines() if line]
+        assert done.returncode == 1 and len(lines) == 1, lines
+        assert 'cannot start: ROS_DOMAIN_ID=999 is beyond 232, the highest domain Fast DDS ' \
+            'can map to ports' in lines[0]
+
+
+def test_an_argument_that_is_not_utf8_is_one_line_not_a_traceback(capfd):
+    # Python decodes such bytes with surrogate escapes; rclpy.init raised UnicodeEncodeError.
+    assert run(IKNode, ['ik_node', '--ros-args', '--params-file', 'caf\udce9.yaml']) == 1
+    err = capfd.readouterr().err
+    assert "[ik_node]: cannot start: argument 3 'caf\\xe9.yaml' is not UTF-8 text" in err
+    assert 'Traceback' not in err
+    with pytest.raises(SystemExit) as stop:
+        bringup(['--params-file', str(CONFIG_DIR / 'hexapod.yaml'), '--ros-args', '-r',
+                 '__ns:=/\udcff'])
+    assert stop.value.code == 2
+    err = capfd.readouterr().err
+    assert "stewart_bringup: error: argument 5 '__ns:=/\\xff' is not UTF-8 text" in err
+
+
+def test_a_params_file_fifo_nobody_writes_to_is_refused_in_a_bounded_time(tmp_path):
+    # rcl opens params files with fopen, which waited forever for a writer (a process of
+    # its own: rcl blocks in C).
+    path = tmp_path / 'params.fifo'
+    os.mkfifo(path)
+    start = time.monotonic()
+    done = _node_process('ik_node', '--ros-args', '--params-file', str(path), timeout=60)
+    assert done.returncode == 1 and 'Traceback' not in done.stderr
+    fatal = [line for line in done.stderr.splitlines() if '[FATAL]' in line]
+    assert len(fatal) == 1 and f'[ik_node]: cannot start: {path}: cannot read: no end of the ' \
+        f'data after {input_files.INPUT_WAIT:g} s' in fatal[0], done.stderr
+    assert time.monotonic() - start < input_files.INPUT_WAIT + 20.0
+
+
+def test_a_params_file_fifo_that_delivers_is_read_by_rcl(tmp_path):
+    # ``ik_node --ros-args --params-file <(...)``, or a FIFO its writer fills a little later.
+    # The writer is a process: rclpy keeps the GIL while rcl reads, a thread would wait.
+    path = tmp_path / 'params.fifo'
+    os.mkfifo(path)
+    writer = subprocess.Popen(['sh', '-c', f'sleep 0.3; cat "{CONFIGS["stewart"]}" > "{path}"'])
+    context = Context()
+    try:
+        assert init_or_fatal(['ik_node', '--ros-args', '--params-file', str(path),
+                              '-r', '__node:=from_fifo'], 'ik_node', context=context)
+        node = IKNode(context=context)
+        assert node.get_name() == 'from_fifo'
+        assert list(node.get_parameter('home_pose').value) == [0.0, 0.0, 0.55, 0.0, 0.0,
+                                                               0.0, 1.0]
+        node.destroy_node()
+    finally:
+        writer.kill()
+        writer.wait()
+        rclpy.try_shutdown(context=context)
+
+
+def test_an_argument_outside_ros_args_is_refused_not_ignored(capfd):
+    # ``ik_node --params-file FILE`` (--ros-args forgotten) started without its parameters
+    # and said only that they were missing.
+    config = str(CONFIG_DIR / 'hexapod.yaml')
+    for argv, stray in ((['fk_node', '--params-file', config], '--params-file'),
+                        (['fk_node', '--ros-args', '--params-file', config, '--', 'extra'],
+                         'extra')):
+        assert run(FKNode, argv) == 1
+        err = capfd.readouterr().err
+        assert f"[fk_node]: cannot start: unknown argument '{stray}' (a node takes " \
+            '-h/--help; its params file, remaps and -p go in a --ros-args section: fk_node ' \
+            '--ros-args --params-file FILE)' in err, err
+        assert 'required parameter is missing' not in err and 'Traceback' not in err
