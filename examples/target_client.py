@@ -540,7 +540,15 @@ def run(argv) -> int:
         return USAGE
     try:
         # rclpy's own reading: options before --ros-args and after a closing -- are ours.
-        own = remove_ros_args(['target_client', *argv])[1:]
+        # It parses the sections with rcl, which reads every params file there: the null
+        # device stands in (a FIFO would be read here, then waited for by rclpy.init).
+        split, in_section = list(argv), False
+        for k, arg in enumerate(split[:-1]):
+            if arg in ('--ros-args', '--'):
+                in_section = arg == '--ros-args'
+            elif in_section and arg == '--params-file':
+                split[k + 1] = os.devnull
+        own = remove_ros_args(['target_client', *split])[1:]
     except RuntimeError as err:      # rclpy's errors for a section it cannot parse
         print(f'target_client: {_ros_args_reason(err)}', file=sys.stderr)
         return USAGE

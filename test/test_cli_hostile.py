@@ -337,7 +337,7 @@ def test_an_output_that_cannot_be_written_is_one_line_not_a_traceback(entry, red
 
 @pytest.fixture
 def fifo(tmp_path, monkeypatch):
-    """A FIFO nobody writes to or reads; the wait for its end cut to 0.2 s."""
+    """Make a FIFO nobody writes to or reads; the wait for its end cut to 0.2 s."""
     monkeypatch.setattr(input_files, 'INPUT_WAIT', 0.2)
     path = tmp_path / 'fifo'
     os.mkfifo(path)
@@ -371,7 +371,7 @@ def fifo(tmp_path, monkeypatch):
     (['params', '--write', '{fifo}'], '--write {fifo}: not a regular file'),
 ], ids=['check-config', 'check-pose', 'check-trajectory', 'dynamics-out', 'params-write'])
 def test_a_fifo_nobody_writes_or_reads_is_refused_in_a_bounded_time(tmp_path, capsys, fifo,
-                                                                     argv, fragment):
+                                                                    argv, fragment):
     row = '0,0,0,0.55,0,0,0,1,0,0,0,0,0,0'
     (tmp_path / 'ok.csv').write_text(f'{TRAJECTORY_HEADER}\n{row}\n0.1{row[1:]}\n')
     argv = [a.replace('{fifo}', str(fifo)).replace('{tmp}', str(tmp_path)) for a in argv]

@@ -343,7 +343,7 @@ def test_a_domain_id_rcl_would_misread_is_refused_before_rcl_starts(monkeypatch,
     monkeypatch.setenv('ROS_DOMAIN_ID', domain)
     assert run(IKNode, ['ik_node']) == 1
     err = capfd.readouterr().err
-    assert "[ik_node]: cannot start: ROS_DOMAIN_ID=" in err and fragment in err, err
+    assert '[ik_node]: cannot start: ROS_DOMAIN_ID=' in err and fragment in err, err
     assert 'required parameter is missing' not in err and 'Traceback' not in err
 
 

@@ -38,7 +38,7 @@ def is_fifo(path) -> bool:
 
 
 def nothing_to_read(wait: float) -> OSError:
-    """The error of an input that delivered no end within ``wait`` seconds."""
+    """Return the error of an input that delivered no end within ``wait`` seconds."""
     return OSError(errno.ETIMEDOUT, f'no end of the data after {wait:g} s (a FIFO or a '
                    'device nobody writes to?)')
 

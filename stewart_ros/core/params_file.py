@@ -24,9 +24,8 @@ from dataclasses import dataclass, field
 import math
 import re
 
-import yaml
-
 from stewart_ros.core.input_files import read_bytes
+import yaml
 
 #: Largest params file read, bytes (an endless stream such as /dev/zero is refused, not
 #: read until memory runs out).

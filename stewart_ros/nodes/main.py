@@ -136,10 +136,20 @@ def own_arguments(program: str, argv) -> list:
     problem = arguments_problem([program, *argv])
     if problem is not None:
         raise ValueError(problem)
+    # remove_ros_args parses the sections with rcl, which reads every params file named
+    # there (rcl/src/rcl/arguments.c): a FIFO would be read, or waited for, before
+    # rclpy.init. The split does not depend on the files: the null device stands in.
+    args, in_section = list(argv), False
+    for k, arg in enumerate(args[:-1]):
+        if arg in ('--ros-args', '--'):
+            in_section = arg == '--ros-args'
+        elif in_section and arg == '--params-file':
+            args[k + 1] = os.devnull
     try:
-        return remove_ros_args([program, *argv])[1:]
+        own = remove_ros_args([program, *args])[1:]
     except ROS_ARGUMENT_ERRORS as err:
         raise ValueError(ros_arguments_problem(err)) from None
+    return own
 
 
 def _init_failure(err, argv) -> str:
