@@ -45,7 +45,7 @@ def register(subparsers) -> None:
 
 
 def _sample_count(args) -> int:
-    """Number of samples from t = 0 to the duration (included) at the rate."""
+    """Count the samples from t = 0 to the duration (included) at the rate."""
     return math.floor(args.duration * args.rate + 1e-9) + 1
 
 
